@@ -99,12 +99,17 @@ static json_t *recheck_json(const hgv_problem *p, const hgv_recheck *rc)
     return o;
 }
 
+/* Solve and evaluation times over every Ipopt solve (coarse start, mesh
+ * passes: mesh.h). */
 static json_t *timing_json(const hgv_entry_solution *s)
 {
+    const hgv_mesh_history *h = &s->mesh;
+    int any = h->npasses + h->nstages > 0;
+    double solve = any ? h->solve_time_s : s->r.solve_time_s, eval = any ? h->eval_time_s : s->r.eval_time_s;
     json_t *o = json_object();
-    json_object_set_new(o, "solve_time_s", num(s->r.solve_time_s));
-    json_object_set_new(o, "eval_time_s", num(s->r.eval_time_s));
-    json_object_set_new(o, "ipopt_time_s", num(s->r.solve_time_s - s->r.eval_time_s));
+    json_object_set_new(o, "solve_time_s", num(solve));
+    json_object_set_new(o, "eval_time_s", num(eval));
+    json_object_set_new(o, "ipopt_time_s", num(solve - eval));
     json_object_set_new(o, "setup_time_s", num(s->setup_time_s));
     json_object_set_new(o, "recheck_time_s", num(s->recheck_time_s));
     return o;
@@ -123,6 +128,21 @@ static json_t *mesh_json(const hgv_mesh_history *h)
         json_array_append_new(a, e ? e : json_null());
     }
     return a;
+}
+
+/* "coarse_start": the stages before the first mesh (mesh.h), whether it
+ * started from them; time_s is a timing field. */
+static json_t *coarse_json(const hgv_entry_solution *s)
+{
+    const hgv_mesh_history *h = &s->mesh;
+    json_t *a = json_array();
+    for (int k = 0; k < h->nstages; k++) {
+        const hgv_mesh_pass *ps = &h->stage[k];
+        json_t *e = json_pack("{s:i, s:i, s:s, s:o}", "intervals", ps->intervals, "iterations", ps->iterations,
+                              "status", status_token(ps->status), "time_s", num(ps->time_s));
+        json_array_append_new(a, e ? e : json_null());
+    }
+    return json_pack("{s:b, s:o}", "used", h->stages_used, "stages", a);
 }
 
 /* "diagnosis" of a failure (entry.h), null on success. */
@@ -166,6 +186,8 @@ static json_t *summary_json(const hgv_problem *p, const hgv_entry_solution *s)
                         json_pack("{s:i, s:i}", "variables", s->r.nvars, "constraints", s->r.ncons));
     json_object_set_new(o, "mesh_tolerance", s->mesh.tolerance > 0.0 ? num(s->mesh.tolerance) : json_null());
     json_object_set_new(o, "mesh", mesh_json(&s->mesh));
+    json_object_set_new(o, "coarse_start", coarse_json(s));
+    json_object_set_new(o, "iterations_total", json_integer(s->mesh.iterations_total));
     json_object_set_new(o, "final", ok ? final_json(s) : json_null());
     json_object_set_new(o, "peak", ok ? path_json(s->peak, NULL) : json_null());
     if (!ok) json_object_set_new(o, "last_iterate", last_iterate_json(s));

@@ -28,6 +28,7 @@ void hgv_entry_options_default(const hgv_problem *p, hgv_entry_options *o)
     o->mesh_tolerance = p->mesh_tolerance;
     o->mesh_max_passes = p->mesh_max_passes;
     o->mesh_max_intervals = p->mesh_max_intervals;
+    o->coarse_intervals = p->coarse_intervals;
 }
 
 void hgv_entry_solution_free(hgv_entry_solution *s)
@@ -124,7 +125,8 @@ static hgv_status solve_nlp(const hgv_problem *p, const hgv_entry_options *o, co
     hgv_colloc_sizes sz;
     hgv_colloc_get_sizes(*c, &sz);
     hgv_mesh_options mo = {o->mesh_tolerance, o->mesh_max_passes >= 1 ? o->mesh_max_passes : 1,
-                           o->mesh_max_intervals > sz.intervals ? o->mesh_max_intervals : sz.intervals};
+                           o->mesh_max_intervals > sz.intervals ? o->mesh_max_intervals : sz.intervals,
+                           o->warm || o->coarse_intervals < 0 ? 0 : o->coarse_intervals};
     hgv_status st = hgv_mesh_solve(c, &mo, p->solver_options, p->nsolver_options, &s->r, &s->mesh, err);
     const hgv_mesh_pass *last = s->mesh.npasses > 0 ? &s->mesh.pass[s->mesh.npasses - 1] : NULL;
     s->solve_status = last ? last->status : st;

@@ -252,32 +252,40 @@ hgv_status hgv_mesh_refine(const hgv_colloc_result *r, const double *error, doub
     return HGV_OK;
 }
 
-/* ---- the loop ------------------------------------------------------------------------ */
+/* ---- transcriptions and options ------------------------------------------------------- */
 
-/* Transcribe c's OCP on mesh[N + 1] and start it from r's interpolant at
- * its collocation points. */
-static hgv_status next_transcription(const hgv_colloc *c, const hgv_colloc_result *r, int N,
-                                     const double *mesh, hgv_colloc **out, hgv_error *err)
+/* Start transcription c from r's interpolant at its collocation points. */
+static hgv_status start_from(hgv_colloc *c, const hgv_colloc_result *r, hgv_error *err)
 {
     static const char *f = "hgv_mesh_solve";
     const hgv_ocp *o = &c->ocp;
-    hgv_status s = hgv_colloc_create(o, c->method, N, mesh, out, err);
-    if (s) return s;
-    hgv_colloc_set_progress(*out, c->progress, c->progress_ctx);
-    int P = (*out)->P;
+    hgv_status s = HGV_OK;
+    int P = c->P;
     double *tau = hgv_malloc(sizeof(double) * (size_t)P);
     double *x = hgv_malloc(sizeof(double) * (size_t)(P * o->nx));
     double *u = hgv_malloc(sizeof(double) * (size_t)(P * o->nu + 1));
     if (!tau || !x || !u) s = hgv_error_set(err, HGV_ERR_NOMEM, f, "no memory for the warm start");
-    if (!s) hgv_colloc_get_tau(*out, tau);
+    if (!s) hgv_colloc_get_tau(c, tau);
     for (int p = 0; p < P && !s; p++)
         if (hgv_mesh_interpolate(o, r, tau[p] * r->tf, x + p * o->nx, u + p * o->nu))
             s = hgv_error_set(err, HGV_ERR_EVAL, f,
                               "the dynamics fail on the previous solution near t = %.6g s", tau[p] * r->tf);
-    if (!s) s = hgv_colloc_set_guess(*out, r->tf, P, tau, x, u, err);
+    if (!s) s = hgv_colloc_set_guess(c, r->tf, P, tau, x, u, err);
     hgv_free(tau);
     hgv_free(x);
     hgv_free(u);
+    return s;
+}
+
+/* Transcribe c's OCP on mesh[N + 1] (NULL: uniform) with c's method and
+ * progress callback, and start it from r's interpolant. */
+static hgv_status next_transcription(const hgv_colloc *c, const hgv_colloc_result *r, int N,
+                                     const double *mesh, hgv_colloc **out, hgv_error *err)
+{
+    hgv_status s = hgv_colloc_create(&c->ocp, c->method, N, mesh, out, err);
+    if (s) return s;
+    hgv_colloc_set_progress(*out, c->progress, c->progress_ctx);
+    s = start_from(*out, r, err);
     if (s) hgv_colloc_free(out);
     return s;
 }
@@ -285,47 +293,77 @@ static hgv_status next_transcription(const hgv_colloc *c, const hgv_colloc_resul
 static hgv_status check_options(const hgv_colloc *c, const hgv_mesh_options *o, hgv_error *err)
 {
     if (!o || o->max_passes < 1 || o->max_passes > HGV_MESH_MAX_PASSES || o->max_intervals < c->N ||
-        isnan(o->tolerance))
+        isnan(o->tolerance) || o->coarse_intervals < 0)
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_mesh_solve",
                              "mesh options: need 1 <= max_passes <= %d, max_intervals >= the first mesh's %d "
-                             "intervals and a tolerance that is a number",
+                             "intervals, a tolerance that is a number and coarse_intervals >= 0",
                              HGV_MESH_MAX_PASSES, c ? c->N : 0);
     return HGV_OK;
 }
 
-/* The options of a refined pass: WARM_PUSH for mu_init, bound_push and
- * bound_frac, then opts (which may override them). *all: hgv_free. */
-static hgv_status warm_options(const hgv_solver_option *opts, int nopts, hgv_solver_option **all, int *n,
-                               hgv_error *err)
+/* The Ipopt tol the caller's options set, or the default (ocp.h). */
+static double caller_tol(const hgv_solver_option *opts, int nopts)
+{
+    double tol = 1e-8;
+    for (int i = 0; i < nopts; i++)
+        if (!strcmp(opts[i].name, "tol"))
+            tol = opts[i].type == HGV_OPT_INT ? (double)opts[i].ival : opts[i].nval;
+    return tol;
+}
+
+static void num_option(hgv_solver_option *o, const char *name, double v)
+{
+    memset(o, 0, sizeof *o);
+    snprintf(o->name, sizeof o->name, "%s", name);
+    o->type = HGV_OPT_NUM;
+    o->nval = v;
+}
+
+/* The options of a solve: with warm, WARM_PUSH for mu_init, bound_push and
+ * bound_frac (a warm-started pass or stage), then opts (which may override
+ * them), then with coarse, tol = HGV_MESH_COARSE_TOL or the caller's when
+ * looser (a coarse-start stage). *all: hgv_free. */
+static hgv_status solve_options(const hgv_solver_option *opts, int nopts, int warm, int coarse,
+                                hgv_solver_option **all, int *n, hgv_error *err)
 {
     static const char *names[3] = {"mu_init", "bound_push", "bound_frac"};
-    *all = hgv_calloc((size_t)nopts + 3, sizeof **all);
+    *all = hgv_calloc((size_t)nopts + 4, sizeof **all);
     if (!*all) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "no memory for the solver options");
-    for (int i = 0; i < 3; i++) {
-        hgv_solver_option *o = &(*all)[i];
-        snprintf(o->name, sizeof o->name, "%s", names[i]);
-        o->type = HGV_OPT_NUM;
-        o->nval = WARM_PUSH;
-    }
-    if (nopts > 0) memcpy(*all + 3, opts, sizeof *opts * (size_t)nopts);
-    *n = nopts + 3;
+    int k = 0;
+    for (int i = 0; warm && i < 3; i++)
+        num_option(&(*all)[k++], names[i], WARM_PUSH);
+    if (nopts > 0) memcpy(*all + k, opts, sizeof *opts * (size_t)nopts);
+    k += nopts;
+    if (coarse) num_option(&(*all)[k++], "tol", fmax(HGV_MESH_COARSE_TOL, caller_tol(opts, nopts)));
+    *n = k;
     return HGV_OK;
 }
 
-/* Solve *c and estimate: one pass into hist. *e (hgv_free) gets the errors. */
-static hgv_status one_pass(hgv_colloc *c, const hgv_solver_option *opts, int nopts, hgv_colloc_result *res,
-                           hgv_mesh_pass *ps, double **e, hgv_error *err)
+/* Solve c into ps and hist's totals (warm, coarse: solve_options). */
+static hgv_status solve_one(hgv_colloc *c, const hgv_solver_option *opts, int nopts, int warm, int coarse,
+                            hgv_colloc_result *res, hgv_mesh_pass *ps, hgv_mesh_history *hist, hgv_error *err)
 {
     ps->intervals = c->N;
     ps->max_error = NAN;
     ps->worst = -1;
     hgv_solver_option *all = NULL;
-    int n = nopts;
-    if (ps->pass > 1 && (ps->status = warm_options(opts, nopts, &all, &n, err))) return ps->status;
-    ps->status = hgv_colloc_solve(c, all ? all : opts, n, res, err);
+    int n = 0;
+    if ((ps->status = solve_options(opts, nopts, warm, coarse, &all, &n, err))) return ps->status;
+    ps->status = hgv_colloc_solve(c, all, n, res, err);
     hgv_free(all);
     ps->iterations = res->iterations;
-    if (ps->status) return ps->status;
+    hist->iterations_total += res->iterations;
+    hist->solve_time_s += res->solve_time_s;
+    hist->eval_time_s += res->eval_time_s;
+    return ps->status;
+}
+
+/* Solve *c and estimate: one pass into hist. *e (hgv_free) gets the errors. */
+static hgv_status one_pass(hgv_colloc *c, const hgv_solver_option *opts, int nopts, int warm,
+                           hgv_colloc_result *res, hgv_mesh_pass *ps, hgv_mesh_history *hist, double **e,
+                           hgv_error *err)
+{
+    if (solve_one(c, opts, nopts, warm, 0, res, ps, hist, err)) return ps->status;
     *e = hgv_malloc(sizeof(double) * (size_t)c->N);
     if (!*e) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "no memory for the error estimate");
     hgv_status s = hgv_mesh_estimate(&c->ocp, res, *e, &ps->worst, err);
@@ -346,6 +384,98 @@ static hgv_status not_met(const hgv_mesh_history *h, const hgv_colloc_result *r,
         h->tolerance);
 }
 
+/* ---- coarse start ----------------------------------------------------------------------- */
+
+/* Intervals of the coarse-start stages before a first mesh of N (mesh.h):
+ * n0, 4 n0, 16 n0, ... each at most N / 2. Returns how many. */
+static int stage_sizes(int n0, int N, int size[HGV_MESH_MAX_STAGES])
+{
+    int n = 0;
+    for (long k = n0; n0 >= 2 && 2 * k <= N && n < HGV_MESH_MAX_STAGES; k *= 4)
+        size[n++] = (int)k;
+    return n;
+}
+
+/* c's guess at its mesh nodes, physical: the first stage's guess table.
+ * tau[N + 1], x[(N + 1) nx], u[(N + 1) nu]. */
+static void node_table(const hgv_colloc *c, double *tau, double *x, double *u, double *tf)
+{
+    const hgv_ocp *o = &c->ocp;
+    int st = c->method == HGV_METHOD_TRAPEZOIDAL ? 1 : 2;
+    for (int k = 0; k <= c->N; k++) {
+        int p = k * st;
+        tau[k] = c->tau[p];
+        for (int i = 0; i < o->nx; i++) x[k * o->nx + i] = c->z0[c->xcol[p] + i] * o->x_scale[i];
+        for (int i = 0; i < o->nu; i++) u[k * o->nu + i] = c->z0[c->ucol[p] + i] * o->u_scale[i];
+    }
+    *tf = c->z0[c->tfcol] * o->t_scale;
+}
+
+/* The first stage: transcription of n intervals started from c's guess. */
+static hgv_status first_stage(const hgv_colloc *c, int n, hgv_colloc **out, hgv_error *err)
+{
+    const hgv_ocp *o = &c->ocp;
+    int K = c->N + 1;
+    double *tau = hgv_malloc(sizeof(double) * (size_t)K * (size_t)(1 + o->nx + o->nu)), tf;
+    if (!tau) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "no memory for the coarse guess");
+    double *x = tau + K, *u = x + (size_t)K * o->nx;
+    node_table(c, tau, x, u, &tf);
+    hgv_status s = hgv_colloc_create(o, c->method, n, NULL, out, err);
+    if (!s) {
+        hgv_colloc_set_progress(*out, c->progress, c->progress_ctx);
+        s = hgv_colloc_set_guess(*out, tf, K, tau, x, u, err);
+        if (s) hgv_colloc_free(out);
+    }
+    hgv_free(tau);
+    return s;
+}
+
+/* Mesh continuation (mesh.h): solve the stages into hist->stage and, when
+ * all converged, start c from the last one (hist->stages_used = 1). A
+ * stage's failure is kept in its status and leaves c's guess alone; only
+ * running out of memory is an error. */
+static hgv_status coarse_start(hgv_colloc *c, const hgv_mesh_options *o, const hgv_solver_option *opts,
+                               int nopts, hgv_mesh_history *hist, hgv_error *err)
+{
+    int size[HGV_MESH_MAX_STAGES], n = c->warm ? 0 : stage_sizes(o->coarse_intervals, c->N, size);
+    hgv_colloc *cur = NULL;
+    hgv_colloc_result r, prev;
+    memset(&prev, 0, sizeof prev);
+    for (int j = 0; j < n; j++) {
+        hgv_error serr; /* a stage's own failure is not the solve's */
+        double t0 = now_s();
+        memset(&r, 0, sizeof r);
+        hgv_mesh_pass *ps = &hist->stage[hist->nstages++];
+        ps->pass = j + 1;
+        ps->intervals = size[j];
+        ps->max_error = NAN;
+        ps->worst = -1;
+        ps->status = j == 0 ? first_stage(c, size[j], &cur, &serr)
+                            : next_transcription(c, &prev, size[j], NULL, &cur, &serr);
+        if (!ps->status) solve_one(cur, opts, nopts, j > 0, 1, &r, ps, hist, &serr);
+        hgv_colloc_free(&cur);
+        hgv_colloc_result_free(&prev);
+        ps->time_s = now_s() - t0;
+        if (ps->status) {
+            hgv_colloc_result_free(&r);
+            if (ps->status != HGV_ERR_NOMEM) return HGV_OK;
+            return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "%s", serr.message);
+        }
+        prev = r;
+    }
+    if (n == 0) return HGV_OK;
+    double t0 = now_s();
+    hgv_error serr;
+    hgv_status st = start_from(c, &prev, &serr);
+    hgv_colloc_result_free(&prev);
+    hist->stage[hist->nstages - 1].time_s += now_s() - t0;
+    if (st == HGV_ERR_NOMEM) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "%s", serr.message);
+    hist->stages_used = st == HGV_OK;
+    return HGV_OK;
+}
+
+/* ---- the loop ------------------------------------------------------------------------ */
+
 hgv_status hgv_mesh_solve(hgv_colloc **c, const hgv_mesh_options *o, const hgv_solver_option *opts, int nopts,
                           hgv_colloc_result *res, hgv_mesh_history *hist, hgv_error *err)
 {
@@ -356,12 +486,13 @@ hgv_status hgv_mesh_solve(hgv_colloc **c, const hgv_mesh_options *o, const hgv_s
     hgv_status s = check_options(*c, o, err);
     if (s) return s;
     hist->tolerance = o->tolerance;
+    if ((s = coarse_start(*c, o, opts, nopts, hist, err))) return s;
     double setup = 0.0; /* wall time of the next pass's transcription and guess [s] */
     for (;;) {
         double t0 = now_s(), *e = NULL, *mesh = NULL;
         hgv_mesh_pass *ps = &hist->pass[hist->npasses++];
         ps->pass = hist->npasses;
-        s = one_pass(*c, opts, nopts, res, ps, &e, err);
+        s = one_pass(*c, opts, nopts, ps->pass > 1 || hist->stages_used, res, ps, hist, &e, err);
         int N = (*c)->N;
         if (!s && o->tolerance > 0.0 && ps->max_error > o->tolerance && hist->npasses < o->max_passes)
             s = hgv_mesh_refine(res, e, o->tolerance, o->max_intervals, &mesh, &N, err);

@@ -166,7 +166,7 @@ static Bool cb_iter(Index alg_mod, Index iter, Number obj, Number inf_pr, Number
     (void)d_norm, (void)reg, (void)alpha_du, (void)alpha_pr, (void)ls;
     s->iter = iter;
     if (!s->c->progress) return TRUE;
-    hgv_colloc_progress p = {iter, alg_mod == 1, obj * s->c->ocp.obj_scale, inf_pr, inf_du, mu};
+    hgv_colloc_progress p = {iter, alg_mod == 1, obj * s->c->ocp.obj_scale, inf_pr, inf_du, mu, s->c->N};
     if (s->c->progress(s->c->progress_ctx, &p) == 0) return TRUE;
     s->stopped = 1;
     return FALSE;

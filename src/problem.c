@@ -106,7 +106,8 @@ typedef enum {
     C_NONNEG,   /* >= 0 */
     C_BELOW_90, /* |v| < 90 deg */
     C_INTERVALS, /* 2 .. 100000 */
-    C_PASSES     /* 1 .. 100 (HGV_MESH_MAX_PASSES) */
+    C_PASSES,    /* 1 .. 100 (HGV_MESH_MAX_PASSES) */
+    C_COARSE     /* 0, or 2 .. 100000 */
 } key_check;
 
 #define DIM_LIFT HGV_DIM_COUNT /* C_L (no unit), or an angle of attack for aero = shuttle */
@@ -211,6 +212,7 @@ static const key_def keys[] = {
     NUM(SEC_SOLVE, "mesh_tolerance", HGV_DIM_NONE, C_NONNEG, mesh_tolerance, 0.0),
     {SEC_SOLVE, "mesh_max_passes", K_INT, HGV_DIM_NONE, C_PASSES, P(mesh_max_passes), 0, 0, 8, NULL, NULL},
     {SEC_SOLVE, "mesh_max_intervals", K_INT, HGV_DIM_NONE, C_INTERVALS, P(mesh_max_intervals), 0, 0, 2000, NULL, NULL},
+    {SEC_SOLVE, "coarse_intervals", K_INT, HGV_DIM_NONE, C_COARSE, P(coarse_intervals), 0, 0, 25, NULL, NULL},
 };
 // clang-format on
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
@@ -470,6 +472,8 @@ static const char *check_value(key_check c, double v)
         return v >= 2 && v <= MAX_INTERVALS ? NULL : "must be an integer from 2 to 100000";
     case C_PASSES:
         return v >= 1 && v <= 100 ? NULL : "must be an integer from 1 to 100";
+    case C_COARSE:
+        return v == 0 || (v >= 2 && v <= MAX_INTERVALS) ? NULL : "must be 0 (no coarse start) or an integer from 2 to 100000";
     }
     return NULL;
 }

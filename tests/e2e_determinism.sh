@@ -3,7 +3,7 @@
 #   usage: bash tests/e2e_determinism.sh HGVOPT_BIN SOURCE_DIR
 # Runs each command twice in directories of the same layout and compares:
 # - `hgvopt solve` summary JSON, with the timing fields removed ("timing",
-#   and "time_s" of each "mesh" pass: wall-clock times), value for value and
+#   and "time_s" of each "mesh" pass and "coarse_start" stage: wall-clock times), value for value and
 #   key order for key order — jansson prints a number the same way every
 #   time, so this is the file byte for byte outside those fields — and the
 #   trajectory CSV byte for byte; on a plain solve, a refined solve (the
@@ -29,7 +29,7 @@ from collections import OrderedDict
 def load(p):
     d = json.load(open(p), object_pairs_hook=OrderedDict)
     d.pop("timing", None)
-    for m in d.get("mesh") or []:
+    for m in (d.get("mesh") or []) + ((d.get("coarse_start") or {}).get("stages") or []):
         m.pop("time_s", None)
     return json.dumps(d)
 a, b = load(sys.argv[1]), load(sys.argv[2])

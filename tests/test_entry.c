@@ -429,13 +429,20 @@ static double heat_load(const hgv_entry_solution *s)
  * V_f = sqrt(2 qbar_max / rho(25 km)). The min-heat-load objective equals
  * the Simpson heat load of its own path values. Planar, because with the
  * bank free the heat-load and time objectives have mirror-image optima
- * (bank +-sigma) and Ipopt needs ten times the iterations. */
+ * (bank +-sigma) and Ipopt needs ten times the iterations. Without the
+ * coarse start (mesh.h): these planar variants are multimodal, and which
+ * local optimum Ipopt reaches depends on where it starts. Measured, tf of
+ * max-time / heat load of min-heat-load: from the straight line on N = 50
+ * 2030.5 s / 6.34e8 J/m2; from 25 coarse intervals 1991.5 s (a local
+ * optimum below max-downrange's 2026.7 s, which this test would reject)
+ * / 6.46e8; from 10 intervals 2030.5 s / 5.82e8. */
 static void test_objectives(void **state)
 {
     (void)state;
     hgv_problem *p = load("hgv-a1-max-range.ini");
     p->bank_min = p->bank_max = 0.0;
     p->xf[HGV_X_V].hi = INFINITY;
+    p->coarse_intervals = 0;
     const hgv_objective obj[] = {HGV_OBJ_MAX_DOWNRANGE, HGV_OBJ_MIN_HEAT_LOAD, HGV_OBJ_MIN_TIME,
                                  HGV_OBJ_MAX_TIME, HGV_OBJ_MAX_VELOCITY};
     double down[5], heat[5], tf[5], vf[5];

@@ -207,7 +207,7 @@ static hgv_status refine(const hgv_ocp *o, hgv_method m, int N, double tol, int 
     hgv_colloc *c = NULL;
     memset(r, 0, sizeof *r); /* freeable when create fails */
     hgv_status s = try_make(o, m, N, &c, err);
-    hgv_mesh_options mo = {tol, passes, max_n};
+    hgv_mesh_options mo = {tol, passes, max_n, 0};
     if (!s) s = hgv_mesh_solve(&c, &mo, NULL, 0, r, h, err);
     hgv_colloc_free(&c);
     return s;
@@ -337,6 +337,119 @@ static void test_refine_out_of_memory(void **state)
     assert_true(failed >= 6); /* 3 passes: estimates, 2 refinements, 2 warm starts, 2 option lists */
 }
 
+/* ---- coarse start ------------------------------------------------------------------------ */
+
+/* Solve the brachistochrone on N intervals with coarse start n0 (0: none). */
+static hgv_status coarse(int N, int n0, hgv_colloc_progress_fn stop, hgv_colloc_result *r, hgv_mesh_history *h,
+                         hgv_error *err)
+{
+    hgv_ocp o;
+    br_setup(&o);
+    hgv_colloc *c = make(&o, HGV_METHOD_HERMITE_SIMPSON, N);
+    if (stop) hgv_colloc_set_progress(c, stop, NULL);
+    hgv_mesh_options mo = {0.0, 1, N, n0};
+    memset(r, 0, sizeof *r);
+    hgv_status s = hgv_mesh_solve(&c, &mo, NULL, 0, r, h, err);
+    hgv_colloc_free(&c);
+    return s;
+}
+
+/* Stages n0, 4 n0, 16 n0, ... each at most N / 2 (mesh.h), the first mesh
+ * started from the last. The brachistochrone on 400 HS intervals from 10:
+ * stages 10, 40, 160; the optimum is the cold one (the NLP and its optimum
+ * are the same, only the start differs: tf to 1e-9 relative, Ipopt's tol
+ * 1e-8 on a problem of O(1) scale) and the cycloid's (tf 1e-6 relative,
+ * the HS discretisation error at N = 400 being far below), and the first
+ * mesh, started next to its optimum, takes fewer iterations than cold
+ * (measured: 16 cold, 8 + 1 + 1 then 3 with the coarse start). The totals
+ * add up over every solve. */
+static void test_coarse_start(void **state)
+{
+    (void)state;
+    static hgv_mesh_history h, h0;
+    hgv_colloc_result r, r0;
+    hgv_error err;
+    assert_int_equal(coarse(400, 0, NULL, &r0, &h0, &err), HGV_OK);
+    assert_int_equal(h0.nstages, 0);
+    assert_int_equal(coarse(400, 10, NULL, &r, &h, &err), HGV_OK);
+    print_message("  N = 400: cold %d iterations; coarse %d + %d + %d, then %d\n", r0.iterations,
+                  h.stage[0].iterations, h.stage[1].iterations, h.stage[2].iterations, r.iterations);
+    assert_int_equal(h.nstages, 3);
+    assert_true(h.stages_used);
+    const int want[3] = {10, 40, 160};
+    int total = 0;
+    for (int k = 0; k < 3; k++) {
+        assert_int_equal(h.stage[k].intervals, want[k]);
+        assert_int_equal(h.stage[k].status, HGV_OK);
+        assert_true(h.stage[k].iterations > 0 && isnan(h.stage[k].max_error) && h.stage[k].worst == -1);
+        total += h.stage[k].iterations;
+    }
+    assert_int_equal(h.iterations_total, total + r.iterations);
+    assert_true(h.solve_time_s >= r.solve_time_s && h.eval_time_s <= h.solve_time_s);
+    assert_int_equal(r.intervals, 400);
+    assert_true(r.iterations < r0.iterations);
+    assert_true(fabs(r.tf - r0.tf) < 1e-9 * r0.tf);
+    assert_true(fabs(r.tf - br_tf_exact()) < 1e-6 * br_tf_exact());
+    hgv_colloc_result_free(&r);
+    hgv_colloc_result_free(&r0);
+    /* the stage sizes at the edges: 2 n0 > N gives none, 2 n0 = N one */
+    assert_int_equal(coarse(19, 10, NULL, &r, &h, &err), HGV_OK);
+    assert_int_equal(h.nstages, 0);
+    hgv_colloc_result_free(&r);
+    assert_int_equal(coarse(20, 10, NULL, &r, &h, &err), HGV_OK);
+    assert_true(h.nstages == 1 && h.stage[0].intervals == 10 && h.stages_used);
+    hgv_colloc_result_free(&r);
+}
+
+/* Stops every solve on fewer than 100 intervals: a failing coarse stage. */
+static int stop_coarse(void *ctx, const hgv_colloc_progress *p)
+{
+    (void)ctx;
+    return p->intervals < 100 && p->iteration >= 2;
+}
+
+/* A coarse stage that fails ends the coarse start and the first mesh is
+ * solved from its own guess: bit for bit the cold solve. */
+static void test_coarse_start_fails(void **state)
+{
+    (void)state;
+    static hgv_mesh_history h, h0;
+    hgv_colloc_result r, r0;
+    hgv_error err;
+    assert_int_equal(coarse(200, 10, stop_coarse, &r, &h, &err), HGV_OK);
+    assert_int_equal(coarse(200, 0, NULL, &r0, &h0, &err), HGV_OK);
+    assert_true(h.nstages == 1 && h.stage[0].status == HGV_ERR_NOT_CONVERGED && !h.stages_used);
+    assert_int_equal(h.stage[0].iterations, 2);
+    assert_int_equal(r.iterations, r0.iterations);
+    assert_int_equal(h.iterations_total, 2 + r0.iterations);
+    assert_int_equal(r.nvars, r0.nvars);
+    assert_memory_equal(r.z, r0.z, sizeof(double) * (size_t)r.nvars);
+    hgv_colloc_result_free(&r);
+    hgv_colloc_result_free(&r0);
+}
+
+/* A start from multipliers (the same transcription's solution) is better
+ * than any coarse optimum: no coarse start. */
+static void test_coarse_start_not_warm(void **state)
+{
+    (void)state;
+    static hgv_mesh_history h;
+    hgv_ocp o;
+    hgv_colloc_result r0, r;
+    hgv_error err;
+    br_setup(&o);
+    hgv_colloc *c = make(&o, HGV_METHOD_HERMITE_SIMPSON, 40);
+    solve_ok(c, &r0);
+    assert_int_equal(hgv_colloc_set_guess_result(c, &r0, 1, &err), HGV_OK);
+    hgv_mesh_options mo = {0.0, 1, 40, 10};
+    assert_int_equal(hgv_mesh_solve(&c, &mo, NULL, 0, &r, &h, &err), HGV_OK);
+    assert_int_equal(h.nstages, 0);
+    assert_true(fabs(r.tf - r0.tf) < 1e-9 * r0.tf);
+    hgv_colloc_free(&c);
+    hgv_colloc_result_free(&r);
+    hgv_colloc_result_free(&r0);
+}
+
 /* ---- diagnosis ------------------------------------------------------------------------------ */
 
 /* The worst violation is the one Ipopt's max_violation measures (the same
@@ -427,6 +540,9 @@ int main(void)
         cmocka_unit_test(test_refine_bryson_denham),
         cmocka_unit_test(test_refine_limits),
         cmocka_unit_test(test_refine_out_of_memory),
+        cmocka_unit_test(test_coarse_start),
+        cmocka_unit_test(test_coarse_start_fails),
+        cmocka_unit_test(test_coarse_start_not_warm),
         cmocka_unit_test(test_worst_violation),
         cmocka_unit_test(test_eval_failure),
     };

@@ -635,7 +635,9 @@ static double other_value(const char *key, double v)
     int angle = !strcmp(unit, "rad"), speed = !strcmp(unit, "m/s");
     if (isinf(v) && v < 0) return angle ? -1.5 : speed ? 1.0 : -1e6; /* a speed bound must be > 0 */
     if (isinf(v)) return angle ? 1.5 : 1e7;
-    if (!strcmp(key, "solve.intervals") || !strncmp(key, "solve.mesh_max_", 15)) return v + 1.0;
+    if (!strcmp(key, "solve.intervals") || !strncmp(key, "solve.mesh_max_", 15) ||
+        !strcmp(key, "solve.coarse_intervals"))
+        return v + 1.0;
     double step = v != 0.0 ? 1e-3 * fabs(v) : 1e-3;
     return is_min ? v - step : v + step;
 }
@@ -714,8 +716,8 @@ static void test_get_number(void **state)
     }
     /* the numeric keys of the schema (problems/README.md), section by section:
      * vehicle 10, heating 1, planet 3, atmosphere 2, initial 6, final 18,
-     * bounds 12, limits 3, simulate 4, solve 10 */
-    assert_int_equal(nnum, 69);
+     * bounds 12, limits 3, simulate 4, solve 11 */
+    assert_int_equal(nnum, 70);
 }
 
 static void test_readme_documents_every_key(void **state)

@@ -29,9 +29,11 @@
 #define FT 0.3048
 #define LAT_TOL 5e-4 /* [deg] */
 #define TF_TOL 0.2   /* [s] */
-/* Ipopt iterations from the straight-line guess: 60 and 43 measured; a
- * peer tool on this machine needed 79 (design.md). Twice that is a
- * regression of the scaling or the guess. */
+/* Ipopt iterations from the straight-line guess, over every solve (the
+ * files use the default coarse start, mesh.h: 25 intervals, then 100):
+ * 52 + 7 and 29 + 10 measured (60 and 43 on N = 100 alone); a peer tool
+ * on this machine needed 79 (design.md). Twice that is a regression of the
+ * scaling, the guess or the coarse start. */
 #define MAX_ITER 160
 
 static void solve_file_tol(const char *name, double mesh_tolerance, hgv_problem **pp, hgv_entry_solution *s)
@@ -78,11 +80,13 @@ static void test_shuttle_no_heat_limit(void **state)
     hgv_entry_solution s;
     solve_file("shuttle-max-crossrange.ini", &p, &s);
     const double *x = check_final(&s);
-    print_message("  latitude %.6f deg, tf %.4f s, %d iterations, %.3f s (eval %.3f s)\n", x[HGV_X_PHI] * DEG,
-                  s.r.tf, s.r.iterations, s.r.solve_time_s, s.r.eval_time_s);
+    print_message("  latitude %.6f deg, tf %.4f s, %d + %d iterations, %.3f s (eval %.3f s)\n",
+                  x[HGV_X_PHI] * DEG, s.r.tf, s.mesh.stage[0].iterations, s.r.iterations, s.mesh.solve_time_s,
+                  s.mesh.eval_time_s);
+    assert_true(s.mesh.nstages == 1 && s.mesh.stage[0].intervals == 25 && s.mesh.stages_used);
     assert_true(fabs(x[HGV_X_PHI] * DEG - 34.1412) < LAT_TOL);
     assert_true(fabs(s.r.tf - 2008.59) < TF_TOL);
-    assert_true(s.r.iterations <= MAX_ITER);
+    assert_true(s.mesh.iterations_total <= MAX_ITER);
     assert_true(s.recheck.passed);
     /* unconstrained, the peak stagnation heating is far above 70 BTU/ft^2/s */
     assert_true(s.peak[HGV_P_HEAT] > 1.5 * 70.0 * 11356.526682226);
@@ -102,13 +106,14 @@ static void test_shuttle_heat_limit(void **state)
     const double *x = check_final(&s);
     double qmax = 70.0 * 11356.526682226; /* BTU/ft^2/s -> W/m^2 */
     print_message(
-        "  latitude %.6f deg, tf %.4f s, %d iterations, %.3f s (eval %.3f s), re-flown q excess %.3g\n",
-        x[HGV_X_PHI] * DEG, s.r.tf, s.r.iterations, s.r.solve_time_s, s.r.eval_time_s,
-        s.recheck.path_violation[HGV_P_HEAT]);
+        "  latitude %.6f deg, tf %.4f s, %d + %d iterations, %.3f s (eval %.3f s), re-flown q excess %.3g\n",
+        x[HGV_X_PHI] * DEG, s.r.tf, s.mesh.stage[0].iterations, s.r.iterations, s.mesh.solve_time_s,
+        s.mesh.eval_time_s, s.recheck.path_violation[HGV_P_HEAT]);
+    assert_true(s.mesh.nstages == 1 && s.mesh.stages_used);
     assert_true(fabs(p->heat_flux_max - qmax) < 1e-6 * qmax);
     assert_true(fabs(x[HGV_X_PHI] * DEG - 30.6255) < LAT_TOL);
     assert_true(fabs(s.r.tf - 2198.6) < TF_TOL);
-    assert_true(s.r.iterations <= MAX_ITER);
+    assert_true(s.mesh.iterations_total <= MAX_ITER);
     assert_true(fabs(s.peak[HGV_P_HEAT] - qmax) < 1e-6 * qmax);
     assert_true(s.recheck.passed);
     assert_true(s.recheck.path_violation[HGV_P_HEAT] <= p->recheck_path_tolerance);
@@ -148,9 +153,11 @@ static void check_refined(const hgv_entry_solution *s, double lat, double lat_to
                 s->r.intervals == h->pass[h->npasses - 1].intervals);
     assert_true(fabs(x[HGV_X_PHI] * DEG - lat) < lat_tol);
     assert_true(fabs(s->r.tf - tf) < tf_tol);
-    /* warm-started passes take far fewer iterations than the cold first one */
-    for (int k = 1; k < h->npasses; k++)
-        assert_true(h->pass[k].iterations < h->pass[0].iterations / 2);
+    /* warm-started passes take far fewer iterations than the cold first
+     * solve (the coarse start's, mesh.h) */
+    int cold = h->nstages > 0 ? h->stage[0].iterations : h->pass[0].iterations;
+    for (int k = h->nstages > 0 ? 0 : 1; k < h->npasses; k++)
+        assert_true(h->pass[k].iterations < cold / 2);
     assert_true(s->recheck.passed);
 }
 

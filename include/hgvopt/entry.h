@@ -122,6 +122,9 @@ typedef struct {
      * (raised to `intervals` when below). */
     double mesh_tolerance;
     int mesh_max_passes, mesh_max_intervals;
+    /* Coarse start (mesh.h "Coarse start"): p->coarse_intervals; 0 = none.
+     * Not used with a warm start. */
+    int coarse_intervals;
 } hgv_entry_options;
 
 /* Defaults from p. */

@@ -49,6 +49,25 @@
  * eta bounds each interval's own contribution; the error of the whole
  * trajectory is (for dynamics that do not amplify errors much) about their
  * sum, so up to N tol: the textbook tests measure it.
+ *
+ * Coarse start (mesh continuation). From a poor guess (a straight line)
+ * most of Ipopt's iterations move the trajectory a long way, and each costs
+ * in proportion to N. With coarse_intervals = n0 >= 2 the first mesh of N
+ * intervals is preceded by solves on uniform meshes of n0, 4 n0, 16 n0, ...
+ * intervals (each at most N / 2), the first started from the first mesh's
+ * own guess (sampled at its nodes), each next one, and finally the first
+ * mesh, from the previous solution's interpolant with the warm-start
+ * options above. The coarse solves stop at Ipopt tol HGV_MESH_COARSE_TOL
+ * (or the caller's tol when looser): their optimum is a start, not a
+ * result. A coarse solve that fails ends the continuation and the first
+ * mesh is solved from its own guess, as without it. Not used when the first
+ * mesh starts from multipliers (a warm start of the same transcription).
+ * Measured (hgvopt solve, N = 100, straight-line guess; iterations coarse +
+ * first mesh): Shuttle 60 -> 52 + 7, Shuttle with heat limit 43 -> 29 +
+ * 13, HGV-A1 max-range 54 -> 26 + 16 (results/bench/solve.md has the
+ * times). n0 = 20 is too coarse for the Shuttle (its 2000 s flight in
+ * 100 s intervals): that solve wanders for 416 iterations to a worse
+ * optimum, which is why the default (problem.h) is 25.
  */
 #ifndef HGVOPT_MESH_H
 #define HGVOPT_MESH_H
@@ -62,14 +81,18 @@ extern "C" {
 #define HGV_MESH_QUAD_STEPS 12  /* composite-Simpson sub-steps per interval (even) */
 #define HGV_MESH_MAX_SPLIT 5    /* most pieces one interval becomes in one pass */
 #define HGV_MESH_MAX_PASSES 100 /* most passes one refinement may take */
+#define HGV_MESH_MAX_STAGES 8   /* most coarse-start solves: 2 4^8 > 100000 / 2 */
+#define HGV_MESH_COARSE_TOL 1e-4 /* Ipopt tol of a coarse-start solve */
 
 typedef struct {
     double tolerance;  /* relative error target eta (above); <= 0: solve once, estimate, stop */
     int max_passes;    /* solves, 1 .. HGV_MESH_MAX_PASSES (the first one included) */
     int max_intervals; /* the mesh never grows beyond this (>= the first mesh) */
+    int coarse_intervals; /* coarse start (above): n0 >= 2, or 0 (also 1) for none */
 } hgv_mesh_options;
 
-/* One pass: a solve on a mesh, then the estimate on it. */
+/* One pass: a solve on a mesh, then the estimate on it; or one
+ * coarse-start solve (no estimate: max_error NAN, worst -1). */
 typedef struct {
     int pass;          /* 1-based */
     int intervals;     /* N of this pass */
@@ -85,6 +108,12 @@ typedef struct {
     int met; /* 1 when the last pass met the tolerance (tolerance > 0) */
     double tolerance;
     hgv_mesh_pass pass[HGV_MESH_MAX_PASSES];
+    int nstages;        /* coarse-start solves run (above) */
+    int stages_used;    /* 1 when the first mesh started from the last of them */
+    hgv_mesh_pass stage[HGV_MESH_MAX_STAGES];
+    /* Over every Ipopt solve, the coarse-start stages and the passes: */
+    int iterations_total;
+    double solve_time_s, eval_time_s; /* wall [s], as hgv_colloc_result's */
 } hgv_mesh_history;
 
 /* Relative local error eta_k (above) of each interval of solution r of ocp
@@ -108,7 +137,8 @@ int hgv_mesh_interpolate(const hgv_ocp *ocp, const hgv_colloc_result *r, double 
 hgv_status hgv_mesh_refine(const hgv_colloc_result *r, const double *error, double tol, int max_intervals,
                            double **mesh, int *intervals, hgv_error *err);
 
-/* Solve *c (a transcription with its guess and progress callback set),
+/* Coarse start when o->coarse_intervals asks for it (above); solve *c
+ * (a transcription with its guess and progress callback set),
  * estimate, and while the largest error exceeds o->tolerance and passes
  * remain: refine, transcribe the OCP anew on the refined mesh (same
  * method, progress callback and Ipopt options), start it from the
@@ -121,7 +151,8 @@ hgv_status hgv_mesh_refine(const hgv_colloc_result *r, const double *error, doub
  * after how many passes, at how many intervals, which error in which
  * interval against which tolerance; hist->met = 0) when the passes or
  * max_intervals ran out first — res then holds the last, converged,
- * solution. */
+ * solution. A failed coarse-start solve is not a failure (hist->stage
+ * keeps its status). */
 hgv_status hgv_mesh_solve(hgv_colloc **c, const hgv_mesh_options *o, const hgv_solver_option *opts, int nopts,
                           hgv_colloc_result *res, hgv_mesh_history *hist, hgv_error *err);
 

@@ -226,6 +226,7 @@ typedef struct {
     double inf_pr;     /* primal infeasibility (scaled constraints) */
     double inf_du;     /* dual infeasibility */
     double mu;         /* barrier parameter */
+    int intervals;     /* N of the transcription being solved */
 } hgv_colloc_progress;
 
 /* Return 0 to continue, non-zero to stop the solve (HGV_ERR_NOT_CONVERGED). */

@@ -110,6 +110,7 @@ typedef struct {
     double mesh_tolerance;        /* relative local error target of mesh refinement (mesh.h); 0 = none */
     int mesh_max_passes;          /* solves of one refinement, 1 .. 100 */
     int mesh_max_intervals;       /* largest refined mesh */
+    int coarse_intervals;         /* coarse start (mesh.h): first coarse mesh, 0 = none */
     int nsolver_options;
     hgv_solver_option solver_options[HGV_MAX_SOLVER_OPTIONS];
 } hgv_problem;

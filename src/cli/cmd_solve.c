@@ -1,6 +1,7 @@
 /* hgvopt solve PROBLEM [--json FILE] [--csv FILE] [--intervals N]
  *                      [--method trapezoidal|hermite-simpson|hermite-simpson-mean]
- *                      [--guess straight-line|LAW] [--mesh-tolerance TOL] [--quiet]
+ *                      [--guess straight-line|LAW] [--mesh-tolerance TOL] [--coarse N]
+ *                      [--quiet]
  *
  * Solves the optimal control problem of a problem file's [solve] section
  * (entry.h), refining the mesh when asked (mesh.h), rechecks it with the
@@ -32,14 +33,15 @@
 typedef struct {
     const char *problem, *json, *csv, *method, *guess;
     int quiet;
-    hgv_cli_overrides overrides; /* --intervals, --mesh-tolerance */
+    hgv_cli_overrides overrides; /* --intervals, --mesh-tolerance, --coarse */
 } solve_args;
 
 static void usage(FILE *out)
 {
     fprintf(out, "usage: hgvopt solve PROBLEM [--json FILE] [--csv FILE] [--intervals N]\n"
                  "                    [--method trapezoidal|hermite-simpson|hermite-simpson-mean]\n"
-                 "                    [--guess straight-line|LAW] [--mesh-tolerance TOL] [--quiet]\n\n"
+                 "                    [--guess straight-line|LAW] [--mesh-tolerance TOL] [--coarse N]\n"
+                 "                    [--quiet]\n\n"
                  "Solves the [solve] section of PROBLEM by direct collocation and Ipopt, re-flies the\n"
                  "optimal controls with the RK4 simulator, and prints the optimum, its path peaks and\n"
                  "the recheck errors.\n"
@@ -50,6 +52,8 @@ static void usage(FILE *out)
                  "  --guess G        initial guess: straight-line or a law name (overrides solve.guess)\n"
                  "  --mesh-tolerance TOL  refine the mesh until every interval's relative local error\n"
                  "                   is at most TOL (overrides solve.mesh_tolerance; 0: no refinement)\n"
+                 "  --coarse N       coarse start: solve on N, 4N, ... intervals first, each started from\n"
+                 "                   the last (overrides solve.coarse_intervals, default 25; 0: none)\n"
                  "  --quiet          print nothing but errors (no progress line, no summary)\n"
                  "On failure the diagnosis goes to stderr, the JSON is written with its status and\n"
                  "diagnosis, and the CSV is not written (an old file at its path is removed).\n"
@@ -67,6 +71,7 @@ static void parse_one(hgv_args *g, void *ctx)
            hgv_args_string(g, "--guess", NULL, &a->guess) ||
            hgv_args_override(g, "--mesh-tolerance", "solve.mesh_tolerance", &a->overrides) ||
            hgv_args_override(g, "--intervals", "solve.intervals", &a->overrides) ||
+           hgv_args_override(g, "--coarse", "solve.coarse_intervals", &a->overrides) ||
            hgv_args_positional(g, &a->problem));
 }
 
@@ -110,15 +115,15 @@ typedef struct {
 static int show_progress(void *ctx, const hgv_colloc_progress *pr)
 {
     progress_state *s = ctx;
-    const char *fmt = "  iter %4d%s  objective %+.10e  inf_pr %.2e  inf_du %.2e  mu %.1e";
+    const char *fmt = "  N %5d  iter %4d%s  objective %+.10e  inf_pr %.2e  inf_du %.2e  mu %.1e";
     if (s->tty) {
         fputc('\r', stderr);
-        fprintf(stderr, fmt, pr->iteration, pr->restoration ? "r" : " ", s->sign * pr->objective + 0.0,
-                pr->inf_pr, pr->inf_du, pr->mu);
+        fprintf(stderr, fmt, pr->intervals, pr->iteration, pr->restoration ? "r" : " ",
+                s->sign * pr->objective + 0.0, pr->inf_pr, pr->inf_du, pr->mu);
         s->shown = 1;
     } else if (pr->iteration % PROGRESS_EVERY == 0) {
-        fprintf(stderr, fmt, pr->iteration, pr->restoration ? "r" : " ", s->sign * pr->objective + 0.0,
-                pr->inf_pr, pr->inf_du, pr->mu);
+        fprintf(stderr, fmt, pr->intervals, pr->iteration, pr->restoration ? "r" : " ",
+                s->sign * pr->objective + 0.0, pr->inf_pr, pr->inf_du, pr->mu);
         fputc('\n', stderr);
     }
     fflush(stderr);
@@ -195,14 +200,42 @@ static void print_mesh(const hgv_entry_solution *s)
     printf("             tolerance %.2g: %s\n", h->tolerance, h->met ? "met" : "NOT met");
 }
 
+/* The coarse start's stages (mesh.h), when it ran. */
+static void print_coarse(const hgv_entry_solution *s)
+{
+    const hgv_mesh_history *h = &s->mesh;
+    if (h->nstages < 1) return;
+    double t = 0.0;
+    printf("  coarse     ");
+    for (int k = 0; k < h->nstages; k++)
+        printf("%s%d", k ? ", " : "", h->stage[k].intervals);
+    printf(" intervals: ");
+    for (int k = 0; k < h->nstages; k++) {
+        printf("%s%d", k ? " + " : "", h->stage[k].iterations);
+        t += h->stage[k].time_s;
+    }
+    printf(" iterations, %.3f s; ", t);
+    const hgv_mesh_pass *last = &h->stage[h->nstages - 1];
+    if (h->stages_used)
+        printf("N = %d started from its solution\n", h->pass[0].intervals);
+    else
+        printf("%s on %d intervals, so N = %d started from the guess\n", hgv_status_str(last->status),
+               last->intervals, h->pass[0].intervals);
+}
+
 static void print_summary(const hgv_problem *p, const hgv_entry_solution *s)
 {
     const hgv_colloc_result *r = &s->r;
+    const hgv_mesh_history *h = &s->mesh;
     const double *x = r->x + (size_t)(r->npoints - 1) * HGV_NX;
     printf("%s: %s, %s, N = %d (%d variables, %d constraints)\n", p->name, hgv_objective_name(s->objective),
            hgv_method_name(r->method), r->intervals, r->nvars, r->ncons);
-    printf("  Ipopt      %s after %d iterations, %.3f s (evaluations %.3f s)\n",
-           r->ipopt_status_name ? r->ipopt_status_name : "?", r->iterations, r->solve_time_s, r->eval_time_s);
+    printf("  Ipopt      %s after %d iterations", r->ipopt_status_name ? r->ipopt_status_name : "?", r->iterations);
+    if (h->npasses + h->nstages > 1)
+        printf(" on N = %d; all %d solves %d iterations", r->intervals, h->npasses + h->nstages,
+               h->iterations_total);
+    printf(", %.3f s (evaluations %.3f s)\n", h->solve_time_s, h->eval_time_s);
+    print_coarse(s);
     print_objective(s);
     printf("  final      t %.3f s  h %.3f km  V %.2f m/s  gamma %.3f deg  heading %.3f deg\n", r->tf,
            x[HGV_X_H] / 1e3, x[HGV_X_V], x[HGV_X_GAMMA] * DEG, x[HGV_X_PSI] * DEG);
