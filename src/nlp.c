@@ -190,12 +190,17 @@ static Bool set_str(IpoptProblem nlp, const char *name, const char *v)
 /* Defaults from design.md's measurements: MUMPS with 10 % workspace
  * over-allocation (2.7x less time per iteration than the default 1000 %)
  * and without its permuting scaling (which misbehaves with the heating
- * constraint); exact Hessian; silent. "sb" suppresses Ipopt's banner. */
+ * constraint); exact Hessian; silent. "sb" suppresses Ipopt's banner.
+ * mumps_scaling 0: the OCP's own scales (ocp.h) already give an O(1)
+ * system, and MUMPS' default iterative scaling, recomputed at every
+ * factorisation, was 7 % of the Shuttle's run; without it the five bundled
+ * problems (N = 100, 400, 800, 1600) take the same iterations to the same
+ * optimum, 3-11 % faster (results/bench/solve.md). */
 static int set_defaults(IpoptProblem nlp, int warm)
 {
     int ok = set_str(nlp, "sb", "yes") && set_int(nlp, "print_level", 0) &&
              set_str(nlp, "linear_solver", "mumps") && set_int(nlp, "mumps_mem_percent", 10) &&
-             set_int(nlp, "mumps_permuting_scaling", 0) &&
+             set_int(nlp, "mumps_permuting_scaling", 0) && set_int(nlp, "mumps_scaling", 0) &&
              set_str(nlp, "hessian_approximation", "exact") && set_num(nlp, "tol", 1e-8) &&
              set_int(nlp, "max_iter", 3000);
     if (ok && warm) /* start close to the previous solution, barrier already small */
