@@ -195,12 +195,20 @@ static Bool set_str(IpoptProblem nlp, const char *name, const char *v)
  * system, and MUMPS' default iterative scaling, recomputed at every
  * factorisation, was 7 % of the Shuttle's run; without it the five bundled
  * problems (N = 100, 400, 800, 1600) take the same iterations to the same
- * optimum, 3-11 % faster (results/bench/solve.md). */
+ * optimum, 3-11 % faster (results/bench/solve.md). mumps_pivot_order 0
+ * (AMD): MUMPS' automatic choice takes SCOTCH for large systems, whose
+ * ordering costs more than it saves here, and another one for the
+ * Shuttle's; AMD's factorisations take 19 % fewer instructions than the
+ * automatic choice's on the Shuttle (N = 100) and 15 % fewer on HGV-A1
+ * (N = 800), same iterates (callgrind). min_refinement_steps 0: Ipopt
+ * still refines a solve whose residual is too large, but no longer always
+ * does one round: 6 % fewer instructions, same iterates. */
 static int set_defaults(IpoptProblem nlp, int warm)
 {
     int ok = set_str(nlp, "sb", "yes") && set_int(nlp, "print_level", 0) &&
              set_str(nlp, "linear_solver", "mumps") && set_int(nlp, "mumps_mem_percent", 10) &&
              set_int(nlp, "mumps_permuting_scaling", 0) && set_int(nlp, "mumps_scaling", 0) &&
+             set_int(nlp, "mumps_pivot_order", 0) && set_int(nlp, "min_refinement_steps", 0) &&
              set_str(nlp, "hessian_approximation", "exact") && set_num(nlp, "tol", 1e-8) &&
              set_int(nlp, "max_iter", 3000);
     if (ok && warm) /* start close to the previous solution, barrier already small */
