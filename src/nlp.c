@@ -191,24 +191,22 @@ static Bool set_str(IpoptProblem nlp, const char *name, const char *v)
  * over-allocation (2.7x less time per iteration than the default 1000 %)
  * and without its permuting scaling (which misbehaves with the heating
  * constraint); exact Hessian; silent. "sb" suppresses Ipopt's banner.
- * mumps_scaling 0: the OCP's own scales (ocp.h) already give an O(1)
- * system, and MUMPS' default iterative scaling, recomputed at every
- * factorisation, was 7 % of the Shuttle's run; without it the five bundled
- * problems (N = 100, 400, 800, 1600) take the same iterations to the same
- * optimum, 3-11 % faster (results/bench/solve.md). mumps_pivot_order 0
- * (AMD): MUMPS' automatic choice takes SCOTCH for large systems, whose
- * ordering costs more than it saves here, and another one for the
- * Shuttle's; AMD's factorisations take 19 % fewer instructions than the
- * automatic choice's on the Shuttle (N = 100) and 15 % fewer on HGV-A1
- * (N = 800), same iterates (callgrind). min_refinement_steps 0: Ipopt
- * still refines a solve whose residual is too large, but no longer always
- * does one round: 6 % fewer instructions, same iterates. */
+ * min_refinement_steps 0: Ipopt still refines a solve whose residual is
+ * too large, but no longer always does one round: 6 % fewer instructions
+ * on the Shuttle (N = 100), same iterates (callgrind). MUMPS' own scaling
+ * and ordering stay. Without its scaling (mumps_scaling 0) the Shuttle at
+ * N = 100 solves 11 % faster, but from the straight line on N = 800 and
+ * 1600 it takes 24 % and 44 % longer (11.9 -> 14.7 s, 14.8 -> 21.3 s);
+ * AMD (mumps_pivot_order 0) factorises the Shuttle's N = 100 system in
+ * 19 % fewer instructions, but from the straight line on N = 400 takes
+ * twice the time (3.4 -> 7.0 s) and on N = 1600 25 times (the fill grows
+ * while the Hessian is heavily regularised). */
 static int set_defaults(IpoptProblem nlp, int warm)
 {
     int ok = set_str(nlp, "sb", "yes") && set_int(nlp, "print_level", 0) &&
              set_str(nlp, "linear_solver", "mumps") && set_int(nlp, "mumps_mem_percent", 10) &&
-             set_int(nlp, "mumps_permuting_scaling", 0) && set_int(nlp, "mumps_scaling", 0) &&
-             set_int(nlp, "mumps_pivot_order", 0) && set_int(nlp, "min_refinement_steps", 0) &&
+             set_int(nlp, "mumps_permuting_scaling", 0) &&
+             set_int(nlp, "min_refinement_steps", 0) &&
              set_str(nlp, "hessian_approximation", "exact") && set_num(nlp, "tol", 1e-8) &&
              set_int(nlp, "max_iter", 3000);
     if (ok && warm) /* start close to the previous solution, barrier already small */

@@ -235,7 +235,7 @@ void hgv_colloc_set_progress(hgv_colloc *c, hgv_colloc_progress_fn fn, void *ctx
 
 /* Solve the NLP with Ipopt from the current guess. Defaults: exact Hessian,
  * linear_solver mumps, mumps_mem_percent 10, mumps_permuting_scaling 0,
- * mumps_scaling 0, mumps_pivot_order 0 (AMD), min_refinement_steps 0,
+ * min_refinement_steps 0,
  * tol 1e-8, max_iter 3000, print_level 0 (design.md, "What has been
  * measured about Ipopt here"; nlp.c says why each). opts[nopts] (may be NULL) override any
  * Ipopt option by name (an integer value is retried as a number and an
