@@ -65,11 +65,14 @@ static hgv_status hash_file(const char *path, char out[HGV_STUDY_HASH_LEN], hgv_
     return HGV_OK;
 }
 
-/* Everything that decides the result of point i, but its warm start. */
+/* Everything that decides the result of point i, but its warm start.
+ * The version string changes with a default that changes results (2: the
+ * coarse start of mesh.h), so that a resumed study does not mix records
+ * of two versions. */
 static uint64_t point_settings_hash(const hgv_study *s, int i)
 {
     const hgv_study_point *pt = &s->points[i];
-    uint64_t h = fnv_str(FNV_OFFSET, "hgvopt-study-point-1");
+    uint64_t h = fnv_str(FNV_OFFSET, "hgvopt-study-point-2");
     h = fnv_str(h, s->problem_hash);
     h = fnv_str(h, hgv_method_name(s->method));
     h = fnv_num(h, s->intervals);

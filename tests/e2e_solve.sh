@@ -11,6 +11,11 @@
 #   relative error is 3e-2, test_entry.c): exit 1, the reason printed, no
 #   summary, the JSON written with status "recheck-failed" and its
 #   diagnosis, the CSV not written (e2e_failures.sh has every failure class);
+# - the coarse start (mesh.h): the Shuttle's summary line and JSON show the
+#   25-interval solve it started from and the totals; --coarse 0 solves
+#   cold to the same optimum (latitude within 1e-6 deg: both are Ipopt's
+#   1e-8 solution of the same NLP) and --coarse 1 is refused like
+#   solve.coarse_intervals = 1 in the file;
 # - --mesh-tolerance refines the Shuttle: the JSON's "mesh" lists the passes
 #   (the last within the tolerance), the terminal shows the table;
 # - --quiet prints nothing on stdout or stderr when all is well;
@@ -40,6 +45,8 @@ expect_exit() { # CODE CMD...
 
 # ---- the Shuttle benchmark --------------------------------------------------------
 expect_exit 0 "$BIN" solve "$SRC/problems/shuttle-max-crossrange.ini" --json "$WORK/s.json" --csv "$WORK/s.csv"
+cp "$WORK/out" "$WORK/s.out"
+cp "$WORK/err" "$WORK/s.err"
 grep -q "latitude 34.14" "$WORK/out" || fail "summary does not show the final latitude"
 grep -q "recheck" "$WORK/out" || fail "summary does not show the recheck"
 grep -q "iter   10" "$WORK/err" || fail "no progress line on stderr"
@@ -90,6 +97,28 @@ grep -q '"status": "recheck-failed"' "$WORK/h.json" || fail "JSON status of a fa
 grep -q '"stage": "recheck"' "$WORK/h.json" || fail "JSON diagnosis of a failed recheck"
 [ ! -s "$WORK/out" ] || fail "a failed recheck printed a summary"
 [ ! -e "$WORK/h.csv" ] || fail "a failed recheck wrote its CSV"
+
+# ---- coarse start -------------------------------------------------------------------
+grep -q "coarse     25 intervals: [0-9]* iterations, .* s; N = 100 started from its solution" "$WORK/s.out" ||
+    fail "no coarse line in the summary"
+grep -q "N    25  iter   10" "$WORK/s.err" || fail "the progress lines do not show the coarse mesh"
+expect_exit 0 "$BIN" solve "$SRC/problems/shuttle-max-crossrange.ini" --coarse 0 --json "$WORK/c0.json"
+! grep -q "^  coarse" "$WORK/out" || fail "--coarse 0 printed a coarse line"
+python3 - "$WORK/s.json" "$WORK/c0.json" <<'EOF' || fail "coarse start JSON"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+c = a["coarse_start"]
+assert c["used"] is True and [s["intervals"] for s in c["stages"]] == [25], c
+assert c["stages"][0]["status"] == "ok" and c["stages"][0]["iterations"] > 0
+assert a["iterations_total"] == a["iterations"] + c["stages"][0]["iterations"]
+assert b["coarse_start"] == {"used": False, "stages": []}, b["coarse_start"]
+assert b["iterations_total"] == b["iterations"] > a["iterations"]
+assert abs(a["final"]["latitude_deg"] - b["final"]["latitude_deg"]) < 1e-6
+EOF
+expect_exit 2 "$BIN" solve "$SRC/problems/shuttle-max-crossrange.ini" --coarse 1 --json "$WORK/c1.json"
+grep -q "solve.coarse_intervals: must be 0 (no coarse start) or an integer from 2 to 100000, got 1" "$WORK/err" ||
+    fail "--coarse 1 not refused by its key"
+[ ! -e "$WORK/c1.json" ] || fail "--coarse 1 wrote a JSON"
 
 # ---- mesh refinement ----------------------------------------------------------------
 expect_exit 0 "$BIN" solve "$SRC/problems/shuttle-max-crossrange.ini" --mesh-tolerance 1e-6 --json "$WORK/r.json" \

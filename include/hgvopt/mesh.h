@@ -62,10 +62,16 @@
  * result. A coarse solve that fails ends the continuation and the first
  * mesh is solved from its own guess, as without it. Not used when the first
  * mesh starts from multipliers (a warm start of the same transcription).
- * Measured (hgvopt solve, N = 100, straight-line guess; iterations coarse +
- * first mesh): Shuttle 60 -> 52 + 7, Shuttle with heat limit 43 -> 29 +
- * 13, HGV-A1 max-range 54 -> 26 + 16 (results/bench/solve.md has the
- * times). n0 = 20 is too coarse for the Shuttle (its 2000 s flight in
+ * Measured (hgvopt solve, N = 100, straight-line guess; iterations cold
+ * -> coarse + first mesh): Shuttle 60 -> 52 + 7, Shuttle with heat limit
+ * 43 -> 29 + 10, HGV-A1 max-range 54 -> 26 + 17, max-crossrange 60 ->
+ * 36 + 20, constant L/D 50 -> 39 + 17; the same optima (the largest
+ * difference, 2.6 m of 3340 km cross-range, is within Ipopt's tolerance).
+ * From the straight line on N = 1600 the Shuttle takes 58 + 6 iterations
+ * instead of 101, 1.4 s instead of 16 s (results/bench/solve.md). On
+ * multimodal problems the start decides which local optimum Ipopt finds,
+ * and a coarse start is a different start: tests/test_entry.c
+ * (test_objectives) has one where it finds a worse one. n0 = 20 is too coarse for the Shuttle (its 2000 s flight in
  * 100 s intervals): that solve wanders for 416 iterations to a worse
  * optimum, which is why the default (problem.h) is 25.
  */
