@@ -319,19 +319,32 @@ static void num_option(hgv_solver_option *o, const char *name, double v)
     o->nval = v;
 }
 
-/* The options of a solve: with warm, WARM_PUSH for mu_init, bound_push and
- * bound_frac (a warm-started pass or stage), then opts (which may override
- * them), then with coarse, tol = HGV_MESH_COARSE_TOL or the caller's when
- * looser (a coarse-start stage). *all: hgv_free. */
-static hgv_status solve_options(const hgv_solver_option *opts, int nopts, int warm, int coarse,
+static void int_option(hgv_solver_option *o, const char *name, long v)
+{
+    num_option(o, name, (double)v);
+    o->type = HGV_OPT_INT;
+    o->ival = v;
+}
+
+/* The options of a solve of N intervals: with warm, WARM_PUSH for mu_init,
+ * bound_push and bound_frac (a warm-started pass or stage); with warm, or
+ * coarse and N <= HGV_MESH_LIGHT_INTERVALS, MUMPS' AMD ordering without
+ * its scaling (mesh.h, "Linear algebra"); then opts (which may override
+ * all of them); then with coarse, tol = HGV_MESH_COARSE_TOL or the
+ * caller's when looser (a coarse-start stage). *all: hgv_free. */
+static hgv_status solve_options(const hgv_solver_option *opts, int nopts, int N, int warm, int coarse,
                                 hgv_solver_option **all, int *n, hgv_error *err)
 {
     static const char *names[3] = {"mu_init", "bound_push", "bound_frac"};
-    *all = hgv_calloc((size_t)nopts + 4, sizeof **all);
+    *all = hgv_calloc((size_t)nopts + 6, sizeof **all);
     if (!*all) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "no memory for the solver options");
     int k = 0;
     for (int i = 0; warm && i < 3; i++)
         num_option(&(*all)[k++], names[i], WARM_PUSH);
+    if (warm || (coarse && N <= HGV_MESH_LIGHT_INTERVALS)) {
+        int_option(&(*all)[k++], "mumps_pivot_order", 0);
+        int_option(&(*all)[k++], "mumps_scaling", 0);
+    }
     if (nopts > 0) memcpy(*all + k, opts, sizeof *opts * (size_t)nopts);
     k += nopts;
     if (coarse) num_option(&(*all)[k++], "tol", fmax(HGV_MESH_COARSE_TOL, caller_tol(opts, nopts)));
@@ -348,7 +361,7 @@ static hgv_status solve_one(hgv_colloc *c, const hgv_solver_option *opts, int no
     ps->worst = -1;
     hgv_solver_option *all = NULL;
     int n = 0;
-    if ((ps->status = solve_options(opts, nopts, warm, coarse, &all, &n, err))) return ps->status;
+    if ((ps->status = solve_options(opts, nopts, c->N, warm, coarse, &all, &n, err))) return ps->status;
     ps->status = hgv_colloc_solve(c, all, n, res, err);
     hgv_free(all);
     ps->iterations = res->iterations;

@@ -333,8 +333,9 @@ static hgv_status do_entry(void)
     return st;
 }
 
-/* hgv_entry_solve on HGV-A1 max-range with 10 intervals, recheck off (its
- * RK4 flight has its own trajectory walk in test_sim_nomem). */
+/* hgv_entry_solve on HGV-A1 max-range with 10 intervals after a coarse
+ * start on 5 (mesh.h: its allocations too), recheck off (its RK4 flight has
+ * its own trajectory walk in test_sim_nomem). */
 static void test_entry_nomem(void **state)
 {
     (void)state;
@@ -343,9 +344,10 @@ static void test_entry_nomem(void **state)
     assert_int_equal(hgv_problem_read(MAX_RANGE, entry_prob, &entry_err), HGV_OK);
     hgv_entry_options_default(entry_prob, &entry_opts);
     entry_opts.intervals = 10;
+    entry_opts.coarse_intervals = 5;
     entry_opts.recheck = 0;
     long n = walk(do_entry, &entry_err, 1);
-    print_message("  hgv_entry_solve, N = 10: %ld allocation calls, each failed once and sticky\n", n);
+    print_message("  hgv_entry_solve, N = 10 after 5: %ld allocation calls, each failed once and sticky\n", n);
     assert_true(n >= 20);
     free(entry_prob);
 }

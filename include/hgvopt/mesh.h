@@ -71,9 +71,25 @@
  * instead of 101, 1.4 s instead of 16 s (results/bench/solve.md). On
  * multimodal problems the start decides which local optimum Ipopt finds,
  * and a coarse start is a different start: tests/test_entry.c
- * (test_objectives) has one where it finds a worse one. n0 = 20 is too coarse for the Shuttle (its 2000 s flight in
- * 100 s intervals): that solve wanders for 416 iterations to a worse
- * optimum, which is why the default (problem.h) is 25.
+ * (test_objectives) has one where it finds a worse one. n0 = 20 is too
+ * coarse for the Shuttle (its 2000 s flight in 100 s intervals): that
+ * solve wanders for 416 iterations to a worse optimum, which is why the
+ * default (problem.h) is 25.
+ *
+ * Linear algebra. A warm-started solve (a refined pass, a later coarse
+ * stage, the first mesh after the coarse start) and a first coarse stage
+ * of at most HGV_MESH_LIGHT_INTERVALS intervals run MUMPS with the AMD
+ * ordering and without its scaling (mumps_pivot_order 0, mumps_scaling 0;
+ * the caller's options override them). Their systems are small or start
+ * next to an optimum, where MUMPS' automatic ordering and its scaling,
+ * recomputed at every factorisation, cost more than they save: same
+ * iterates, 10-22 % fewer instructions in Ipopt on the five bundled
+ * problems at N = 100 (callgrind), 0.47 -> 0.31 s and 1.38 -> 0.98 s on
+ * the Shuttle at N = 400 and 1600. A cold solve of a large system keeps
+ * MUMPS' defaults: from the straight line on N = 400 the AMD ordering
+ * doubles the Shuttle's time and on N = 1600 multiplies it by 25 (the
+ * fill grows while the Hessian is heavily regularised), and without the
+ * scaling N = 800 and 1600 take 24 % and 44 % longer (nlp.c).
  */
 #ifndef HGVOPT_MESH_H
 #define HGVOPT_MESH_H
@@ -89,6 +105,7 @@ extern "C" {
 #define HGV_MESH_MAX_PASSES 100 /* most passes one refinement may take */
 #define HGV_MESH_MAX_STAGES 8   /* most coarse-start solves: 2 4^8 > 100000 / 2 */
 #define HGV_MESH_COARSE_TOL 1e-4 /* Ipopt tol of a coarse-start solve */
+#define HGV_MESH_LIGHT_INTERVALS 100 /* largest cold coarse stage with the light MUMPS options (below) */
 
 typedef struct {
     double tolerance;  /* relative error target eta (above); <= 0: solve once, estimate, stop */

@@ -143,7 +143,7 @@ typedef struct {
     hgv_status status; /* HGV_OK, a solver status, HGV_ERR_RECHECK, HGV_ERR_INPUT, ... */
     char message[512]; /* why, when status != HGV_OK */
     char ipopt_status[48];
-    int iterations;
+    int iterations;         /* Ipopt iterations of every solve of the point (coarse start included) */
     int warm_from;          /* index of the warm start's point, -1 = the problem's guess */
     int minimise;           /* 1: the objective is minimised (min-heat-load, min-time) */
     double objective_value; /* in its natural sign (entry.h); for HGV_STUDY_FLY the downrange */
