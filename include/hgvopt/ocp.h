@@ -237,7 +237,10 @@ void hgv_colloc_set_progress(hgv_colloc *c, hgv_colloc_progress_fn fn, void *ctx
  * linear_solver mumps, mumps_mem_percent 10, mumps_permuting_scaling 0,
  * min_refinement_steps 0,
  * tol 1e-8, max_iter 3000, print_level 0 (design.md, "What has been
- * measured about Ipopt here"; nlp.c says why each). opts[nopts] (may be NULL) override any
+ * measured about Ipopt here"; nlp.c says why each). MUMPS orders large
+ * systems with SCOTCH, which is threaded: for repeatable iterates set the
+ * environment variable SCOTCH_PTHREAD_NUMBER=1 (the hgvopt command does).
+ * opts[nopts] (may be NULL) override any
  * Ipopt option by name (an integer value is retried as a number and an
  * integral number as an integer); an option Ipopt rejects gives
  * HGV_ERR_INPUT naming it (err.key) and its line (err.line). Ipopt's own

@@ -3,6 +3,7 @@
 #include "hgvopt/status.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const hgv_cli_command commands[] = {
@@ -30,6 +31,11 @@ static void usage(FILE *out)
 
 int main(int argc, char **argv)
 {
+    /* MUMPS orders large systems with SCOTCH, whose threads make the
+     * ordering, and so the iterates, differ from run to run (HGV-A1 on
+     * N = 800 from the straight line: 90 or 91 iterations). One thread
+     * makes a run repeatable; a value the user set is kept. */
+    setenv("SCOTCH_PTHREAD_NUMBER", "1", 0);
     if (argc < 2) {
         usage(stderr);
         return 2;

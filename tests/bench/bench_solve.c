@@ -120,6 +120,7 @@ static void row(const char *name, const char *file, int n, int coarse)
 
 int main(int argc, char **argv)
 {
+    setenv("SCOTCH_PTHREAD_NUMBER", "1", 0); /* repeatable orderings, as the hgvopt command (main.c) */
     int nmax = argc > 1 ? atoi(argv[1]) : 1600;
     static const int ns[] = {25, 50, 100, 200, 400, 800, 1600};
     static const char *names[] = {"shuttle-max-crossrange", "hgv-a1-max-range"};
