@@ -68,7 +68,7 @@
  * 36 + 20, constant L/D 50 -> 39 + 17; the same optima (the largest
  * difference, 2.6 m of 3340 km cross-range, is within Ipopt's tolerance).
  * From the straight line on N = 1600 the Shuttle takes 58 + 6 iterations
- * instead of 101, 1.4 s instead of 16 s (results/bench/solve.md). On
+ * instead of 101, 1.0-1.4 s instead of 15-16 s (results/bench/solve.md). On
  * multimodal problems the start decides which local optimum Ipopt finds,
  * and a coarse start is a different start: tests/test_entry.c
  * (test_objectives) has one where it finds a worse one. n0 = 20 is too
