@@ -326,6 +326,9 @@ static double max_abs(const double *v, int n)
     return m;
 }
 
+/* Step of the transcription checks' central differences (scaled units). */
+static double fd_step = FD_STEP;
+
 /* Gradient and Jacobian against central differences of the objective and
  * constraints; every entry outside the pattern must difference to ~0. */
 static void check_first(hgv_colloc *c, double *z, int n, int m)
@@ -339,17 +342,17 @@ static void check_first(hgv_colloc *c, double *z, int n, int m)
     double gsize = fmax(max_abs(g0, n), fabs(f0)), asize = max_abs(A, n * m);
     for (int i = 0; i < n; i++) {
         double zi = z[i];
-        z[i] = zi + FD_STEP;
+        z[i] = zi + fd_step;
         hgv_colloc_eval_objective(c, z, &fp);
         hgv_colloc_eval_constraints(c, z, gp);
-        z[i] = zi - FD_STEP;
+        z[i] = zi - fd_step;
         hgv_colloc_eval_objective(c, z, &fm);
         hgv_colloc_eval_constraints(c, z, gm);
         z[i] = zi;
-        double fd = (fp - fm) / (2.0 * FD_STEP);
+        double fd = (fp - fm) / (2.0 * fd_step);
         if (fabs(fd - g0[i]) > FD_TOL * gsize) fail_msg("gradient %d: %.12g vs FD %.12g", i, g0[i], fd);
         for (int r = 0; r < m; r++) {
-            double fdr = (gp[r] - gm[r]) / (2.0 * FD_STEP);
+            double fdr = (gp[r] - gm[r]) / (2.0 * fd_step);
             if (fabs(fdr - A[r * n + i]) > FD_TOL * asize)
                 fail_msg("jacobian (%d, %d): %.12g vs FD %.12g", r, i, A[r * n + i], fdr);
         }
@@ -368,13 +371,13 @@ static void check_second(hgv_colloc *c, double *z, int n, int m, double of, cons
     double size = fmax(max_abs(H, n * n), max_abs(lp, n));
     for (int i = 0; i < n; i++) {
         double zi = z[i];
-        z[i] = zi + FD_STEP;
+        z[i] = zi + fd_step;
         lagrangian_gradient(c, z, of, lam, n, m, A, lp);
-        z[i] = zi - FD_STEP;
+        z[i] = zi - fd_step;
         lagrangian_gradient(c, z, of, lam, n, m, A, lm);
         z[i] = zi;
         for (int j = 0; j < n; j++) {
-            double fd = (lp[j] - lm[j]) / (2.0 * FD_STEP);
+            double fd = (lp[j] - lm[j]) / (2.0 * fd_step);
             if (fabs(fd - H[i * n + j]) > FD_TOL * size)
                 fail_msg("hessian (%d, %d)%s: %.12g vs FD %.12g", i, j,
                          mask[i * n + j] ? "" : " (outside the pattern)", H[i * n + j], fd);
@@ -420,6 +423,56 @@ static void test_transcription_hs_mean(void **state)
 {
     (void)state;
     check_transcription(HGV_METHOD_HERMITE_SIMPSON_MEAN);
+}
+
+/* The re-entry transcription (entry.c) as the solver sees it: gradient,
+ * Jacobian and Hessian against central differences over every NLP
+ * variable at the straight-line guess plus noise of 1e-2 (scaled units),
+ * Hermite-Simpson on 3 intervals; an entry outside the pattern must
+ * difference to ~0. Two vehicles: HGV-A1 (polar, Sutton-Graves, no active
+ * limit) and Betts' Shuttle with the heat limit (angle-of-attack
+ * polynomials, the Shuttle heating formula, a path constraint). Step 1e-5
+ * instead of 1e-4: the re-entry functions' third derivatives make the
+ * O(h^2) truncation error of the 1e-4 step 1.5e-6 of the Hessian's size
+ * (the final speed's diagonal, measured), above FD_TOL; at 1e-5 it is 100
+ * times smaller and the rounding error (1e-16 |L| / h) stays near 1e-9. */
+static void check_entry_transcription(const char *file)
+{
+    char path[512];
+    snprintf(path, sizeof path, HGV_SOURCE_DIR "/problems/%s", file);
+    hgv_problem *p = malloc(sizeof *p);
+    hgv_entry *e = malloc(sizeof *e);
+    hgv_error err;
+    hgv_ocp o;
+    assert_int_equal(hgv_problem_read(path, p, &err), HGV_OK);
+    assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, &o, &err), HGV_OK);
+    hgv_colloc *c = NULL;
+    assert_int_equal(hgv_colloc_create(&o, HGV_METHOD_HERMITE_SIMPSON, 3, NULL, &c, &err), HGV_OK);
+    assert_int_equal(hgv_entry_guess_straight_line(p, e, c, &err), HGV_OK);
+    hgv_colloc_sizes s;
+    hgv_colloc_get_sizes(c, &s);
+    int n = s.nvars, m = s.ncons;
+    double *z0 = malloc(sizeof(double) * (size_t)n), *z = malloc(sizeof(double) * (size_t)n);
+    double *lam = malloc(sizeof(double) * (size_t)m);
+    hgv_colloc_get_guess(c, z0);
+    fd_step = 1e-5;
+    for (int t = 0; t < 2; t++) {
+        for (int i = 0; i < n; i++) z[i] = z0[i] + urand(-1e-2, 1e-2);
+        for (int r = 0; r < m; r++) lam[r] = urand(-2.0, 2.0);
+        check_first(c, z, n, m);
+        check_second(c, z, n, m, urand(0.5, 2.0), lam);
+    }
+    fd_step = FD_STEP;
+    free(z0), free(z), free(lam);
+    hgv_colloc_free(&c);
+    free(e), free(p);
+}
+
+static void test_transcription_entry(void **state)
+{
+    (void)state;
+    check_entry_transcription("hgv-a1-max-range.ini");
+    check_entry_transcription("shuttle-max-crossrange-heat.ini");
 }
 
 /* Sizes of the separated and mean HS forms (design.md: the Shuttle at
@@ -541,6 +594,7 @@ int main(void)
         cmocka_unit_test(test_transcription_trapezoidal),
         cmocka_unit_test(test_transcription_hs),
         cmocka_unit_test(test_transcription_hs_mean),
+        cmocka_unit_test(test_transcription_entry),
         cmocka_unit_test(test_ipopt_derivative_checker),
         cmocka_unit_test(test_ipopt_checker_catches_error),
     };
