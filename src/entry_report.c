@@ -100,12 +100,10 @@ static json_t *recheck_json(const hgv_problem *p, const hgv_recheck *rc)
 }
 
 /* Solve and evaluation times over every Ipopt solve (coarse start, mesh
- * passes: mesh.h). */
+ * passes: mesh.h; 0 when none ran). */
 static json_t *timing_json(const hgv_entry_solution *s)
 {
-    const hgv_mesh_history *h = &s->mesh;
-    int any = h->npasses + h->nstages > 0;
-    double solve = any ? h->solve_time_s : s->r.solve_time_s, eval = any ? h->eval_time_s : s->r.eval_time_s;
+    double solve = s->mesh.solve_time_s, eval = s->mesh.eval_time_s;
     json_t *o = json_object();
     json_object_set_new(o, "solve_time_s", num(solve));
     json_object_set_new(o, "eval_time_s", num(eval));

@@ -195,9 +195,10 @@ static Bool set_str(IpoptProblem nlp, const char *name, const char *v)
  * too large, but no longer always does one round: 6 % fewer instructions
  * on the Shuttle (N = 100), same iterates (callgrind). MUMPS' own scaling
  * and ordering stay for a cold solve (mesh.h, "Linear algebra", sets
- * lighter ones for warm starts and small coarse stages). Without its scaling (mumps_scaling 0) the Shuttle at
- * N = 100 solves 11 % faster, but from the straight line on N = 800 and
- * 1600 it takes 24 % and 44 % longer (11.9 -> 14.7 s, 14.8 -> 21.3 s);
+ * lighter ones for warm starts and small coarse stages). Without its
+ * scaling (mumps_scaling 0) the Shuttle at N = 100 solves 11 % faster, but
+ * from the straight line on N = 800 and 1600 it takes 24 % and 44 % longer
+ * (11.9 -> 14.7 s, 14.8 -> 21.3 s);
  * AMD (mumps_pivot_order 0) factorises the Shuttle's N = 100 system in
  * 19 % fewer instructions, but from the straight line on N = 400 takes
  * twice the time (3.4 -> 7.0 s) and on N = 1600 25 times (the fill grows

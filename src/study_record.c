@@ -105,9 +105,7 @@ static void record_from_solution(const hgv_entry_solution *sol, hgv_study_record
     const hgv_colloc_result *r = &sol->r;
     snprintf(rec->ipopt_status, sizeof rec->ipopt_status, "%s",
              r->ipopt_status_name ? r->ipopt_status_name : "");
-    /* the point's cost: every solve, the coarse start's too (mesh.h) */
-    int ran = sol->mesh.npasses + sol->mesh.nstages > 0;
-    rec->iterations = ran ? sol->mesh.iterations_total : r->iterations;
+    rec->iterations = sol->mesh.iterations_total; /* every solve, the coarse start's too (mesh.h) */
     rec->objective_value = sol->objective_value;
     rec->downrange = sol->downrange;
     rec->crossrange = sol->crossrange;
@@ -124,7 +122,7 @@ static void record_from_solution(const hgv_entry_solution *sol, hgv_study_record
     }
     for (int j = 0; j < sol->npath; j++)
         constraint_from(sol, j, &rec->c[sol->path_quantity[j]]);
-    rec->solve_time_s = ran ? sol->mesh.solve_time_s : r->solve_time_s;
+    rec->solve_time_s = sol->mesh.solve_time_s;
     rec->has_recheck = sol->has_recheck;
     if (!sol->has_recheck) return;
     rec->recheck_passed = sol->recheck.passed;

@@ -197,7 +197,8 @@ typedef struct {
     hgv_recheck recheck;
     double setup_time_s;   /* transcription + guess, wall [s] */
     double recheck_time_s; /* [s] */
-    hgv_mesh_history mesh; /* the solves, one per mesh (one without refinement) */
+    hgv_mesh_history mesh; /* every solve: coarse-start stages, then one pass per mesh (mesh.h); its
+                             totals are the solution's iterations and times */
     hgv_entry_diagnosis diagnosis; /* stage HGV_DIAG_NONE when status is HGV_OK */
 } hgv_entry_solution;
 

@@ -150,8 +150,7 @@ static void print_header(const hgv_problem *p, const hgv_entry_solution *s, cons
     const hgv_mesh_history *h = &s->mesh;
     printf("  base solve   %s after %d iterations", s->r.ipopt_status_name, s->r.iterations);
     if (h->nstages > 0) printf(" (%d with the coarse start)", h->iterations_total);
-    printf(", %.3f s%s\n", h->npasses + h->nstages > 0 ? h->solve_time_s : s->r.solve_time_s,
-           s->status == HGV_ERR_RECHECK ? " (recheck FAILED: see the warning)" : "");
+    printf(", %.3f s%s\n", h->solve_time_s, s->status == HGV_ERR_RECHECK ? " (recheck FAILED: see the warning)" : "");
     printf(
         "  KKT          %d x %d, %d non-zeros: %d free variables, %d equality + %d active inequality rows,\n"
         "               %d fixed variables (%d at an active bound), %d undetermined, %d near the active-set "
