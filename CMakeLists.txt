@@ -31,8 +31,13 @@ find_library(UMFPACK_LIBRARY umfpack REQUIRED)
 find_library(CXSPARSE_LIBRARY cxsparse REQUIRED)
 find_library(AMD_LIBRARY amd REQUIRED)
 
-# ---- the library: every src/*.c ----
-file(GLOB HGV_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
+# ---- the library: every src/LAYER/*.c but the command's src/cli ----
+set(HGV_LAYERS base model sim core problem io entry study)
+set(HGV_LIB_SOURCES "")
+foreach(layer ${HGV_LAYERS})
+  file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${layer}/*.c)
+  list(APPEND HGV_LIB_SOURCES ${layer_sources})
+endforeach()
 add_library(hgvopt ${HGV_LIB_SOURCES})
 target_include_directories(hgvopt
   PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

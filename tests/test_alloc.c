@@ -17,7 +17,7 @@
 
 #include <cmocka.h> /* after setjmp.h, stdarg.h, stddef.h, which it needs */
 
-#include "alloc.h" /* private: the fault injector */
+#include "base/alloc.h" /* private: the fault injector */
 #include "hgvopt/hgvopt.h"
 #include "ocp_examples.h"
 

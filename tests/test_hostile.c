@@ -19,7 +19,7 @@
 #include <cmocka.h> /* after setjmp.h, stdarg.h, stddef.h, which it needs */
 
 #include "hgvopt/problem.h"
-#include "units.h" /* private: tested directly */
+#include "problem/units.h" /* private: tested directly */
 
 static hgv_problem prob; /* large: keep it off the stack */
 

@@ -13,7 +13,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "alloc.h" /* hgv_free: hgv_mesh_refine's mesh */
+#include "base/alloc.h" /* hgv_free: hgv_mesh_refine's mesh */
 #include "hgvopt/hgvopt.h"
 #include "hgvopt/mesh.h"
 #include "ocp_examples.h"

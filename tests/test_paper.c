@@ -17,7 +17,7 @@
 #include <cmocka.h>
 
 #include "hgvopt/hgvopt.h"
-#include "paper.h"
+#include "sim/paper.h"
 
 #define DEG (M_PI / 180.0)
 

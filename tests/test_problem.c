@@ -11,7 +11,7 @@
 #include <cmocka.h> /* after setjmp.h, stdarg.h, stddef.h, which it needs */
 
 #include "hgvopt/problem.h"
-#include "units.h" /* private: tested directly below */
+#include "problem/units.h" /* private: tested directly below */
 
 #define DEG (M_PI / 180.0)
 

@@ -12,7 +12,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "alloc.h" /* private: the fault injector */
+#include "base/alloc.h" /* private: the fault injector */
 #include "hgvopt/hgvopt.h"
 #include "hgvopt/sensitivity.h"
 #include "ocp_examples.h"

@@ -1,0 +1,166 @@
+/* Guesses into a transcription, and the control history out of a solution:
+ * interpolation of guess tables onto the collocation points, warm starts,
+ * and the control as the transcription represents it. */
+#include "base/alloc.h"
+#include "core/colloc_impl.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Segment j of increasing table t[n] with t[j] <= s <= t[j+1] (clamped),
+ * and the linear weight of row j + 1 (0 outside the table). */
+static int segment(const double *t, int n, double s, double *w)
+{
+    *w = 0.0;
+    if (n < 2 || s <= t[0]) return 0;
+    if (s >= t[n - 1]) {
+        *w = 1.0;
+        return n - 2;
+    }
+    int lo = 0, hi = n - 1; /* t[lo] <= s < t[hi] */
+    while (hi - lo > 1) {
+        int m = (lo + hi) / 2;
+        if (t[m] <= s) lo = m;
+        else hi = m;
+    }
+    *w = (s - t[lo]) / (t[hi] - t[lo]);
+    return lo;
+}
+
+/* out[dim] = row j of v (stride dim) blended linearly with row j + 1. */
+static void blend(const double *v, int n, int dim, int j, double w, double *out)
+{
+    for (int i = 0; i < dim; i++) {
+        double a = v[j * dim + i], b = n > 1 ? v[(j + 1) * dim + i] : a;
+        out[i] = (1.0 - w) * a + w * b;
+    }
+}
+
+static hgv_status check_table(const hgv_colloc *c, double tf, int npts, const double *tau,
+                              const double *x, const double *u, hgv_error *err)
+{
+    static const char *f = "hgv_colloc_set_guess";
+    const hgv_ocp *o = &c->ocp;
+    if (npts < 1 || !tau || !x || (o->nu > 0 && !u))
+        return hgv_error_set(err, HGV_ERR_INPUT, f, "the guess table is empty or NULL");
+    if (!(tf > 0.0) || !isfinite(tf))
+        return hgv_error_set(err, HGV_ERR_INPUT, f, "the guessed final time %g s is not positive", tf);
+    for (int k = 0; k < npts; k++) {
+        if (!isfinite(tau[k]) || (k > 0 && !(tau[k] > tau[k - 1])))
+            return hgv_error_set(err, HGV_ERR_INPUT, f, "guess tau[%d] = %g is not increasing", k, tau[k]);
+        for (int i = 0; i < o->nx; i++)
+            if (!isfinite(x[k * o->nx + i]))
+                return hgv_error_set(err, HGV_ERR_INPUT, f, "guess x[%d][%d] is not finite", k, i);
+        for (int i = 0; i < o->nu; i++)
+            if (!isfinite(u[k * o->nu + i]))
+                return hgv_error_set(err, HGV_ERR_INPUT, f, "guess u[%d][%d] is not finite", k, i);
+    }
+    return HGV_OK;
+}
+
+hgv_status hgv_colloc_set_guess(hgv_colloc *c, double tf, int npts, const double *tau,
+                                const double *x, const double *u, hgv_error *err)
+{
+    hgv_status s = check_table(c, tf, npts, tau, x, u, err);
+    if (s) return s;
+    const hgv_ocp *o = &c->ocp;
+    double xv[HGV_JET_MAX], uv[HGV_JET_MAX];
+    for (int p = 0; p < c->P; p++) {
+        double w;
+        int j = segment(tau, npts, c->tau[p], &w);
+        blend(x, npts, o->nx, j, w, xv);
+        for (int i = 0; i < o->nx; i++) c->z0[c->xcol[p] + i] = xv[i] / o->x_scale[i];
+        if (c->ucol[p] < 0 || o->nu == 0) continue;
+        blend(u, npts, o->nu, j, w, uv);
+        for (int i = 0; i < o->nu; i++) c->z0[c->ucol[p] + i] = uv[i] / o->u_scale[i];
+    }
+    c->z0[c->tfcol] = tf / o->t_scale;
+    c->warm = 0;
+    return HGV_OK;
+}
+
+hgv_status hgv_colloc_guess_straight_line(hgv_colloc *c, double tf, const double *x0,
+                                          const double *xf, const double *u, hgv_error *err)
+{
+    const hgv_ocp *o = &c->ocp;
+    double tau[2] = {0.0, 1.0}, x[2 * HGV_JET_MAX], uu[2 * HGV_JET_MAX + 1];
+    for (int i = 0; i < o->nx; i++) {
+        x[i] = x0[i];
+        x[o->nx + i] = xf[i];
+    }
+    for (int i = 0; i < o->nu; i++) uu[i] = uu[o->nu + i] = u[i];
+    return hgv_colloc_set_guess(c, tf, 2, tau, x, uu, err);
+}
+
+/* Same transcription: sizes, method and every point's tau agree. */
+static int same_transcription(const hgv_colloc *c, const hgv_colloc_result *r)
+{
+    if (!r->z || r->nvars != c->n || r->ncons != c->m || r->method != c->method ||
+        r->npoints != c->P)
+        return 0;
+    for (int p = 0; p < c->P; p++)
+        if (fabs(r->tau[p] - c->tau[p]) > 1e-14) return 0;
+    return 1;
+}
+
+hgv_status hgv_colloc_set_guess_result(hgv_colloc *c, const hgv_colloc_result *prev,
+                                       int with_multipliers, hgv_error *err)
+{
+    if (!prev || !prev->tau || prev->nx != c->ocp.nx || prev->nu != c->ocp.nu)
+        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_colloc_set_guess_result",
+                             "the previous solution is empty or has other state/control sizes");
+    if (!same_transcription(c, prev))
+        return hgv_colloc_set_guess(c, prev->tf, prev->npoints, prev->tau, prev->x, prev->u, err);
+    memcpy(c->z0, prev->z, sizeof(double) * (size_t)c->n);
+    c->warm = with_multipliers && prev->lambda && prev->z_lo_mult && prev->z_hi_mult;
+    if (c->warm) {
+        memcpy(c->lam0, prev->lambda, sizeof(double) * (size_t)c->m);
+        memcpy(c->zl0, prev->z_lo_mult, sizeof(double) * (size_t)c->n);
+        memcpy(c->zu0, prev->z_hi_mult, sizeof(double) * (size_t)c->n);
+    }
+    return HGV_OK;
+}
+
+void hgv_colloc_result_free(hgv_colloc_result *r)
+{
+    if (!r) return;
+    void *arrays[] = {r->tau,          r->t,       r->is_node,  r->x,      r->u,
+                      r->path,         r->path_mult, r->x_bound_mult, r->u_bound_mult,
+                      r->costate,      r->z,       r->lambda,   r->z_lo_mult, r->z_hi_mult};
+    for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) hgv_free(arrays[i]);
+    memset(r, 0, sizeof *r);
+}
+
+/* Lagrange basis through s = 0, 1/2, 1 (node, midpoint, node). */
+static void quadratic_weights(double s, double w[3])
+{
+    w[0] = 2.0 * (s - 0.5) * (s - 1.0);
+    w[1] = -4.0 * s * (s - 1.0);
+    w[2] = 2.0 * s * (s - 0.5);
+}
+
+void hgv_colloc_control_at(const hgv_colloc_result *r, double t, double *u_out)
+{
+    int nu = r->nu, stride = r->method == HGV_METHOD_TRAPEZOIDAL ? 1 : 2;
+    if (nu == 0 || r->npoints < 1) return;
+    double s = r->tf > 0.0 ? t / r->tf : 0.0;
+    s = fmin(fmax(s, 0.0), 1.0);
+    int lo = 0, hi = r->intervals; /* node lo <= s < node hi */
+    while (hi - lo > 1) {
+        int m = (lo + hi) / 2;
+        if (r->tau[m * stride] <= s) lo = m;
+        else hi = m;
+    }
+    int pa = lo * stride, pb = (lo + 1) * stride;
+    double sig = (s - r->tau[pa]) / (r->tau[pb] - r->tau[pa]);
+    const double *ua = r->u + pa * nu, *ub = r->u + pb * nu;
+    if (r->method != HGV_METHOD_HERMITE_SIMPSON) { /* linear (HS-mean: the midpoint is the mean) */
+        for (int i = 0; i < nu; i++) u_out[i] = (1.0 - sig) * ua[i] + sig * ub[i];
+        return;
+    }
+    double w[3];
+    quadratic_weights(sig, w);
+    const double *um = r->u + (pa + 1) * nu;
+    for (int i = 0; i < nu; i++) u_out[i] = w[0] * ua[i] + w[1] * um[i] + w[2] * ub[i];
+}

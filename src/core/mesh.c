@@ -1,0 +1,531 @@
+/* Mesh refinement (mesh.h): the transcription's interpolant, the
+ * collocation residual between the points, the error per interval, the
+ * refined mesh, and the solve-estimate-refine loop. */
+#include "hgvopt/mesh.h"
+#include "base/alloc.h"
+#include "core/colloc_impl.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define KAPPA 0.25     /* aim at kappa tol when choosing how many pieces (mesh.h) */
+#define WARM_PUSH 1e-8 /* mu_init, bound_push, bound_frac of a refined pass (mesh.h) */
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int stride(const hgv_colloc_result *r)
+{
+    return r->method == HGV_METHOD_TRAPEZOIDAL ? 1 : 2;
+}
+
+/* f[nx] = f(x, u), values only. 0, or non-zero when the dynamics fail or
+ * give a non-finite value. */
+static int rates(const hgv_ocp *o, const double *x, const double *u, double *f)
+{
+    hgv_jet xj[HGV_JET_MAX], uj[HGV_JET_MAX], fj[HGV_JET_MAX];
+    for (int i = 0; i < o->nx; i++)
+        xj[i] = hgv_jet_const(x[i]);
+    for (int j = 0; j < o->nu; j++)
+        uj[j] = hgv_jet_const(u[j]);
+    if (o->dynamics(o->ctx, xj, uj, fj, NULL, NULL)) return 1;
+    for (int i = 0; i < o->nx; i++) {
+        f[i] = fj[i].v;
+        if (!isfinite(f[i])) return 1;
+    }
+    return 0;
+}
+
+/* The interval k with node k <= s < node k + 1 (s in tau, clamped). */
+static int interval_of(const hgv_colloc_result *r, double s)
+{
+    int lo = 0, hi = r->intervals, st = stride(r);
+    while (hi - lo > 1) {
+        int m = (lo + hi) / 2;
+        if (r->tau[m * st] <= s)
+            lo = m;
+        else
+            hi = m;
+    }
+    return lo;
+}
+
+/* State interpolant on interval [x_a, x_b] of time length h at sigma in
+ * [0, 1], and its time derivative (mesh.h):
+ *   trapezoidal  x = x_a + h (f_a sigma + (f_b - f_a) sigma^2 / 2)
+ *   HS           cubic Hermite: x = H00 x_a + H10 h f_a + H01 x_b + H11 h f_b */
+static void state_interp(hgv_method m, int nx, double h, double sg, const double *xa, const double *fa,
+                         const double *xb, const double *fb, double *x, double *xd)
+{
+    if (m == HGV_METHOD_TRAPEZOIDAL) {
+        for (int i = 0; i < nx; i++) {
+            x[i] = xa[i] + h * (fa[i] * sg + 0.5 * (fb[i] - fa[i]) * sg * sg);
+            xd[i] = fa[i] + (fb[i] - fa[i]) * sg;
+        }
+        return;
+    }
+    double s2 = sg * sg, s3 = s2 * sg;
+    double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + sg, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+    double d00 = 6 * s2 - 6 * sg, d10 = 3 * s2 - 4 * sg + 1, d01 = -d00, d11 = 3 * s2 - 2 * sg;
+    for (int i = 0; i < nx; i++) {
+        x[i] = h00 * xa[i] + h10 * h * fa[i] + h01 * xb[i] + h11 * h * fb[i];
+        xd[i] = (d00 * xa[i] + d01 * xb[i]) / h + d10 * fa[i] + d11 * fb[i];
+    }
+}
+
+int hgv_mesh_interpolate(const hgv_ocp *o, const hgv_colloc_result *r, double t, double *x, double *u)
+{
+    double s = r->tf > 0.0 ? fmin(fmax(t / r->tf, 0.0), 1.0) : 0.0;
+    int k = interval_of(r, s), pa = k * stride(r), pb = (k + 1) * stride(r), nx = o->nx, nu = o->nu;
+    double fa[HGV_JET_MAX], fb[HGV_JET_MAX], xd[HGV_JET_MAX];
+    const double *xa = r->x + pa * nx, *xb = r->x + pb * nx;
+    if (rates(o, xa, r->u + pa * nu, fa) || rates(o, xb, r->u + pb * nu, fb)) return 1;
+    double h = r->tf * (r->tau[pb] - r->tau[pa]);
+    state_interp(r->method, nx, h, (s - r->tau[pa]) / (r->tau[pb] - r->tau[pa]), xa, fa, xb, fb, x, xd);
+    hgv_colloc_control_at(r, s * r->tf, u);
+    return 0;
+}
+
+/* ---- the estimate ----------------------------------------------------------------- */
+
+/* w_i = max over the points of |x_i| (mesh.h). */
+static void state_sizes(const hgv_colloc_result *r, double *w)
+{
+    for (int i = 0; i < r->nx; i++)
+        w[i] = 0.0;
+    for (int p = 0; p < r->npoints; p++)
+        for (int i = 0; i < r->nx; i++)
+            w[i] = fmax(w[i], fabs(r->x[p * r->nx + i]));
+}
+
+/* eta_k of interval k: composite Simpson of |x~' - f(x~, u~)| over its
+ * HGV_MESH_QUAD_STEPS sub-steps (the end points, where the residual is 0 by
+ * construction, skipped), the largest over the states of integral / (1 + w_i).
+ * fn: f at every node. Returns 0, or 1 with *t_bad when f fails at t_bad. */
+static int interval_error(const hgv_ocp *o, const hgv_colloc_result *r, const double *fn, const double *w,
+                          int k, double *eta, double *t_bad)
+{
+    const int M = HGV_MESH_QUAD_STEPS, nx = o->nx, pa = k * stride(r), pb = (k + 1) * stride(r);
+    double h = r->tf * (r->tau[pb] - r->tau[pa]), sum[HGV_JET_MAX] = {0};
+    double x[HGV_JET_MAX], xd[HGV_JET_MAX], u[HGV_JET_MAX], f[HGV_JET_MAX];
+    for (int j = 1; j < M; j++) {
+        double sg = (double)j / M, t = r->t[pa] + sg * h, wq = (j % 2 ? 4.0 : 2.0) * h / (3.0 * M);
+        state_interp(r->method, nx, h, sg, r->x + pa * nx, fn + k * nx, r->x + pb * nx, fn + (k + 1) * nx, x,
+                     xd);
+        hgv_colloc_control_at(r, t, u);
+        if (rates(o, x, u, f)) {
+            *t_bad = t;
+            return 1;
+        }
+        for (int i = 0; i < nx; i++)
+            sum[i] += wq * fabs(xd[i] - f[i]); /* Simpson weight h/(3M) {4, 2} */
+    }
+    *eta = 0.0;
+    for (int i = 0; i < nx; i++)
+        *eta = fmax(*eta, sum[i] / (1.0 + w[i]));
+    return 0;
+}
+
+static hgv_status check_result(const hgv_ocp *o, const hgv_colloc_result *r, hgv_error *err)
+{
+    int st = r && r->tau ? stride(r) : 1;
+    if (!o || !r || !r->tau || !r->x || r->nx != o->nx || r->nu != o->nu || r->intervals < 1 ||
+        r->npoints != st * r->intervals + 1 || !(r->tf > 0.0))
+        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_mesh_estimate",
+                             "the result does not belong to this OCP or holds no solution");
+    return HGV_OK;
+}
+
+/* f at every node into fn[(N + 1) nx]; 0, or the failing node + 1. */
+static int node_rates(const hgv_ocp *o, const hgv_colloc_result *r, double *fn)
+{
+    for (int k = 0; k <= r->intervals; k++) {
+        int p = k * stride(r);
+        if (rates(o, r->x + p * o->nx, r->u + p * o->nu, fn + k * o->nx)) return k + 1;
+    }
+    return 0;
+}
+
+hgv_status hgv_mesh_estimate(const hgv_ocp *o, const hgv_colloc_result *r, double *error, int *worst,
+                             hgv_error *err)
+{
+    static const char *fn_name = "hgv_mesh_estimate";
+    hgv_status s = check_result(o, r, err);
+    if (s) return s;
+    double *fn = hgv_malloc(sizeof(double) * (size_t)((r->intervals + 1) * o->nx));
+    if (!fn) return hgv_error_set(err, HGV_ERR_NOMEM, fn_name, "no memory for the error estimate");
+    double w[HGV_JET_MAX], t_bad = 0.0;
+    state_sizes(r, w);
+    int bad = node_rates(o, r, fn), kmax = 0;
+    if (bad) t_bad = r->t[(bad - 1) * stride(r)];
+    for (int k = 0; k < r->intervals && !bad; k++) {
+        bad = interval_error(o, r, fn, w, k, &error[k], &t_bad);
+        if (!bad && error[k] > error[kmax]) kmax = k;
+    }
+    hgv_free(fn);
+    if (bad)
+        return hgv_error_set(
+            err, HGV_ERR_EVAL, fn_name,
+            "the dynamics give a non-finite value on the solution's interpolant at t = %.6g s", t_bad);
+    if (worst) *worst = kmax;
+    return HGV_OK;
+}
+
+/* ---- refinement --------------------------------------------------------------------- */
+
+/* Pieces n_k for an interval of error e > tol (mesh.h). */
+static int pieces(double e, double tol, int order)
+{
+    double n = ceil(pow(e / (KAPPA * tol), 1.0 / order));
+    return n < 2.0 ? 2 : n > HGV_MESH_MAX_SPLIT ? HGV_MESH_MAX_SPLIT : (int)n;
+}
+
+typedef struct {
+    double e;
+    int k;
+} ranked;
+
+static int by_error_desc(const void *a, const void *b)
+{
+    const ranked *x = a, *y = b;
+    if (x->e != y->e) return x->e < y->e ? 1 : -1;
+    return (x->k > y->k) - (x->k < y->k); /* ties in index order: deterministic */
+}
+
+/* n[k]: pieces of each interval within the budget of max_intervals,
+ * the largest errors first. Returns the new interval count. */
+static int choose_pieces(const double *error, int N, double tol, int order, int max_intervals, ranked *rk,
+                         int *n)
+{
+    int total = N;
+    for (int k = 0; k < N; k++) {
+        n[k] = 1;
+        rk[k].e = error[k];
+        rk[k].k = k;
+    }
+    qsort(rk, (size_t)N, sizeof *rk, by_error_desc);
+    for (int j = 0; j < N && rk[j].e > tol && total < max_intervals; j++) {
+        int want = pieces(rk[j].e, tol, order), room = max_intervals - total + 1;
+        n[rk[j].k] = want < room ? want : room;
+        total += n[rk[j].k] - 1;
+    }
+    return total;
+}
+
+hgv_status hgv_mesh_refine(const hgv_colloc_result *r, const double *error, double tol, int max_intervals,
+                           double **mesh, int *intervals, hgv_error *err)
+{
+    static const char *f = "hgv_mesh_refine";
+    int N = r->intervals, order = r->method == HGV_METHOD_TRAPEZOIDAL ? 3 : 4;
+    *mesh = NULL;
+    *intervals = N;
+    ranked *rk = hgv_malloc(sizeof *rk * (size_t)N);
+    int *n = hgv_malloc(sizeof *n * (size_t)N);
+    if (!rk || !n) {
+        hgv_free(rk);
+        hgv_free(n);
+        return hgv_error_set(err, HGV_ERR_NOMEM, f, "no memory for the refined mesh");
+    }
+    int total = choose_pieces(error, N, tol, order, max_intervals, rk, n);
+    hgv_free(rk);
+    double *m = total > N ? hgv_malloc(sizeof *m * (size_t)(total + 1)) : NULL;
+    if (total > N && !m) {
+        hgv_free(n);
+        return hgv_error_set(err, HGV_ERR_NOMEM, f, "no memory for the refined mesh");
+    }
+    for (int k = 0, q = 0; m && k < N; k++) { /* n_k equal pieces of [tau_k, tau_k+1] */
+        double a = r->tau[k * stride(r)], b = r->tau[(k + 1) * stride(r)];
+        for (int j = 0; j < n[k]; j++)
+            m[q++] = a + (b - a) * j / n[k];
+    }
+    if (m) m[total] = 1.0;
+    hgv_free(n);
+    *mesh = m;
+    *intervals = total;
+    return HGV_OK;
+}
+
+/* ---- transcriptions and options ------------------------------------------------------- */
+
+/* Start transcription c from r's interpolant at its collocation points. */
+static hgv_status start_from(hgv_colloc *c, const hgv_colloc_result *r, hgv_error *err)
+{
+    static const char *f = "hgv_mesh_solve";
+    const hgv_ocp *o = &c->ocp;
+    hgv_status s = HGV_OK;
+    int P = c->P;
+    double *tau = hgv_malloc(sizeof(double) * (size_t)P);
+    double *x = hgv_malloc(sizeof(double) * (size_t)(P * o->nx));
+    double *u = hgv_malloc(sizeof(double) * (size_t)(P * o->nu + 1));
+    if (!tau || !x || !u) s = hgv_error_set(err, HGV_ERR_NOMEM, f, "no memory for the warm start");
+    if (!s) hgv_colloc_get_tau(c, tau);
+    for (int p = 0; p < P && !s; p++)
+        if (hgv_mesh_interpolate(o, r, tau[p] * r->tf, x + p * o->nx, u + p * o->nu))
+            s = hgv_error_set(err, HGV_ERR_EVAL, f,
+                              "the dynamics fail on the previous solution near t = %.6g s", tau[p] * r->tf);
+    if (!s) s = hgv_colloc_set_guess(c, r->tf, P, tau, x, u, err);
+    hgv_free(tau);
+    hgv_free(x);
+    hgv_free(u);
+    return s;
+}
+
+/* Transcribe c's OCP on mesh[N + 1] (NULL: uniform) with c's method and
+ * progress callback, and start it from r's interpolant. */
+static hgv_status next_transcription(const hgv_colloc *c, const hgv_colloc_result *r, int N,
+                                     const double *mesh, hgv_colloc **out, hgv_error *err)
+{
+    hgv_status s = hgv_colloc_create(&c->ocp, c->method, N, mesh, out, err);
+    if (s) return s;
+    hgv_colloc_set_progress(*out, c->progress, c->progress_ctx);
+    s = start_from(*out, r, err);
+    if (s) hgv_colloc_free(out);
+    return s;
+}
+
+static hgv_status check_options(const hgv_colloc *c, const hgv_mesh_options *o, hgv_error *err)
+{
+    if (!o || o->max_passes < 1 || o->max_passes > HGV_MESH_MAX_PASSES || o->max_intervals < c->N ||
+        isnan(o->tolerance) || o->coarse_intervals < 0)
+        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_mesh_solve",
+                             "mesh options: need 1 <= max_passes <= %d, max_intervals >= the first mesh's %d "
+                             "intervals, a tolerance that is a number and coarse_intervals >= 0",
+                             HGV_MESH_MAX_PASSES, c ? c->N : 0);
+    return HGV_OK;
+}
+
+/* The Ipopt tol the caller's options set, or the default (ocp.h). */
+static double caller_tol(const hgv_solver_option *opts, int nopts)
+{
+    double tol = 1e-8;
+    for (int i = 0; i < nopts; i++)
+        if (!strcmp(opts[i].name, "tol"))
+            tol = opts[i].type == HGV_OPT_INT ? (double)opts[i].ival : opts[i].nval;
+    return tol;
+}
+
+static void num_option(hgv_solver_option *o, const char *name, double v)
+{
+    memset(o, 0, sizeof *o);
+    snprintf(o->name, sizeof o->name, "%s", name);
+    o->type = HGV_OPT_NUM;
+    o->nval = v;
+}
+
+static void int_option(hgv_solver_option *o, const char *name, long v)
+{
+    num_option(o, name, (double)v);
+    o->type = HGV_OPT_INT;
+    o->ival = v;
+}
+
+/* The options of a solve of N intervals: with warm, WARM_PUSH for mu_init,
+ * bound_push and bound_frac (a warm-started pass or stage); with warm, or
+ * coarse and N <= HGV_MESH_LIGHT_INTERVALS, MUMPS' AMD ordering without
+ * its scaling (mesh.h, "Linear algebra"); then opts (which may override
+ * all of them); then with coarse, tol = HGV_MESH_COARSE_TOL or the
+ * caller's when looser (a coarse-start stage). *all: hgv_free. */
+static hgv_status solve_options(const hgv_solver_option *opts, int nopts, int N, int warm, int coarse,
+                                hgv_solver_option **all, int *n, hgv_error *err)
+{
+    static const char *names[3] = {"mu_init", "bound_push", "bound_frac"};
+    *all = hgv_calloc((size_t)nopts + 6, sizeof **all);
+    if (!*all) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "no memory for the solver options");
+    int k = 0;
+    for (int i = 0; warm && i < 3; i++)
+        num_option(&(*all)[k++], names[i], WARM_PUSH);
+    if (warm || (coarse && N <= HGV_MESH_LIGHT_INTERVALS)) {
+        int_option(&(*all)[k++], "mumps_pivot_order", 0);
+        int_option(&(*all)[k++], "mumps_scaling", 0);
+    }
+    if (nopts > 0) memcpy(*all + k, opts, sizeof *opts * (size_t)nopts);
+    k += nopts;
+    if (coarse) num_option(&(*all)[k++], "tol", fmax(HGV_MESH_COARSE_TOL, caller_tol(opts, nopts)));
+    *n = k;
+    return HGV_OK;
+}
+
+/* Solve c into ps and hist's totals (warm, coarse: solve_options). */
+static hgv_status solve_one(hgv_colloc *c, const hgv_solver_option *opts, int nopts, int warm, int coarse,
+                            hgv_colloc_result *res, hgv_mesh_pass *ps, hgv_mesh_history *hist, hgv_error *err)
+{
+    ps->intervals = c->N;
+    ps->max_error = NAN;
+    ps->worst = -1;
+    hgv_solver_option *all = NULL;
+    int n = 0;
+    if ((ps->status = solve_options(opts, nopts, c->N, warm, coarse, &all, &n, err))) return ps->status;
+    ps->status = hgv_colloc_solve(c, all, n, res, err);
+    hgv_free(all);
+    ps->iterations = res->iterations;
+    hist->iterations_total += res->iterations;
+    hist->solve_time_s += res->solve_time_s;
+    hist->eval_time_s += res->eval_time_s;
+    return ps->status;
+}
+
+/* Solve *c and estimate: one pass into hist. *e (hgv_free) gets the errors. */
+static hgv_status one_pass(hgv_colloc *c, const hgv_solver_option *opts, int nopts, int warm,
+                           hgv_colloc_result *res, hgv_mesh_pass *ps, hgv_mesh_history *hist, double **e,
+                           hgv_error *err)
+{
+    if (solve_one(c, opts, nopts, warm, 0, res, ps, hist, err)) return ps->status;
+    *e = hgv_malloc(sizeof(double) * (size_t)c->N);
+    if (!*e) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "no memory for the error estimate");
+    hgv_status s = hgv_mesh_estimate(&c->ocp, res, *e, &ps->worst, err);
+    if (!s) ps->max_error = (*e)[ps->worst];
+    return s;
+}
+
+static hgv_status not_met(const hgv_mesh_history *h, const hgv_colloc_result *r, const char *why,
+                          hgv_error *err)
+{
+    const hgv_mesh_pass *ps = &h->pass[h->npasses - 1];
+    int k = ps->worst;
+    return hgv_error_set(
+        err, HGV_ERR_NOT_CONVERGED, "hgv_mesh_solve",
+        "mesh refinement stopped (%s) after %d passes at %d intervals: the largest relative "
+        "local error is %.3g on interval %d (t = %.6g .. %.6g s), above the mesh tolerance %.3g",
+        why, h->npasses, ps->intervals, ps->max_error, k, r->t[k * stride(r)], r->t[(k + 1) * stride(r)],
+        h->tolerance);
+}
+
+/* ---- coarse start ----------------------------------------------------------------------- */
+
+/* Intervals of the coarse-start stages before a first mesh of N (mesh.h):
+ * n0, 4 n0, 16 n0, ... each at most N / 2. Returns how many. */
+static int stage_sizes(int n0, int N, int size[HGV_MESH_MAX_STAGES])
+{
+    int n = 0;
+    for (long k = n0; n0 >= 2 && 2 * k <= N && n < HGV_MESH_MAX_STAGES; k *= 4)
+        size[n++] = (int)k;
+    return n;
+}
+
+/* c's guess at its mesh nodes, physical: the first stage's guess table.
+ * tau[N + 1], x[(N + 1) nx], u[(N + 1) nu]. */
+static void node_table(const hgv_colloc *c, double *tau, double *x, double *u, double *tf)
+{
+    const hgv_ocp *o = &c->ocp;
+    int st = c->method == HGV_METHOD_TRAPEZOIDAL ? 1 : 2;
+    for (int k = 0; k <= c->N; k++) {
+        int p = k * st;
+        tau[k] = c->tau[p];
+        for (int i = 0; i < o->nx; i++) x[k * o->nx + i] = c->z0[c->xcol[p] + i] * o->x_scale[i];
+        for (int i = 0; i < o->nu; i++) u[k * o->nu + i] = c->z0[c->ucol[p] + i] * o->u_scale[i];
+    }
+    *tf = c->z0[c->tfcol] * o->t_scale;
+}
+
+/* The first stage: transcription of n intervals started from c's guess. */
+static hgv_status first_stage(const hgv_colloc *c, int n, hgv_colloc **out, hgv_error *err)
+{
+    const hgv_ocp *o = &c->ocp;
+    int K = c->N + 1;
+    double *tau = hgv_malloc(sizeof(double) * (size_t)K * (size_t)(1 + o->nx + o->nu)), tf;
+    if (!tau) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "no memory for the coarse guess");
+    double *x = tau + K, *u = x + (size_t)K * o->nx;
+    node_table(c, tau, x, u, &tf);
+    hgv_status s = hgv_colloc_create(o, c->method, n, NULL, out, err);
+    if (!s) {
+        hgv_colloc_set_progress(*out, c->progress, c->progress_ctx);
+        s = hgv_colloc_set_guess(*out, tf, K, tau, x, u, err);
+        if (s) hgv_colloc_free(out);
+    }
+    hgv_free(tau);
+    return s;
+}
+
+/* Mesh continuation (mesh.h): solve the stages into hist->stage and, when
+ * all converged, start c from the last one (hist->stages_used = 1). A
+ * stage's failure is kept in its status and leaves c's guess alone; only
+ * running out of memory is an error. */
+static hgv_status coarse_start(hgv_colloc *c, const hgv_mesh_options *o, const hgv_solver_option *opts,
+                               int nopts, hgv_mesh_history *hist, hgv_error *err)
+{
+    int size[HGV_MESH_MAX_STAGES], n = c->warm ? 0 : stage_sizes(o->coarse_intervals, c->N, size);
+    hgv_colloc *cur = NULL;
+    hgv_colloc_result r, prev;
+    memset(&prev, 0, sizeof prev);
+    for (int j = 0; j < n; j++) {
+        hgv_error serr; /* a stage's own failure is not the solve's */
+        double t0 = now_s();
+        memset(&r, 0, sizeof r);
+        hgv_mesh_pass *ps = &hist->stage[hist->nstages++];
+        ps->pass = j + 1;
+        ps->intervals = size[j];
+        ps->max_error = NAN;
+        ps->worst = -1;
+        ps->status = j == 0 ? first_stage(c, size[j], &cur, &serr)
+                            : next_transcription(c, &prev, size[j], NULL, &cur, &serr);
+        if (!ps->status) solve_one(cur, opts, nopts, j > 0, 1, &r, ps, hist, &serr);
+        hgv_colloc_free(&cur);
+        hgv_colloc_result_free(&prev);
+        ps->time_s = now_s() - t0;
+        if (ps->status) {
+            hgv_colloc_result_free(&r);
+            if (ps->status != HGV_ERR_NOMEM) return HGV_OK;
+            return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "%s", serr.message);
+        }
+        prev = r;
+    }
+    if (n == 0) return HGV_OK;
+    double t0 = now_s();
+    hgv_error serr;
+    hgv_status st = start_from(c, &prev, &serr);
+    hgv_colloc_result_free(&prev);
+    hist->stage[hist->nstages - 1].time_s += now_s() - t0;
+    if (st == HGV_ERR_NOMEM) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "%s", serr.message);
+    hist->stages_used = st == HGV_OK;
+    return HGV_OK;
+}
+
+/* ---- the loop ------------------------------------------------------------------------ */
+
+hgv_status hgv_mesh_solve(hgv_colloc **c, const hgv_mesh_options *o, const hgv_solver_option *opts, int nopts,
+                          hgv_colloc_result *res, hgv_mesh_history *hist, hgv_error *err)
+{
+    if (!c || !*c || !res || !hist)
+        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_mesh_solve", "NULL argument");
+    memset(hist, 0, sizeof *hist);
+    memset(res, 0, sizeof *res);
+    hgv_status s = check_options(*c, o, err);
+    if (s) return s;
+    hist->tolerance = o->tolerance;
+    if ((s = coarse_start(*c, o, opts, nopts, hist, err))) return s;
+    double setup = 0.0; /* wall time of the next pass's transcription and guess [s] */
+    for (;;) {
+        double t0 = now_s(), *e = NULL, *mesh = NULL;
+        hgv_mesh_pass *ps = &hist->pass[hist->npasses++];
+        ps->pass = hist->npasses;
+        s = one_pass(*c, opts, nopts, ps->pass > 1 || hist->stages_used, res, ps, hist, &e, err);
+        int N = (*c)->N;
+        if (!s && o->tolerance > 0.0 && ps->max_error > o->tolerance && hist->npasses < o->max_passes)
+            s = hgv_mesh_refine(res, e, o->tolerance, o->max_intervals, &mesh, &N, err);
+        hgv_free(e);
+        ps->time_s = setup + now_s() - t0;
+        if (s || o->tolerance <= 0.0) return s;
+        if (ps->max_error <= o->tolerance) {
+            hist->met = 1;
+            return HGV_OK;
+        }
+        if (hist->npasses == o->max_passes) return not_met(hist, res, "mesh_max_passes reached", err);
+        if (!mesh) return not_met(hist, res, "mesh_max_intervals reached", err);
+        hgv_colloc *next = NULL;
+        t0 = now_s();
+        s = next_transcription(*c, res, N, mesh, &next, err);
+        hgv_free(mesh);
+        if (s) return s;
+        hgv_colloc_free(c);
+        *c = next;
+        hgv_colloc_result_free(res);
+        setup = now_s() - t0;
+    }
+}

@@ -1,0 +1,239 @@
+/* The re-entry optimal control problem on top of the generic collocation
+ * core (ocp.h): callbacks, bounds, scales and objective of a problem file's
+ * [solve] section. Guesses are in entry_guess.c, the solve driver in
+ * entry_solve.c. */
+#include "hgvopt/entry.h"
+#include "entry/entry_diagnose.h" /* hgv_entry_state_bounds */
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define DEG (M_PI / 180.0)
+/* Physical safety bounds (entry.h): cos(gamma) and cos(phi) divide the
+ * heading and longitude rates, V divides the angle rates. */
+#define GAMMA_MAX (89.0 * DEG)
+#define LAT_MAX (89.0 * DEG)
+#define SPEED_MIN 1.0 /* [m/s] */
+
+/* ---- callbacks -------------------------------------------------------------- */
+
+/* f = hgv_dynamics_eval (the simulator's code), path = the finite limits'
+ * quantities, L = heat flux (used for min-heat-load). */
+static int entry_dynamics(void *ctx, const hgv_jet *x, const hgv_jet *u, hgv_jet *f, hgv_jet *path,
+                          hgv_jet *lagrange)
+{
+    const hgv_entry *e = ctx;
+    hgv_jet q[HGV_NP];
+    hgv_dynamics_eval(&e->model, x, u, f, (path || lagrange) ? q : NULL);
+    if (path)
+        for (int j = 0; j < e->npath; j++)
+            path[j] = q[e->path_quantity[j]];
+    if (lagrange) *lagrange = q[HGV_P_HEAT];
+    return 0;
+}
+
+/* Mayer term phi(x(tf), tf) of the objective (minimised form). */
+static int entry_mayer(void *ctx, const hgv_jet *xf, hgv_jet tf, hgv_jet *out)
+{
+    const hgv_entry *e = ctx;
+    hgv_jet down, cross;
+    switch (e->objective) {
+    case HGV_OBJ_MAX_DOWNRANGE:
+    case HGV_OBJ_MAX_CROSSRANGE:
+        hgv_range_eval(e->model.planet.radius, e->x0[HGV_X_THETA], e->x0[HGV_X_PHI], e->x0[HGV_X_PSI],
+                       xf[HGV_X_THETA], xf[HGV_X_PHI], &down, &cross);
+        /* J = -(w_d downrange + w_c crossrange): (1, 0) or (0, 1) unless a footprint direction */
+        out[0] = hgv_jet_neg(
+            hgv_jet_add(hgv_jet_scale(down, e->weight_down), hgv_jet_scale(cross, e->weight_cross)));
+        return 0;
+    case HGV_OBJ_MIN_TIME:
+        out[0] = tf;
+        return 0; /* J = tf */
+    case HGV_OBJ_MAX_TIME:
+        out[0] = hgv_jet_neg(tf);
+        return 0; /* J = -tf */
+    case HGV_OBJ_MAX_VELOCITY:
+        out[0] = hgv_jet_neg(xf[HGV_X_V]);
+        return 0; /* J = -V(tf) */
+    case HGV_OBJ_MIN_HEAT_LOAD:
+        break; /* Lagrange only: no Mayer function is set */
+    }
+    return 1;
+}
+
+/* ---- bounds ------------------------------------------------------------------- */
+
+/* Path bounds: [bounds] intersected with the safety bounds. The altitude
+ * floor is 0, or the final altitude floor when that lies below ground. */
+static void state_bounds(const hgv_problem *p, hgv_ocp *o)
+{
+    double lo[HGV_NX] = {0.0, -INFINITY, -LAT_MAX, SPEED_MIN, -GAMMA_MAX, -INFINITY};
+    double hi[HGV_NX] = {INFINITY, INFINITY, LAT_MAX, INFINITY, GAMMA_MAX, INFINITY};
+    double hf_lo = p->xf[HGV_X_H].lo;
+    if (isfinite(hf_lo) && hf_lo < 0.0) lo[HGV_X_H] = hf_lo;
+    for (int i = 0; i < HGV_NX; i++) {
+        o->x_lo[i] = fmax(p->xpath[i].lo, lo[i]);
+        o->x_hi[i] = fmin(p->xpath[i].hi, hi[i]);
+        o->x0_lo[i] = o->x0_hi[i] = p->x0[i];
+        o->xf_lo[i] = p->xf[i].lo;
+        o->xf_hi[i] = p->xf[i].hi;
+    }
+    o->u_lo[HGV_U_LIFT] = p->lift_min;
+    o->u_hi[HGV_U_LIFT] = p->lift_max;
+    o->u_lo[HGV_U_BANK] = p->bank_min;
+    o->u_hi[HGV_U_BANK] = p->bank_max;
+    o->tf_lo = p->final_time.lo;
+    o->tf_hi = p->final_time.hi;
+}
+
+void hgv_entry_state_bounds(const hgv_problem *p, hgv_ocp *o) { state_bounds(p, o); }
+
+double hgv_entry_limit(const hgv_problem *p, int q)
+{
+    return q == HGV_P_HEAT   ? p->heat_flux_max
+           : q == HGV_P_QBAR ? p->dynamic_pressure_max
+                             : p->load_factor_max;
+}
+
+static const char *path_names[HGV_NP] = {"heat flux", "dynamic pressure", "load factor"};
+
+/* One path constraint c <= limit per finite limit, scaled by the limit. */
+static void path_constraints(const hgv_problem *p, hgv_entry *e, hgv_ocp *o)
+{
+    e->npath = 0;
+    for (int q = 0; q < HGV_NP; q++) {
+        double lim = hgv_entry_limit(p, q);
+        if (!isfinite(lim)) continue;
+        int j = e->npath++;
+        e->path_quantity[j] = q;
+        o->path_lo[j] = -INFINITY;
+        o->path_hi[j] = lim;
+        o->path_scale[j] = lim > 0.0 ? lim : 1.0;
+        snprintf(o->path_name[j], HGV_OCP_NAME_LEN, "%s", path_names[q]);
+    }
+    o->npath = e->npath;
+}
+
+/* ---- scales ------------------------------------------------------------------- */
+
+static double finite_abs_max(double a, double b)
+{
+    double m = 0.0;
+    if (isfinite(a)) m = fabs(a);
+    if (isfinite(b) && fabs(b) > m) m = fabs(b);
+    return m;
+}
+
+/* Characteristic length, speed, time [m, m/s, s] (entry.h). */
+static void reference_scales(const hgv_problem *p, hgv_entry_scaling s, hgv_entry *e)
+{
+    double R = p->model.planet.radius;
+    double g = hgv_gravity_accel(&p->model.planet, hgv_jet_const(R)).v; /* surface gravity */
+    e->length = R;
+    e->speed = sqrt(g * R);
+    e->time = sqrt(R / g);
+    if (s != HGV_ENTRY_SCALE_VARIABLE) return;
+    e->length = fmax(fmax(fabs(p->x0[HGV_X_H]), finite_abs_max(p->xf[HGV_X_H].lo, p->xf[HGV_X_H].hi)), 1.0);
+    e->speed = fmax(fmax(fabs(p->x0[HGV_X_V]), finite_abs_max(p->xf[HGV_X_V].lo, p->xf[HGV_X_V].hi)), 1.0);
+    e->time = p->time_guess;
+}
+
+/* Heat-flux size [W/m^2] for the heat-load objective: the limit when set,
+ * else the flux at the start. */
+static double heat_scale(const hgv_problem *p)
+{
+    if (isfinite(p->heat_flux_max) && p->heat_flux_max > 0.0) return p->heat_flux_max;
+    double u[HGV_NU] = {p->lift_max, 0.0}, f[HGV_NX], q[HGV_NP];
+    hgv_dynamics_eval_d(&p->model, p->x0, u, f, q);
+    return isfinite(q[HGV_P_HEAT]) && q[HGV_P_HEAT] > 0.0 ? q[HGV_P_HEAT] : 1.0;
+}
+
+static void set_scales(const hgv_problem *p, const hgv_entry *e, hgv_ocp *o)
+{
+    double R = p->model.planet.radius;
+    for (int i = 0; i < HGV_NX; i++)
+        o->x_scale[i] = 1.0; /* angles [rad] */
+    o->x_scale[HGV_X_H] = e->length;
+    o->x_scale[HGV_X_V] = e->speed;
+    o->t_scale = e->time;
+    int alpha = hgv_aero_control_is_alpha(&p->model.vehicle.aero);
+    o->u_scale[HGV_U_LIFT] = (!alpha && p->lift_max > 0.0) ? p->lift_max : 1.0;
+    o->u_scale[HGV_U_BANK] = 1.0;
+    switch (p->objective) {
+    case HGV_OBJ_MAX_DOWNRANGE:
+    case HGV_OBJ_MAX_CROSSRANGE:
+        o->obj_scale = R;
+        break;
+    case HGV_OBJ_MIN_TIME:
+    case HGV_OBJ_MAX_TIME:
+        o->obj_scale = e->time;
+        break;
+    case HGV_OBJ_MAX_VELOCITY:
+        o->obj_scale = e->speed;
+        break;
+    case HGV_OBJ_MIN_HEAT_LOAD:
+        o->obj_scale = heat_scale(p) * e->time;
+        break;
+    }
+}
+
+static void set_names(hgv_ocp *o)
+{
+    static const char *xn[HGV_NX] = {"altitude", "longitude",         "latitude",
+                                     "velocity", "flight-path angle", "heading"};
+    static const char *un[HGV_NU] = {"lift control", "bank"};
+    for (int i = 0; i < HGV_NX; i++)
+        snprintf(o->x_name[i], HGV_OCP_NAME_LEN, "%s", xn[i]);
+    for (int i = 0; i < HGV_NU; i++)
+        snprintf(o->u_name[i], HGV_OCP_NAME_LEN, "%s", un[i]);
+}
+
+/* ---- setup ------------------------------------------------------------------- */
+
+hgv_status hgv_entry_setup(const hgv_problem *p, hgv_entry_scaling scaling, hgv_entry *e, hgv_ocp *ocp,
+                           hgv_error *err)
+{
+    if (!p || !e || !ocp) return hgv_error_set(err, HGV_ERR_INPUT, __func__, "p, e and ocp are required");
+    if (!p->has_solve)
+        return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p->file, 0, "solve",
+                                "the problem has no [solve] section (objective = ...)");
+    memset(e, 0, sizeof *e);
+    e->model = p->model;
+    e->objective = p->objective;
+    e->weight_down = p->objective == HGV_OBJ_MAX_DOWNRANGE;
+    e->weight_cross = p->objective == HGV_OBJ_MAX_CROSSRANGE;
+    for (int i = 0; i < HGV_NX; i++)
+        e->x0[i] = p->x0[i];
+    reference_scales(p, scaling, e);
+
+    hgv_ocp_init(ocp, HGV_NX, HGV_NU, 0, 0);
+    ocp->ctx = e;
+    ocp->dynamics = entry_dynamics;
+    ocp->has_lagrange = p->objective == HGV_OBJ_MIN_HEAT_LOAD;
+    ocp->mayer = ocp->has_lagrange ? NULL : entry_mayer;
+    state_bounds(p, ocp);
+    path_constraints(p, e, ocp);
+    set_scales(p, e, ocp);
+    set_names(ocp);
+    hgv_status st = hgv_ocp_check(ocp, err);
+    if (st != HGV_OK && err) snprintf(err->file, sizeof err->file, "%s", p->file);
+    return st;
+}
+
+const char *hgv_entry_objective_unit(hgv_objective o)
+{
+    switch (o) {
+    case HGV_OBJ_MAX_DOWNRANGE:
+    case HGV_OBJ_MAX_CROSSRANGE:
+        return "m";
+    case HGV_OBJ_MIN_TIME:
+    case HGV_OBJ_MAX_TIME:
+        return "s";
+    case HGV_OBJ_MAX_VELOCITY:
+        return "m/s";
+    case HGV_OBJ_MIN_HEAT_LOAD:
+        return "J/m2";
+    }
+    return "";
+}

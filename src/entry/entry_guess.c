@@ -1,0 +1,155 @@
+/* Initial guesses for the re-entry OCP (entry.h): a straight line between
+ * the boundary conditions, or a heuristic-law flight interpolated onto the
+ * collocation points. */
+#include "hgvopt/entry.h"
+#include "base/alloc.h"
+#include "hgvopt/laws.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define LD_SCAN 1441 /* lift-control samples of the max-L/D scan */
+
+static double clip(double v, double lo, double hi)
+{
+    return v < lo ? lo : v > hi ? hi : v;
+}
+
+/* The lift control of largest L/D in [lift_min, lift_max], found by a scan
+ * of the aero model (any model, including the Shuttle's alpha polynomials).
+ * Constant L/D has no best C_L: take the middle of the bounds. */
+static double best_lift_control(const hgv_problem *p)
+{
+    const hgv_aero *a = &p->model.vehicle.aero;
+    double lo = p->lift_min, hi = p->lift_max, best = 0.5 * (lo + hi), best_ld = -INFINITY;
+    if (a->kind == HGV_AERO_CONSTANT_LD) return best;
+    for (int i = 0; i < LD_SCAN; i++) {
+        double u = lo + (hi - lo) * i / (LD_SCAN - 1);
+        hgv_jet cl, cd;
+        hgv_aero_coefficients(a, hgv_jet_const(u), &cl, &cd);
+        if (cl.v > 0.0 && cd.v > 0.0 && cl.v / cd.v > best_ld) {
+            best_ld = cl.v / cd.v;
+            best = u;
+        }
+    }
+    return best;
+}
+
+/* Final value of a [final] condition: fixed value, midpoint of finite
+ * bounds, the one finite bound, or `dflt` when free. */
+static double final_value(hgv_bound b, double dflt)
+{
+    if (isfinite(b.lo) && isfinite(b.hi)) return 0.5 * (b.lo + b.hi);
+    if (isfinite(b.lo)) return b.lo;
+    if (isfinite(b.hi)) return b.hi;
+    return dflt;
+}
+
+/* Position after flying the central angle delta [rad] along the great
+ * circle through (theta0, phi0) with heading psi0 (from east toward north):
+ * p = cos(delta) p0 + sin(delta) e0 in Earth-centred unit vectors. */
+static void great_circle_point(double theta0, double phi0, double psi0, double delta, double *theta,
+                               double *phi)
+{
+    double ct = cos(theta0), st = sin(theta0), cf = cos(phi0), sf = sin(phi0);
+    double p0[3] = {cf * ct, cf * st, sf};
+    double east[3] = {-st, ct, 0.0}, north[3] = {-sf * ct, -sf * st, cf}, q[3];
+    for (int i = 0; i < 3; i++)
+        q[i] = cos(delta) * p0[i] + sin(delta) * (cos(psi0) * east[i] + sin(psi0) * north[i]);
+    *phi = asin(clip(q[2], -1.0, 1.0));
+    *theta = atan2(q[1], q[0]);
+    /* keep longitude continuous with theta0 (no jump at +-pi) */
+    while (*theta - theta0 > M_PI)
+        *theta -= 2.0 * M_PI;
+    while (*theta - theta0 < -M_PI)
+        *theta += 2.0 * M_PI;
+}
+
+hgv_status hgv_entry_guess_straight_line(const hgv_problem *p, const hgv_entry *e, hgv_colloc *c,
+                                         hgv_error *err)
+{
+    (void)e;
+    const double *x0 = p->x0;
+    double xf[HGV_NX], u[HGV_NU];
+    for (int i = 0; i < HGV_NX; i++)
+        xf[i] = final_value(p->xf[i], x0[i]);
+    double tf = clip(p->time_guess, p->final_time.lo, p->final_time.hi);
+    /* free position: the point 0.5 (V0 + Vf) tf along the initial great circle */
+    double delta = 0.5 * (x0[HGV_X_V] + xf[HGV_X_V]) * tf / p->model.planet.radius, th, ph;
+    great_circle_point(x0[HGV_X_THETA], x0[HGV_X_PHI], x0[HGV_X_PSI], delta, &th, &ph);
+    xf[HGV_X_THETA] = final_value(p->xf[HGV_X_THETA], th);
+    xf[HGV_X_PHI] = final_value(p->xf[HGV_X_PHI], ph);
+    u[HGV_U_LIFT] = best_lift_control(p);
+    u[HGV_U_BANK] = clip(0.0, p->bank_min, p->bank_max);
+    return hgv_colloc_guess_straight_line(c, tf, x0, xf, u, err);
+}
+
+/* ---- law flight ---------------------------------------------------------------- */
+
+/* Simulator options of the guess flight: 3-DOF, the problem's step, the
+ * final-time bound as time limit, stopping at the final targets (entry.h). */
+static hgv_sim_options guess_options(const hgv_problem *p)
+{
+    hgv_sim_options o = hgv_sim_options_from_problem(p);
+    o.model = HGV_SIM_3DOF;
+    o.record_every = 1;
+    o.max_time = p->final_time.hi;
+    if (isfinite(p->xf[HGV_X_H].lo)) o.min_altitude = p->xf[HGV_X_H].lo;
+    if (isfinite(p->xf[HGV_X_V].lo)) o.min_velocity = p->xf[HGV_X_V].lo;
+    return o;
+}
+
+/* The flight as a guess table: tau = t / t_end, strictly increasing. */
+static hgv_status table_from_flight(const hgv_trajectory *tr, hgv_colloc *c, hgv_error *err)
+{
+    int n = tr->n, k = 0;
+    double t_end = tr->s[n - 1].t;
+    double *tau = hgv_malloc(sizeof(double) * (size_t)n * (1 + HGV_NX + HGV_NU));
+    if (!tau) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_entry_guess_law", "no memory for %d samples", n);
+    double *x = tau + n, *u = x + (size_t)n * HGV_NX;
+    for (int i = 0; i < n; i++) {
+        double s = tr->s[i].t / t_end;
+        if (k > 0 && !(s > tau[k - 1])) continue;
+        tau[k] = s;
+        memcpy(x + (size_t)k * HGV_NX, tr->s[i].x, sizeof(double) * HGV_NX);
+        memcpy(u + (size_t)k * HGV_NU, tr->s[i].u, sizeof(double) * HGV_NU);
+        k++;
+    }
+    hgv_status st = hgv_colloc_set_guess(c, t_end, k, tau, x, u, err);
+    hgv_free(tau);
+    return st;
+}
+
+hgv_status hgv_entry_guess_law(const hgv_problem *p, const char *law, hgv_colloc *c, hgv_error *err)
+{
+    const hgv_law *l = hgv_law_find(law);
+    if (!l)
+        return hgv_error_set_at(
+            err, HGV_ERR_INPUT, __func__, p->file, 0, "solve.guess",
+            "'%s' is neither straight-line nor a guidance law (hgvopt simulate --list-laws)", law);
+    /* the laws read the problem (lift bounds, which density the simulator
+     * sees): fly them as a 3-DOF problem */
+    hgv_problem *q = hgv_malloc(sizeof *q);
+    if (!q) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "no memory for the problem copy");
+    *q = *p;
+    q->sim_model = HGV_SIM_3DOF;
+    hgv_sim_options o = guess_options(p);
+    hgv_trajectory tr = {0, 0, NULL};
+    hgv_status st = hgv_sim_run(&p->model, &o, p->x0, l->fn, q, &tr, NULL, err);
+    if (st == HGV_OK && (tr.n < 2 || !(tr.s[tr.n - 1].t > 0.0)))
+        st = hgv_error_set(err, HGV_ERR_INPUT, __func__, "the guess law '%s' does not fly (%d samples)", law,
+                           tr.n);
+    if (st == HGV_OK) st = table_from_flight(&tr, c, err);
+    hgv_trajectory_free(&tr);
+    hgv_free(q);
+    return st;
+}
+
+hgv_status hgv_entry_guess(const hgv_problem *p, const hgv_entry *e, const char *guess, hgv_colloc *c,
+                           hgv_error *err)
+{
+    if (!guess || !guess[0] || !strcmp(guess, "straight-line"))
+        return hgv_entry_guess_straight_line(p, e, c, err);
+    return hgv_entry_guess_law(p, guess, c, err);
+}

@@ -1,0 +1,290 @@
+/* Output of a re-entry solve (entry.h): the summary JSON and the
+ * trajectory CSV, one row per collocation point. Keys and columns carry
+ * their unit as a suffix; files are written atomically through
+ * hgv_report_write_file. */
+#include "hgvopt/entry.h"
+#include "hgvopt/report.h"
+#include "base/alloc.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define DEG (180.0 / M_PI)
+
+static const char *const path_key[HGV_NP] = {"heat_flux", "dynamic_pressure", "load_factor"};
+static const char *const path_unit[HGV_NP] = {"W_m2", "Pa", "g"};
+
+/* A JSON number, or null when v is not finite (JSON has no inf / nan). */
+static json_t *num(double v)
+{
+    return isfinite(v) ? json_real(v) : json_null();
+}
+
+/* "ok", "not-converged", ...: the outcome as a token. */
+static const char *status_token(hgv_status s)
+{
+    switch (s) {
+    case HGV_OK:
+        return "ok";
+    case HGV_ERR_NOT_CONVERGED:
+        return "not-converged";
+    case HGV_ERR_RECHECK:
+        return "recheck-failed";
+    case HGV_ERR_INFEASIBLE:
+        return "infeasible";
+    case HGV_ERR_ITERATION_LIMIT:
+        return "iteration-limit";
+    case HGV_ERR_EVAL:
+        return "evaluation-error";
+    case HGV_ERR_SOLVER:
+        return "solver-failed";
+    default:
+        return "error";
+    }
+}
+
+static const double *final_state(const hgv_entry_solution *s)
+{
+    return s->r.x + (size_t)(s->r.npoints - 1) * HGV_NX;
+}
+
+static json_t *final_json(const hgv_entry_solution *s)
+{
+    const double *x = final_state(s);
+    json_t *o = json_object();
+    json_object_set_new(o, "time_s", num(s->r.tf));
+    json_object_set_new(o, "altitude_m", num(x[HGV_X_H]));
+    json_object_set_new(o, "velocity_m_s", num(x[HGV_X_V]));
+    json_object_set_new(o, "flight_path_angle_deg", num(x[HGV_X_GAMMA] * DEG));
+    json_object_set_new(o, "heading_deg", num(x[HGV_X_PSI] * DEG));
+    json_object_set_new(o, "latitude_deg", num(x[HGV_X_PHI] * DEG));
+    json_object_set_new(o, "longitude_deg", num(x[HGV_X_THETA] * DEG));
+    json_object_set_new(o, "downrange_m", num(s->downrange));
+    json_object_set_new(o, "crossrange_m", num(s->crossrange));
+    return o;
+}
+
+/* {"heat_flux_W_m2": v[0], "dynamic_pressure_Pa": v[1], "load_factor_g": v[2]} */
+static json_t *path_json(const double v[HGV_NP], const char *suffix_override)
+{
+    json_t *o = json_object();
+    for (int q = 0; q < HGV_NP; q++) {
+        char key[48];
+        snprintf(key, sizeof key, "%s_%s", path_key[q], suffix_override ? suffix_override : path_unit[q]);
+        json_object_set_new(o, key, num(v[q]));
+    }
+    return o;
+}
+
+static json_t *recheck_json(const hgv_problem *p, const hgv_recheck *rc)
+{
+    json_t *o = json_object();
+    json_object_set_new(o, "passed", json_boolean(rc->passed));
+    json_object_set_new(o, "step_s", num(rc->step));
+    json_object_set_new(o, "downrange_error_m", num(rc->downrange_error));
+    json_object_set_new(o, "crossrange_error_m", num(rc->crossrange_error));
+    json_object_set_new(o, "altitude_error_m", num(rc->altitude_error));
+    json_object_set_new(o, "velocity_error_m_s", num(rc->velocity_error));
+    json_object_set_new(o, "flight_path_angle_error_deg", num(rc->flight_path_angle_error * DEG));
+    json_object_set_new(o, "heading_error_deg", num(rc->heading_error * DEG));
+    json_object_set_new(o, "relative_error", num(rc->relative_error));
+    json_object_set_new(o, "tolerance", num(p->recheck_tolerance));
+    json_object_set_new(o, "max_path_violation", num(rc->max_path_violation));
+    json_object_set_new(o, "path_tolerance", num(p->recheck_path_tolerance));
+    json_object_set_new(o, "path_violation", path_json(rc->path_violation, "relative"));
+    json_object_set_new(o, "peak", path_json(rc->peak, NULL));
+    return o;
+}
+
+/* Solve and evaluation times over every Ipopt solve (coarse start, mesh
+ * passes: mesh.h; 0 when none ran). */
+static json_t *timing_json(const hgv_entry_solution *s)
+{
+    double solve = s->mesh.solve_time_s, eval = s->mesh.eval_time_s;
+    json_t *o = json_object();
+    json_object_set_new(o, "solve_time_s", num(solve));
+    json_object_set_new(o, "eval_time_s", num(eval));
+    json_object_set_new(o, "ipopt_time_s", num(solve - eval));
+    json_object_set_new(o, "setup_time_s", num(s->setup_time_s));
+    json_object_set_new(o, "recheck_time_s", num(s->recheck_time_s));
+    return o;
+}
+
+/* "mesh": one entry per solve (mesh.h); time_s is a timing field. */
+static json_t *mesh_json(const hgv_mesh_history *h)
+{
+    json_t *a = json_array();
+    for (int k = 0; k < h->npasses; k++) {
+        const hgv_mesh_pass *ps = &h->pass[k];
+        json_t *e =
+            json_pack("{s:i, s:i, s:o, s:i, s:i, s:s, s:o}", "pass", ps->pass, "intervals", ps->intervals,
+                      "max_error", num(ps->max_error), "worst_interval", ps->worst, "iterations",
+                      ps->iterations, "status", status_token(ps->status), "time_s", num(ps->time_s));
+        json_array_append_new(a, e ? e : json_null());
+    }
+    return a;
+}
+
+/* "coarse_start": the stages before the first mesh (mesh.h), whether it
+ * started from them; time_s is a timing field. */
+static json_t *coarse_json(const hgv_entry_solution *s)
+{
+    const hgv_mesh_history *h = &s->mesh;
+    json_t *a = json_array();
+    for (int k = 0; k < h->nstages; k++) {
+        const hgv_mesh_pass *ps = &h->stage[k];
+        json_t *e = json_pack("{s:i, s:i, s:s, s:o}", "intervals", ps->intervals, "iterations", ps->iterations,
+                              "status", status_token(ps->status), "time_s", num(ps->time_s));
+        json_array_append_new(a, e ? e : json_null());
+    }
+    return json_pack("{s:b, s:o}", "used", h->stages_used, "stages", a);
+}
+
+/* "diagnosis" of a failure (entry.h), null on success. */
+static json_t *diagnosis_json(const hgv_entry_diagnosis *d)
+{
+    if (d->stage == HGV_DIAG_NONE) return json_null();
+    return json_pack("{s:s, s:s, s:o, s:o, s:o, s:o, s:s, s:s}", "stage", hgv_entry_diag_stage_name(d->stage),
+                     "constraint", d->constraint, "time_s", num(d->time), "value", num(d->value), "limit",
+                     num(d->limit), "excess", num(d->excess), "unit", d->unit, "message", d->message);
+}
+
+/* Where Ipopt stopped when it found no solution: not a trajectory to use. */
+static json_t *last_iterate_json(const hgv_entry_solution *s)
+{
+    if (s->r.npoints < 1 || !s->path) return json_null();
+    json_t *o = json_object();
+    json_object_set_new(o, "objective_value", num(s->objective_value));
+    json_object_set_new(o, "final", final_json(s));
+    json_object_set_new(o, "peak", path_json(s->peak, NULL));
+    return o;
+}
+
+/* A solution's keys; on failure (entry.h "Failure diagnosis") final, peak
+ * and objective_value are null and the point Ipopt stopped at, if any, is
+ * under last_iterate. */
+static json_t *summary_json(const hgv_problem *p, const hgv_entry_solution *s)
+{
+    int ran = s->r.npoints > 0, ok = s->status == HGV_OK && ran;
+    json_t *o =
+        json_pack("{s:s, s:s, s:s, s:o, s:o, s:s, s:s, s:s, s:i}", "problem", p->name, "file", p->file,
+                  "objective", hgv_objective_name(s->objective), "method",
+                  ran ? json_string(hgv_method_name(s->r.method)) : json_null(), "intervals",
+                  ran ? json_integer(s->r.intervals) : json_null(), "status", status_token(s->status),
+                  "status_message", hgv_status_str(s->status), "ipopt_status",
+                  s->r.ipopt_status_name ? s->r.ipopt_status_name : "Not_Run", "iterations", s->r.iterations);
+    if (!o) return NULL;
+    json_object_set_new(o, "diagnosis", diagnosis_json(&s->diagnosis));
+    json_object_set_new(o, "objective_value", ok ? num(s->objective_value) : json_null());
+    json_object_set_new(o, "objective_unit", json_string(hgv_entry_objective_unit(s->objective)));
+    json_object_set_new(o, "nlp",
+                        json_pack("{s:i, s:i}", "variables", s->r.nvars, "constraints", s->r.ncons));
+    json_object_set_new(o, "mesh_tolerance", s->mesh.tolerance > 0.0 ? num(s->mesh.tolerance) : json_null());
+    json_object_set_new(o, "mesh", mesh_json(&s->mesh));
+    json_object_set_new(o, "coarse_start", coarse_json(s));
+    json_object_set_new(o, "iterations_total", json_integer(s->mesh.iterations_total));
+    json_object_set_new(o, "final", ok ? final_json(s) : json_null());
+    json_object_set_new(o, "peak", ok ? path_json(s->peak, NULL) : json_null());
+    if (!ok) json_object_set_new(o, "last_iterate", last_iterate_json(s));
+    double lim[HGV_NP];
+    for (int q = 0; q < HGV_NP; q++)
+        lim[q] = hgv_entry_limit(p, q);
+    json_object_set_new(o, "limits", path_json(lim, NULL));
+    json_object_set_new(o, "recheck", s->has_recheck ? recheck_json(p, &s->recheck) : json_null());
+    json_object_set_new(o, "timing", timing_json(s));
+    return o;
+}
+
+hgv_status hgv_entry_write_json(const char *path, const hgv_problem *p, const hgv_entry_solution *s,
+                                hgv_error *err)
+{
+    if (!path || !p || !s || (s->r.npoints < 1 && s->status == HGV_OK))
+        return hgv_error_set(err, HGV_ERR_INPUT, __func__, "no solution to write");
+    json_t *root = summary_json(p, s);
+    char *text =
+        root ? json_dumps(root, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(12)) : NULL;
+    json_decref(root);
+    if (!text) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the summary JSON");
+    size_t len = strlen(text);
+    hgv_status st = HGV_OK;
+    char *withnl = hgv_malloc(len + 2);
+    if (!withnl) st = hgv_error_set(err, HGV_ERR_NOMEM, __func__, "no memory");
+    if (st == HGV_OK) {
+        memcpy(withnl, text, len);
+        withnl[len] = '\n';
+        st = hgv_report_write_file(path, withnl, len + 1, err);
+    }
+    hgv_free(withnl);
+    free(text);
+    return st;
+}
+
+/* ---- CSV ------------------------------------------------------------------------ */
+
+static const char *const state_col[HGV_NX] = {"altitude", "longitude",         "latitude",
+                                              "velocity", "flight_path_angle", "heading"};
+
+static void csv_header(FILE *f, const hgv_problem *p)
+{
+    int alpha = hgv_aero_control_is_alpha(&p->model.vehicle.aero);
+    fprintf(f,
+            "time_s,node,altitude_m,longitude_deg,latitude_deg,velocity_m_s,flight_path_angle_deg,"
+            "heading_deg,%s,bank_deg,heat_flux_W_m2,dynamic_pressure_Pa,load_factor_g,downrange_m,"
+            "crossrange_m",
+            alpha ? "angle_of_attack_deg" : "lift_coefficient");
+    for (int q = 0; q < HGV_NP; q++)
+        fprintf(f, ",%s_multiplier", path_key[q]);
+    for (int i = 0; i < HGV_NX; i++)
+        fprintf(f, ",costate_%s", state_col[i]);
+    fputc('\n', f);
+}
+
+/* Multiplier of quantity q at point k: dJopt/d(limit), 0 when unconstrained. */
+static double path_multiplier(const hgv_entry_solution *s, int k, int q)
+{
+    for (int j = 0; j < s->npath; j++)
+        if (s->path_quantity[j] == q) return s->r.path_mult[(size_t)k * s->r.npath + j];
+    return 0.0;
+}
+
+static void csv_row(FILE *f, const hgv_problem *p, const hgv_entry_solution *s, int k)
+{
+    const hgv_colloc_result *r = &s->r;
+    const double *x = r->x + (size_t)k * HGV_NX, *u = r->u + (size_t)k * HGV_NU;
+    const double *q = s->path + (size_t)k * HGV_NP;
+    double down, cross,
+        lift = u[HGV_U_LIFT] * (hgv_aero_control_is_alpha(&p->model.vehicle.aero) ? DEG : 1.0);
+    hgv_sim_range(&p->model, HGV_SIM_3DOF, r->x, x, &down, &cross);
+    fprintf(f, "%.12g,%d,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g",
+            r->t[k], r->is_node[k], x[HGV_X_H], x[HGV_X_THETA] * DEG, x[HGV_X_PHI] * DEG, x[HGV_X_V],
+            x[HGV_X_GAMMA] * DEG, x[HGV_X_PSI] * DEG, lift, u[HGV_U_BANK] * DEG, q[HGV_P_HEAT], q[HGV_P_QBAR],
+            q[HGV_P_LOAD], down, cross);
+    for (int j = 0; j < HGV_NP; j++)
+        fprintf(f, ",%.12g", path_multiplier(s, k, j));
+    for (int i = 0; i < HGV_NX; i++)
+        fprintf(f, ",%.12g", r->costate[(size_t)k * HGV_NX + i]);
+    fputc('\n', f);
+}
+
+hgv_status hgv_entry_write_csv(const char *path, const hgv_problem *p, const hgv_entry_solution *s,
+                               hgv_error *err)
+{
+    if (!path || !p || !s || s->r.npoints < 1 || !s->path)
+        return hgv_error_set(err, HGV_ERR_INPUT, __func__, "no solution to write");
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the trajectory CSV");
+    csv_header(f, p);
+    for (int k = 0; k < s->r.npoints; k++)
+        csv_row(f, p, s, k);
+    int bad = ferror(f);
+    bad |= fclose(f) != 0;
+    hgv_status st = bad ? hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the trajectory CSV")
+                        : hgv_report_write_file(path, buf, len, err);
+    free(buf);
+    return st;
+}

@@ -1,0 +1,163 @@
+/* The re-entry solve driver (entry.h): set up the OCP, transcribe, guess,
+ * run Ipopt, evaluate the path quantities at every collocation point and
+ * recheck the solution with the RK4 simulator. */
+#include "hgvopt/entry.h"
+#include "base/alloc.h"
+#include "entry/entry_diagnose.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void hgv_entry_options_default(const hgv_problem *p, hgv_entry_options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->method = p->method;
+    o->intervals = p->intervals;
+    o->scaling = HGV_ENTRY_SCALE_VARIABLE; /* 3-7x fewer iterations (entry.h) */
+    o->guess = p->guess;
+    o->recheck = 1;
+    o->mesh_tolerance = p->mesh_tolerance;
+    o->mesh_max_passes = p->mesh_max_passes;
+    o->mesh_max_intervals = p->mesh_max_intervals;
+    o->coarse_intervals = p->coarse_intervals;
+}
+
+void hgv_entry_solution_free(hgv_entry_solution *s)
+{
+    if (!s) return;
+    hgv_colloc_result_free(&s->r);
+    hgv_free(s->path);
+    s->path = NULL;
+}
+
+/* All three path quantities at every collocation point, their peaks, the
+ * final ranges and the objective in its natural sign. */
+static hgv_status derive(const hgv_problem *p, const hgv_entry *e, hgv_entry_solution *s, hgv_error *err)
+{
+    const hgv_colloc_result *r = &s->r;
+    s->path = hgv_malloc(sizeof(double) * (size_t)r->npoints * HGV_NP);
+    if (!s->path) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_entry_solve", "no memory for path values");
+    for (int q = 0; q < HGV_NP; q++) {
+        s->peak[q] = -INFINITY;
+        s->limit[q] = hgv_entry_limit(p, q);
+    }
+    for (int k = 0; k < r->npoints; k++) {
+        double f[HGV_NX], *q = s->path + (size_t)k * HGV_NP;
+        hgv_dynamics_eval_d(&p->model, r->x + (size_t)k * HGV_NX, r->u + (size_t)k * HGV_NU, f, q);
+        for (int j = 0; j < HGV_NP; j++)
+            s->peak[j] = fmax(s->peak[j], q[j]);
+    }
+    const double *xf = r->x + (size_t)(r->npoints - 1) * HGV_NX;
+    hgv_sim_range(&p->model, HGV_SIM_3DOF, e->x0, xf, &s->downrange, &s->crossrange);
+    int maximise = p->objective != HGV_OBJ_MIN_HEAT_LOAD && p->objective != HGV_OBJ_MIN_TIME;
+    s->objective_value = maximise ? -r->objective : r->objective;
+    s->npath = e->npath;
+    for (int j = 0; j < e->npath; j++)
+        s->path_quantity[j] = e->path_quantity[j];
+    return HGV_OK;
+}
+
+/* Footprint objective J = -(cos a downrange + sin a crossrange) (entry.h). */
+static hgv_status set_direction(const hgv_problem *p, double a, hgv_entry *e, hgv_error *err)
+{
+    if ((p->objective != HGV_OBJ_MAX_DOWNRANGE && p->objective != HGV_OBJ_MAX_CROSSRANGE) || !isfinite(a))
+        return hgv_error_set(
+            err, HGV_ERR_INPUT, "hgv_entry_solve",
+            "a range direction needs a finite angle and a max-downrange or max-crossrange objective");
+    e->weight_down = cos(a);
+    e->weight_cross = sin(a);
+    return HGV_OK;
+}
+
+/* The problem's guess, or the warm start of o->warm (entry.h). */
+static hgv_status start_point(const hgv_problem *p, const hgv_entry_options *o, const hgv_entry *e,
+                              hgv_colloc *c, hgv_error *err)
+{
+    const hgv_colloc_result *w = o->warm;
+    if (!w) return hgv_entry_guess(p, e, o->guess, c, err);
+    if (o->warm_multipliers) return hgv_colloc_set_guess_result(c, w, 1, err);
+    if (!w->tau || w->nx != HGV_NX || w->nu != HGV_NU)
+        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_entry_solve",
+                             "the warm start is not an entry solution");
+    return hgv_colloc_set_guess(c, w->tf, w->npoints, w->tau, w->x, w->u, err);
+}
+
+/* Transcribe and guess; *c owned by the caller. */
+static hgv_status prepare(const hgv_problem *p, const hgv_entry_options *o, hgv_entry *e, hgv_colloc **c,
+                          hgv_error *err)
+{
+    hgv_ocp ocp;
+    hgv_status st = hgv_entry_setup(p, o->scaling, e, &ocp, err);
+    if (st == HGV_OK && o->has_direction) st = set_direction(p, o->direction, e, err);
+    if (st == HGV_OK) st = hgv_colloc_create(&ocp, o->method, o->intervals, NULL, c, err);
+    if (st == HGV_OK) st = start_point(p, o, e, *c, err);
+    if (st == HGV_OK && o->progress) hgv_colloc_set_progress(*c, o->progress, o->progress_ctx);
+    return st;
+}
+
+static hgv_status recheck(const hgv_problem *p, hgv_entry_solution *s, hgv_error *err)
+{
+    double t0 = now_s();
+    hgv_status st = hgv_recheck_run(p, &s->r, &s->recheck, NULL, err);
+    s->recheck_time_s = now_s() - t0;
+    if (st != HGV_OK) return st;
+    s->has_recheck = 1;
+    if (s->recheck.passed) return HGV_OK;
+    hgv_entry_diagnose_recheck(p, &s->recheck, &s->diagnosis, err);
+    return HGV_ERR_RECHECK;
+}
+
+/* Solve on the first mesh and refine while mesh_tolerance asks for it
+ * (mesh.h); *c ends as the last pass's transcription. A failure gets its
+ * diagnosis (entry.h). */
+static hgv_status solve_nlp(const hgv_problem *p, const hgv_entry_options *o, const hgv_entry *e,
+                            hgv_colloc **c, hgv_entry_solution *s, hgv_error *err)
+{
+    hgv_colloc_sizes sz;
+    hgv_colloc_get_sizes(*c, &sz);
+    hgv_mesh_options mo = {o->mesh_tolerance, o->mesh_max_passes >= 1 ? o->mesh_max_passes : 1,
+                           o->mesh_max_intervals > sz.intervals ? o->mesh_max_intervals : sz.intervals,
+                           o->warm || o->coarse_intervals < 0 ? 0 : o->coarse_intervals};
+    hgv_status st = hgv_mesh_solve(c, &mo, p->solver_options, p->nsolver_options, &s->r, &s->mesh, err);
+    const hgv_mesh_pass *last = s->mesh.npasses > 0 ? &s->mesh.pass[s->mesh.npasses - 1] : NULL;
+    s->solve_status = last ? last->status : st;
+    if (st == HGV_OK || st == HGV_ERR_NOMEM || st == HGV_ERR_INPUT || !last) return st;
+    if (last->status != HGV_OK) return hgv_entry_diagnose_solve(p, e, *c, &s->r, st, &s->diagnosis, err);
+    hgv_entry_diagnose_mesh(&s->mesh, &s->r, st, &s->diagnosis, err);
+    return st;
+}
+
+hgv_status hgv_entry_solve(const hgv_problem *p, const hgv_entry_options *o, hgv_entry_solution *s,
+                           hgv_error *err)
+{
+    if (!p || !o || !s) return hgv_error_set(err, HGV_ERR_INPUT, __func__, "p, o and s are required");
+    memset(s, 0, sizeof *s);
+    s->objective = p->objective;
+    hgv_entry *e = hgv_malloc(sizeof *e); /* ocp.ctx: must stay put while c lives */
+    if (!e) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "no memory");
+    hgv_colloc *c = NULL;
+    double t0 = now_s();
+    hgv_status st = hgv_entry_precheck(p, &s->diagnosis, err);
+    if (st == HGV_OK) st = prepare(p, o, e, &c, err);
+    if (st == HGV_OK) st = hgv_entry_check_guess(p, e, c, &s->diagnosis, err);
+    s->setup_time_s = now_s() - t0;
+    if (st == HGV_OK) {
+        st = solve_nlp(p, o, e, &c, s, err);
+        hgv_status dst = s->r.npoints > 0 ? derive(p, e, s, err) : HGV_OK;
+        if (st == HGV_OK || dst == HGV_ERR_NOMEM) st = dst;
+        if (st == HGV_OK && o->recheck) st = recheck(p, s, err);
+    }
+    hgv_colloc_free(&c);
+    hgv_free(e);
+    s->status = st;
+    return st;
+}

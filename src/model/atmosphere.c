@@ -1,0 +1,46 @@
+/* Atmosphere models: exponential and US Standard Atmosphere 1976 (the
+ * density equations are in model_eqs.h). */
+#include "hgvopt/model.h"
+#include "model/model_eqs.h"
+#define HGV_EQS_VALUE 1
+#include "model/model_eqs.h" /* value-only instantiation for constant arguments */
+#undef HGV_EQS_VALUE
+#include "model/ussa76.h"
+
+#include <math.h>
+
+#define R_AIR HGV_R_AIR
+#define GAMMA_AIR HGV_GAMMA_AIR
+
+hgv_jet hgv_atmosphere_density(const hgv_atmosphere *a, hgv_jet h)
+{
+    if (h.n == 0) return hgv_jet_const(atmosphere_density_v(a, h.v));
+    return atmosphere_density_j(a, h);
+}
+
+hgv_jet hgv_atmosphere_sound_speed(const hgv_atmosphere *a, hgv_jet h)
+{
+    if (a->kind == HGV_ATMOSPHERE_USSA76) {
+        hgv_jet t, p, rho;
+        hgv_ussa76_eval(h, &t, &p, &rho);
+        return hgv_jet_sqrt(hgv_jet_scale(t, GAMMA_AIR * R_AIR)); /* a = sqrt(gamma R T) */
+    }
+    (void)h;
+    return hgv_jet_const(sqrt(GAMMA_AIR * HGV_G0 * a->scale_height)); /* isothermal: R T = g0 H */
+}
+
+void hgv_atmosphere_state(const hgv_atmosphere *a, double h, double *temperature,
+                          double *pressure, double *density)
+{
+    if (a->kind == HGV_ATMOSPHERE_USSA76) {
+        hgv_jet t, p, rho;
+        hgv_ussa76_eval(hgv_jet_const(h), &t, &p, &rho);
+        *temperature = t.v;
+        *pressure = p.v;
+        *density = rho.v;
+        return;
+    }
+    *density = hgv_atmosphere_density(a, hgv_jet_const(h)).v;
+    *temperature = HGV_G0 * a->scale_height / R_AIR;
+    *pressure = *density * R_AIR * *temperature;
+}

@@ -1,0 +1,246 @@
+/* hgvopt — the model equations, written once, instantiated twice.
+ *
+ * Every physics formula of the model layer (gravity, atmosphere density,
+ * US76 layers, aerodynamics, heating, the 3-DOF right-hand side and path
+ * quantities) is written here once, in the generic arithmetic below:
+ *   J            the number type
+ *   ADD SUB MUL DIV ADDC SCALE NEG RDIV SQ POWC SQRT EXP SIN COS TAN POLY
+ *   CONST(c)     a constant, VAL(a) the value of a
+ *   FN(name)     the name of the instantiated function
+ * A translation unit includes this header (it has no include guard) once
+ * per instantiation:
+ *   HGV_EQS_VALUE undefined or 0: J = hgv_jet, the jet operations of
+ *       jet_ops.h, FN(x) = x##_j — exact gradients and Hessians;
+ *   HGV_EQS_VALUE 1: J = double, the value parts of the very same
+ *       operations (jet_value.h), FN(x) = x##_v — the value-only fast path of
+ *       the simulator, bit-identical to the jet path at n = 0.
+ * The public functions (hgv_gravity_accel, hgv_atmosphere_density,
+ * hgv_aero_coefficients, hgv_heating_flux, hgv_ussa76_eval,
+ * hgv_dynamics_eval) are thin wrappers over the _j instantiation;
+ * hgv_dynamics_eval_d calls the _v one. */
+#include "hgvopt/dynamics.h"
+#include "model/jet_value.h"
+#include "model/ussa76.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#if defined(HGV_EQS_VALUE) && HGV_EQS_VALUE
+#define J double
+#define FN(x) x##_v
+#define ADD hgv_val_add
+#define SUB hgv_val_sub
+#define MUL hgv_val_mul
+#define DIV hgv_val_div
+#define ADDC hgv_val_addc
+#define SCALE hgv_val_scale
+#define NEG hgv_val_neg
+#define RDIV hgv_val_rdiv
+#define SQ hgv_val_sq
+#define POWC hgv_val_powc
+#define SQRT sqrt
+#define EXP exp
+#define SIN sin
+#define COS cos
+#define TAN tan
+#define POLY hgv_val_poly
+#define CONST(c) ((double)(c))
+#define VAL(a) (a)
+#else
+#define J hgv_jet
+#define FN(x) x##_j
+#define ADD hgv_jet_add
+#define SUB hgv_jet_sub
+#define MUL hgv_jet_mul
+#define DIV hgv_jet_div
+#define ADDC hgv_jet_addc
+#define SCALE hgv_jet_scale
+#define NEG hgv_jet_neg
+#define RDIV hgv_jet_rdiv
+#define SQ hgv_jet_sq
+#define POWC hgv_jet_powc
+#define SQRT hgv_jet_sqrt
+#define EXP hgv_jet_exp
+#define SIN hgv_jet_sin
+#define COS hgv_jet_cos
+#define TAN hgv_jet_tan
+#define POLY hgv_jet_poly
+#define CONST hgv_jet_const
+#define VAL(a) ((a).v)
+#endif
+
+#ifndef HGV_EQS_CONSTANTS
+#define HGV_EQS_CONSTANTS
+#define HGV_R_AIR 287.053 /* specific gas constant of air [J/(kg K)] */
+#define HGV_GAMMA_AIR 1.4 /* ratio of specific heats */
+/* US76 constants. */
+#define HGV_R_EARTH_GEOPOT 6356766.0 /* r0 for geopotential altitude [m] */
+#define HGV_G0_STD 9.80665           /* [m/s^2] */
+#define HGV_R_STAR 8.31432           /* universal gas constant [J/(mol K)] (1976 value) */
+#define HGV_M0_AIR 0.0289644         /* sea-level molar mass [kg/mol] */
+/* Exact unit conversions for the Shuttle heating formula (English units). */
+#define HGV_SLUG_FT3_IN_KG_M3 515.3788183931961 /* 14.5939029372 kg / 0.028316846592 m^3 */
+#define HGV_FT_IN_M 0.3048
+#define HGV_BTU_FT2S_IN_W_M2 11356.526682226    /* 1055.05585262 J / 0.09290304 m^2 */
+/* Betts, Practical Methods for Optimal Control, 2nd ed., example 6.1;
+ * alpha-hat in degrees: C_L, C_D and the heating factor q_a. */
+static const double hgv_shuttle_cl[2] = {-0.20704, 0.029244};
+static const double hgv_shuttle_cd[3] = {0.07854, -0.61592e-2, 0.621408e-3};
+static const double hgv_shuttle_qa[4] = {1.0672181, -0.19213774e-1, 0.21286289e-3, -0.10117249e-5};
+#endif
+
+/* ---- gravity ------------------------------------------------------------ */
+static inline J FN(gravity_accel)(const hgv_planet *p, J r)
+{
+    if (p->gravity == HGV_GRAVITY_CONSTANT) return CONST(p->g_const);
+    return RDIV(p->mu, SQ(r)); /* g = mu / r^2 */
+}
+
+/* ---- US Standard Atmosphere 1976 (tables and layer search in ussa76.c) --- */
+static inline void FN(ussa76_lower)(J h, J *t, J *p, J *rho)
+{
+    /* Z = r0 h / (r0 + h): geopotential altitude */
+    J z = DIV(SCALE(h, HGV_R_EARTH_GEOPOT), ADDC(h, HGV_R_EARTH_GEOPOT));
+    const double *l = hgv_ussa76_layer(VAL(z));
+    double zb = l[0], tb = l[1], lb = l[2], pb = l[3];
+    J dz = ADDC(z, -zb);
+    double c = HGV_G0_STD * HGV_M0_AIR / HGV_R_STAR; /* g0 M0 / R* [K/m] */
+    *t = ADDC(SCALE(dz, lb), tb);
+    if (lb != 0.0) /* p = pb (Tb / T)^(g0 M0 / (R* L)) */
+        *p = SCALE(POWC(SCALE(*t, 1.0 / tb), -c / lb), pb);
+    else /* p = pb exp(-g0 M0 (Z - Zb) / (R* Tb)) */
+        *p = SCALE(EXP(SCALE(dz, -c / tb)), pb);
+    *rho = DIV(SCALE(*p, HGV_M0_AIR / HGV_R_STAR), *t); /* rho = p M0 / (R* T) */
+}
+
+static inline void FN(ussa76_upper)(J h, J *t, J *p, J *rho)
+{
+    const double *s = hgv_ussa76_upper_row(VAL(h)); /* rows {h, rho, T}, s and s + 3 */
+    double h0 = s[0], h1 = s[3];
+    double slope = log(s[4] / s[1]) / (h1 - h0); /* -1/H of the segment */
+    J dh = ADDC(h, -h0);
+    *rho = SCALE(EXP(SCALE(dh, slope)), s[1]);
+    double tslope = (s[5] - s[2]) / (h1 - h0);
+    if (VAL(h) > h1) tslope = 0.0; /* isothermal beyond the table */
+    *t = ADDC(SCALE(dh, tslope), s[2]);
+    *p = MUL(SCALE(*rho, HGV_R_STAR / HGV_M0_AIR), *t); /* ideal gas, M0 */
+}
+
+static inline void FN(ussa76_eval)(J h, J *t, J *p, J *rho)
+{
+    if (VAL(h) < HGV_USSA76_UPPER_BASE)
+        FN(ussa76_lower)(h, t, p, rho);
+    else
+        FN(ussa76_upper)(h, t, p, rho);
+}
+
+/* ---- atmosphere density ------------------------------------------------- */
+static inline J FN(atmosphere_density)(const hgv_atmosphere *a, J h)
+{
+    if (a->kind == HGV_ATMOSPHERE_USSA76) {
+        J t, p, rho;
+        FN(ussa76_eval)(h, &t, &p, &rho);
+        return rho;
+    }
+    return SCALE(EXP(SCALE(h, -1.0 / a->scale_height)), a->rho0); /* rho0 e^(-h/H) */
+}
+
+/* ---- aerodynamics ------------------------------------------------------- */
+static inline void FN(aero_coefficients)(const hgv_aero *a, J u, J *cl, J *cd)
+{
+    switch (a->kind) {
+    case HGV_AERO_CONSTANT_LD:
+        *cl = u;
+        *cd = SCALE(u, 1.0 / a->lift_to_drag); /* C_D = C_L / (L/D) */
+        break;
+    case HGV_AERO_POLAR:
+        *cl = u;
+        *cd = ADDC(SCALE(SQ(u), a->k), a->cd0); /* C_D0 + K C_L^2 */
+        break;
+    case HGV_AERO_SHUTTLE:
+    default: {
+        J deg = SCALE(u, 180.0 / M_PI);
+        *cl = POLY(deg, hgv_shuttle_cl, 1);
+        *cd = POLY(deg, hgv_shuttle_cd, 2);
+        break;
+    }
+    }
+}
+
+/* ---- heating ------------------------------------------------------------ */
+static inline J FN(shuttle_flux)(J rho, J v, J alpha)
+{
+    /* q_r = 17700 sqrt(rho) (1e-4 V)^3.07 [BTU/ft^2/s], rho in slug/ft^3, V in ft/s */
+    J rho_e = SCALE(rho, 1.0 / HGV_SLUG_FT3_IN_KG_M3);
+    J v_e = SCALE(v, 1e-4 / HGV_FT_IN_M);
+    J qr = SCALE(MUL(SQRT(rho_e), POWC(v_e, 3.07)), 17700.0);
+    J qa = POLY(SCALE(alpha, 180.0 / M_PI), hgv_shuttle_qa, 3);
+    return SCALE(MUL(qa, qr), HGV_BTU_FT2S_IN_W_M2);
+}
+
+static inline J FN(heating_flux)(const hgv_heating *h, J rho, J v, J alpha)
+{
+    if (h->kind == HGV_HEATING_SHUTTLE) return FN(shuttle_flux)(rho, v, alpha);
+    /* Sutton-Graves: q = k sqrt(rho / R_n) V^3 */
+    J s = SQRT(SCALE(rho, 1.0 / h->nose_radius));
+    return SCALE(MUL(s, POWC(v, 3.0)), h->k);
+}
+
+/* ---- 3-DOF point-mass dynamics and path quantities (design.md) ---------- */
+static inline void FN(dynamics_eval)(const hgv_model *m, const J x[HGV_NX], const J u[HGV_NU],
+                                     J xdot[HGV_NX], J path[HGV_NP])
+{
+    const hgv_vehicle *veh = &m->vehicle;
+    J r = ADDC(x[HGV_X_H], m->planet.radius); /* r = R + h */
+    J v = x[HGV_X_V];
+    J sg = SIN(x[HGV_X_GAMMA]), cg = COS(x[HGV_X_GAMMA]);
+    J sp = SIN(x[HGV_X_PSI]), cp = COS(x[HGV_X_PSI]);
+    J cphi = COS(x[HGV_X_PHI]), tphi = TAN(x[HGV_X_PHI]);
+    J ss = SIN(u[HGV_U_BANK]), cs = COS(u[HGV_U_BANK]);
+
+    J g = FN(gravity_accel)(&m->planet, r);
+    J rho = FN(atmosphere_density)(&m->atmosphere, x[HGV_X_H]);
+    J qbar = SCALE(MUL(rho, SQ(v)), 0.5); /* q = rho V^2 / 2 */
+    J cl, cd;
+    FN(aero_coefficients)(&veh->aero, u[HGV_U_LIFT], &cl, &cd);
+    J lm = SCALE(MUL(qbar, cl), veh->area / veh->mass); /* L/m = q S C_L / m */
+    J dm = SCALE(MUL(qbar, cd), veh->area / veh->mass); /* D/m */
+    J vcg = MUL(v, cg);
+    J v2r = DIV(SQ(v), r); /* V^2 / r */
+
+    xdot[HGV_X_H] = MUL(v, sg);                                     /* V sin g */
+    xdot[HGV_X_THETA] = DIV(MUL(vcg, cp), MUL(r, cphi));            /* V cos g cos psi / (r cos phi) */
+    xdot[HGV_X_PHI] = DIV(MUL(vcg, sp), r);                         /* V cos g sin psi / r */
+    xdot[HGV_X_V] = NEG(ADD(dm, MUL(g, sg)));                       /* -D/m - g sin g */
+    xdot[HGV_X_GAMMA] = DIV(SUB(MUL(lm, cs), MUL(SUB(g, v2r), cg)), v); /* [L cos s/m - (g - V^2/r) cos g]/V */
+    xdot[HGV_X_PSI] = DIV(SUB(DIV(MUL(lm, ss), cg), MUL(MUL(v2r, cg), MUL(cp, tphi))),
+                          v); /* [L sin s/(m cos g) - V^2/r cos g cos psi tan phi]/V */
+
+    if (!path) return;
+    J alpha = hgv_aero_control_is_alpha(&veh->aero) ? u[HGV_U_LIFT] : CONST(0.0);
+    path[HGV_P_HEAT] = FN(heating_flux)(&veh->heating, rho, v, alpha);
+    path[HGV_P_QBAR] = qbar;
+    /* n = sqrt(L^2 + D^2) / (m g0) */
+    path[HGV_P_LOAD] = SCALE(SQRT(ADD(SQ(lm), SQ(dm))), 1.0 / HGV_G0);
+}
+
+#undef J
+#undef FN
+#undef ADD
+#undef SUB
+#undef MUL
+#undef DIV
+#undef ADDC
+#undef SCALE
+#undef NEG
+#undef RDIV
+#undef SQ
+#undef POWC
+#undef SQRT
+#undef EXP
+#undef SIN
+#undef COS
+#undef TAN
+#undef POLY
+#undef CONST
+#undef VAL

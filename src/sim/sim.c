@@ -1,0 +1,291 @@
+/* The RK4 forward simulator: the 3-DOF point-mass model of dynamics.h with
+ * the last step landed on the stop event, and dispatch to the source paper's
+ * simplified model (paper.c). */
+#include "hgvopt/sim.h"
+#include "sim/paper.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+
+#define BISECT_MAX 200 /* bisection halvings of the last step (needs ~53) */
+
+typedef struct {
+    const hgv_model *m;
+    hgv_control_fn law;
+    void *ctx;
+} sim_sys;
+
+const char *hgv_stop_reason_str(hgv_stop_reason r)
+{
+    switch (r) {
+    case HGV_STOP_NONE:
+        return "none";
+    case HGV_STOP_ALTITUDE:
+        return "altitude floor";
+    case HGV_STOP_VELOCITY:
+        return "speed floor";
+    case HGV_STOP_TIME:
+        return "time limit";
+    }
+    return "unknown";
+}
+
+hgv_sim_options hgv_sim_options_from_problem(const hgv_problem *p)
+{
+    hgv_sim_options o;
+    o.model = p->sim_model;
+    o.step = p->sim_step;
+    o.max_time = p->sim_max_time;
+    o.min_altitude = p->sim_min_altitude;
+    o.min_velocity = p->sim_min_velocity;
+    o.record_every = 1;
+    return o;
+}
+
+/* ---- case model and ranges ---------------------------------------------- */
+
+static hgv_status case_error(const hgv_problem *p, const hgv_case *c, const char *field, const char *why,
+                             hgv_error *err)
+{
+    char key[96];
+    snprintf(key, sizeof key, "case.%s.%s", c->name, field); /* as the parser names case keys */
+    return hgv_error_set_at(err, HGV_ERR_INPUT, "hgv_sim_case_model", p->file, c->line, key, "%s", why);
+}
+
+hgv_status hgv_sim_case_model(const hgv_problem *p, int icase, hgv_model *m, hgv_error *err)
+{
+    if (!p || !m || icase < 0 || icase >= p->ncases)
+        return hgv_error_set(err, HGV_ERR_INPUT, __func__, "no case number %d", icase);
+    const hgv_case *c = &p->cases[icase];
+    *m = p->model;
+    if (!isnan(c->lift_to_drag)) {
+        if (m->vehicle.aero.kind != HGV_AERO_CONSTANT_LD)
+            return case_error(p, c, "lift_to_drag", "lift_to_drag applies only to aero = constant-ld", err);
+        m->vehicle.aero.lift_to_drag = c->lift_to_drag;
+    }
+    if (!isnan(c->nose_radius)) m->vehicle.heating.nose_radius = c->nose_radius;
+    if (!isnan(c->scale_height)) {
+        if (m->atmosphere.kind != HGV_ATMOSPHERE_EXPONENTIAL)
+            return case_error(p, c, "scale_height", "scale_height applies only to the exponential atmosphere",
+                              err);
+        m->atmosphere.scale_height = c->scale_height;
+    }
+    if (p->sim_model == HGV_SIM_PAPER && m->vehicle.aero.kind != HGV_AERO_CONSTANT_LD)
+        return hgv_error_set_at(
+            err, HGV_ERR_INPUT, __func__, p->file, 0, "vehicle.aero",
+            "simulate model = paper needs aero = constant-ld (the paper's C_D = C_L / LD)");
+    return HGV_OK;
+}
+
+void hgv_sim_range(const hgv_model *m, hgv_sim_model mode, const double x0[HGV_NX], const double x[HGV_NX],
+                   double *downrange, double *crossrange)
+{
+    double R = m->planet.radius;
+    if (mode == HGV_SIM_PAPER) {
+        *downrange = R * (x[HGV_X_THETA] - x0[HGV_X_THETA]); /* R theta */
+        *crossrange = R * (x[HGV_X_PHI] - x0[HGV_X_PHI]);    /* R phi, phi from Eq. 5 */
+        return;
+    }
+    hgv_jet d, c;
+    hgv_range_eval(R, x0[HGV_X_THETA], x0[HGV_X_PHI], x0[HGV_X_PSI], hgv_jet_const(x[HGV_X_THETA]),
+                   hgv_jet_const(x[HGV_X_PHI]), &d, &c);
+    *downrange = d.v;
+    *crossrange = c.v;
+}
+
+/* ---- recording ------------------------------------------------------------ */
+
+hgv_status hgv_sim_record_sample(hgv_trajectory *traj, hgv_sim_result *res, const hgv_sample *s, int keep,
+                                 hgv_error *err)
+{
+    for (int i = 0; i < HGV_NP; i++)
+        if (s->path[i] > res->peak[i]) res->peak[i] = s->path[i];
+    res->final = *s;
+    if (keep && traj) return hgv_trajectory_push(traj, s, err);
+    return HGV_OK;
+}
+
+/* ---- 3-DOF RK4 ------------------------------------------------------------ */
+
+static int all_finite(const double *v, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (!isfinite(v[i])) return 0;
+    return 1;
+}
+
+/* xdot = f(x, law(t, x)). Non-zero when the law fails or f is not finite. */
+static int rhs(const sim_sys *s, double t, const double x[HGV_NX], double xdot[HGV_NX])
+{
+    double u[HGV_NU];
+    if (s->law(s->ctx, s->m, t, x, u)) return 1;
+    hgv_dynamics_eval_d(s->m, x, u, xdot, NULL);
+    return !all_finite(xdot, HGV_NX);
+}
+
+/* One classical RK4 step of length dt from (t, x) into xn (x untouched):
+ * xn = x + dt/6 (k1 + 2 k2 + 2 k3 + k4). Stack memory only. */
+static int rk4_step(const sim_sys *s, double t, const double x[HGV_NX], double dt, double xn[HGV_NX])
+{
+    double k1[HGV_NX], k2[HGV_NX], k3[HGV_NX], k4[HGV_NX], tmp[HGV_NX];
+    if (rhs(s, t, x, k1)) return 1;
+    for (int i = 0; i < HGV_NX; i++)
+        tmp[i] = x[i] + 0.5 * dt * k1[i];
+    if (rhs(s, t + 0.5 * dt, tmp, k2)) return 1;
+    for (int i = 0; i < HGV_NX; i++)
+        tmp[i] = x[i] + 0.5 * dt * k2[i];
+    if (rhs(s, t + 0.5 * dt, tmp, k3)) return 1;
+    for (int i = 0; i < HGV_NX; i++)
+        tmp[i] = x[i] + dt * k3[i];
+    if (rhs(s, t + dt, tmp, k4)) return 1;
+    for (int i = 0; i < HGV_NX; i++)
+        xn[i] = x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    return !all_finite(xn, HGV_NX);
+}
+
+/* Sample at (t, x): control from the law, path quantities from the model. */
+static int make_sample(const sim_sys *s, double t, const double x[HGV_NX], hgv_sample *smp)
+{
+    double xdot[HGV_NX];
+    smp->t = t;
+    for (int i = 0; i < HGV_NX; i++)
+        smp->x[i] = x[i];
+    if (s->law(s->ctx, s->m, t, x, smp->u)) return 1;
+    hgv_dynamics_eval_d(s->m, x, smp->u, xdot, smp->path);
+    return !all_finite(smp->path, HGV_NP);
+}
+
+/* Event function: min(h - h_floor, V - V_floor) [m or m/s]; the flight
+ * stops when it is <= 0. Either term reaches 0 first, so the min has its
+ * root where the first event happens, whatever the units. */
+static double event_value(const hgv_sim_options *o, const double x[HGV_NX])
+{
+    return fmin(x[HGV_X_H] - o->min_altitude, x[HGV_X_V] - o->min_velocity);
+}
+
+static hgv_stop_reason event_reason(const hgv_sim_options *o, const double x[HGV_NX])
+{
+    if (x[HGV_X_H] <= o->min_altitude) return HGV_STOP_ALTITUDE;
+    if (x[HGV_X_V] <= o->min_velocity) return HGV_STOP_VELOCITY;
+    return HGV_STOP_NONE;
+}
+
+/* The step from (t, x) crossed the event somewhere in (0, *dt]. Bisect on
+ * the step length tau: event(RK4(x, tau)) > 0 at lo, <= 0 at hi, until the
+ * bracket is a few ulps wide; return hi's state in xn and hi in *dt. The
+ * final state then lies on the event to |d event/dt| * 4 eps dt, i.e.
+ * ~1e-13 m for a 1 km/s sink rate and a 0.5 s step. */
+static int land_on_event(const sim_sys *s, const hgv_sim_options *o, double t, const double x[HGV_NX],
+                         double *dt, double xn[HGV_NX])
+{
+    double lo = 0.0, hi = *dt, xm[HGV_NX];
+    for (int it = 0; it < BISECT_MAX && hi - lo > 4.0 * DBL_EPSILON * hi; it++) {
+        double mid = 0.5 * (lo + hi);
+        if (rk4_step(s, t, x, mid, xm)) return 1;
+        if (event_value(o, xm) <= 0.0) {
+            hi = mid;
+            for (int i = 0; i < HGV_NX; i++)
+                xn[i] = xm[i];
+        } else {
+            lo = mid;
+        }
+    }
+    *dt = hi;
+    return 0;
+}
+
+/* The length of step number k (0-based) from t: the nominal step, cut so
+ * that the grid t_k = k step stops exactly at max_time. *last is set when
+ * this step reaches max_time. */
+static double step_length(const hgv_sim_options *o, long k, double t, int *last)
+{
+    double tn = (double)(k + 1) * o->step;
+    *last = tn >= o->max_time - 1e-9 * o->step; /* within rounding of the grid */
+    if (*last) tn = o->max_time;
+    return tn - t;
+}
+
+static hgv_status eval_error(hgv_error *err, double t)
+{
+    return hgv_error_set(err, HGV_ERR_EVAL, "hgv_sim_run",
+                         "the control law failed or the 3-DOF state became non-finite near t = %g s", t);
+}
+
+/* Record sample k at (t, x): into res always, into traj when due. */
+static hgv_status record(const sim_sys *s, const hgv_sim_options *o, long k, double t, const double x[HGV_NX],
+                         int last, hgv_trajectory *traj, hgv_sim_result *res, hgv_error *err)
+{
+    hgv_sample smp;
+    if (make_sample(s, t, x, &smp)) return eval_error(err, t);
+    return hgv_sim_record_sample(traj, res, &smp, last || k % o->record_every == 0, err);
+}
+
+static hgv_status run_3dof(const sim_sys *s, const hgv_sim_options *o, const double x0[HGV_NX],
+                           hgv_trajectory *traj, hgv_sim_result *res, hgv_error *err)
+{
+    double x[HGV_NX], xn[HGV_NX], t = 0.0;
+    for (int i = 0; i < HGV_NX; i++)
+        x[i] = x0[i];
+    hgv_stop_reason why = event_reason(o, x);
+    if (why == HGV_STOP_NONE && o->max_time <= 0.0) why = HGV_STOP_TIME;
+    hgv_status st = record(s, o, 0, t, x, why != HGV_STOP_NONE, traj, res, err);
+    for (long k = 0; st == HGV_OK && why == HGV_STOP_NONE; k++) {
+        int last;
+        double dt = step_length(o, k, t, &last);
+        if (rk4_step(s, t, x, dt, xn)) return eval_error(err, t);
+        if (event_value(o, xn) <= 0.0) {
+            if (land_on_event(s, o, t, x, &dt, xn)) return eval_error(err, t);
+            why = event_reason(o, xn);
+            if (why == HGV_STOP_NONE) why = HGV_STOP_ALTITUDE; /* unreachable: hi satisfies the event */
+            t += dt;
+        } else {
+            why = last ? HGV_STOP_TIME : HGV_STOP_NONE;
+            t = last ? o->max_time : (double)(k + 1) * o->step;
+        }
+        for (int i = 0; i < HGV_NX; i++)
+            x[i] = xn[i];
+        res->steps = (int)(k + 1);
+        st = record(s, o, k + 1, t, x, why != HGV_STOP_NONE, traj, res, err);
+    }
+    res->reason = why;
+    return st;
+}
+
+/* ---- entry point -------------------------------------------------------- */
+
+static hgv_status check_args(const hgv_model *m, const hgv_sim_options *o, const double x0[HGV_NX],
+                             hgv_control_fn law, hgv_error *err)
+{
+    if (!m || !o || !x0 || !law)
+        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run", "model, options, x0 and law are required");
+    if (!(o->step > 0.0) || !isfinite(o->step))
+        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run", "step must be positive (got %g s)", o->step);
+    if (!isfinite(o->max_time) || isnan(o->min_altitude) || isnan(o->min_velocity))
+        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run", "max_time must be finite, floors not NaN");
+    if (o->record_every < 1)
+        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run", "record_every must be >= 1");
+    if (!all_finite(x0, HGV_NX))
+        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run", "the initial state is not finite");
+    if (o->model == HGV_SIM_PAPER && m->vehicle.aero.kind != HGV_AERO_CONSTANT_LD)
+        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run", "paper mode needs a constant-L/D aero model");
+    return HGV_OK;
+}
+
+hgv_status hgv_sim_run(const hgv_model *m, const hgv_sim_options *o, const double x0[HGV_NX],
+                       hgv_control_fn law, void *law_ctx, hgv_trajectory *traj, hgv_sim_result *res,
+                       hgv_error *err)
+{
+    hgv_sim_result local;
+    hgv_status st = check_args(m, o, x0, law, err);
+    if (st != HGV_OK) return st;
+    if (!res) res = &local;
+    res->reason = HGV_STOP_NONE;
+    res->steps = 0;
+    for (int i = 0; i < HGV_NP; i++)
+        res->peak[i] = -INFINITY;
+    if (traj) hgv_trajectory_clear(traj);
+    if (o->model == HGV_SIM_PAPER) return hgv_paper_run(m, o, x0, law, law_ctx, traj, res, err);
+    sim_sys s = {m, law, law_ctx};
+    return run_3dof(&s, o, x0, traj, res, err);
+}
