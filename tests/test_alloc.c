@@ -218,7 +218,7 @@ static hgv_status do_sim(void)
 {
     hgv_trajectory tr = {0, 0, NULL};
     hgv_sim_result res;
-    hgv_status st = hgv_sim_run(&sim_model, &sim_opts, prob.x0, sim_law->fn, &prob, &tr, &res, &sim_err);
+    hgv_status st = hgv_sim_run(&sim_model, &sim_opts, prob.x0, sim_law->fn, (hgv_law_context[]){hgv_problem_law_context(&prob)}, &tr, &res, &sim_err);
     if (st == HGV_OK) sim_samples = tr.n;
     hgv_trajectory_free(&tr);
     return st;
@@ -233,8 +233,8 @@ static void test_sim_nomem(void **state)
     while (c < prob.ncases && strcmp(prob.cases[c].name, "glide"))
         c++;
     assert_true(c < prob.ncases);
-    assert_int_equal(hgv_sim_case_model(&prob, c, &sim_model, &err), HGV_OK);
-    sim_opts = hgv_sim_options_from_problem(&prob);
+    assert_int_equal(hgv_problem_case_model(&prob, c, &sim_model, &err), HGV_OK);
+    sim_opts = hgv_problem_sim_options(&prob);
     sim_law = hgv_law_find(prob.cases[c].law);
     assert_non_null(sim_law);
     /* one sample per 0.5 s step for a flight of minutes: hundreds of

@@ -153,7 +153,7 @@ static void test_load_factor_at_entry(void **state)
     hgv_entry_solution_free(&s);
     hgv_entry_diagnosis d;
     hgv_error err;
-    p->load_factor_max = 1.01 * n0;
+    p->limit[HGV_P_LOAD] = 1.01 * n0;
     assert_int_equal(hgv_entry_precheck(p, &d, &err), HGV_ERR_INFEASIBLE);
     has(d.message, "final conditions force the load factor");
     double nf = 0.5 * rho_at(25e3) * 1500.0 * 1500.0 * 4.0 * 0.05 / (1500.0 * 9.80665);
@@ -329,9 +329,9 @@ static void test_recheck_failures(void **state)
     assert_string_equal(s.diagnosis.constraint, "heat flux");
     has(err.message, "the re-flown heat flux reaches ");
     assert_true(s.diagnosis.time > 0.0 && s.diagnosis.time < s.r.tf);
-    assert_true(s.diagnosis.value > p->heat_flux_max &&
+    assert_true(s.diagnosis.value > p->limit[HGV_P_HEAT] &&
                 fabs(s.diagnosis.value - s.recheck.peak[HGV_P_HEAT]) < 1e-9);
-    assert_true(s.diagnosis.excess / p->heat_flux_max > 1e-6 && s.diagnosis.excess / p->heat_flux_max < 0.01);
+    assert_true(s.diagnosis.excess / p->limit[HGV_P_HEAT] > 1e-6 && s.diagnosis.excess / p->limit[HGV_P_HEAT] < 0.01);
     hgv_entry_solution_free(&s);
     free(p);
 }

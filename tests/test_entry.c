@@ -285,7 +285,7 @@ static void test_guess_law(void **state)
     hgv_colloc_get_sizes(c, &sz);
     double *z = malloc(sizeof(double) * (size_t)sz.nvars);
     hgv_colloc_get_guess(c, z);
-    hgv_sim_options so = hgv_sim_options_from_problem(p);
+    hgv_sim_options so = hgv_problem_sim_options(p);
     so.model = HGV_SIM_3DOF;
     so.min_altitude = 25e3;
     so.min_velocity = 1500.0;
@@ -293,7 +293,7 @@ static void test_guess_law(void **state)
     hgv_sim_result res;
     p->sim_model = HGV_SIM_3DOF;
     assert_int_equal(
-        hgv_sim_run(&p->model, &so, p->x0, hgv_law_find("glide-damped")->fn, p, NULL, &res, &err), HGV_OK);
+        hgv_sim_run(&p->model, &so, p->x0, hgv_law_find("glide-damped")->fn, (hgv_law_context[]){hgv_problem_law_context(p)}, NULL, &res, &err), HGV_OK);
     double tf = z[sz.nvars - 1] * o.t_scale;
     assert_true(fabs(tf - res.final.t) < 1e-9 * res.final.t);
     const double *last = z + (size_t)(sz.npoints - 1) * 8;
@@ -401,7 +401,7 @@ static void test_path_limits(void **state)
     for (int i = 0; i < 2; i++) {
         hgv_problem *p = load(files[i]);
         check_limits(p, 0);
-        p->heat_flux_max = tight[i];
+        p->limit[HGV_P_HEAT] = tight[i];
         check_limits(p, 1);
         free(p);
     }

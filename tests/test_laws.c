@@ -41,7 +41,7 @@ static void eval(const char *name, hgv_problem *p, double t, const double x[HGV_
 {
     const hgv_law *l = hgv_law_find(name);
     assert_non_null(l);
-    assert_int_equal(l->fn(p, &p->model, t, x, u), 0);
+    assert_int_equal(l->fn((hgv_law_context[]){hgv_problem_law_context(p)}, &p->model, t, x, u), 0);
 }
 
 /* Hand formula: C_L,eq = m (g - V^2/r) cos(gamma) / (q S) with g = mu/r^2,
@@ -229,11 +229,11 @@ static void test_glide_damped_is_stable(void **state)
     (void)state;
     hgv_problem p;
     a1_problem(&p);
-    hgv_sim_options o = hgv_sim_options_from_problem(&p);
+    hgv_sim_options o = hgv_problem_sim_options(&p);
     hgv_trajectory tr = {0};
     hgv_sim_result r;
     hgv_error err;
-    assert_int_equal(hgv_sim_run(&p.model, &o, p.x0, hgv_law_find("glide-damped")->fn, &p, &tr, &r, &err),
+    assert_int_equal(hgv_sim_run(&p.model, &o, p.x0, hgv_law_find("glide-damped")->fn, (hgv_law_context[]){hgv_problem_law_context(&p)}, &tr, &r, &err),
                      HGV_OK);
     assert_true(r.final.t > 1500.0);
     int n = 0;
@@ -251,7 +251,7 @@ static void test_glide_damped_is_stable(void **state)
     print_message("glide-damped: worst |gamma / gamma_ref - 1| = %.4f over %d samples\n", worst, n);
     assert_true(n > 1500);
     assert_true(worst < 0.10);
-    assert_int_equal(hgv_sim_run(&p.model, &o, p.x0, hgv_law_find("glide")->fn, &p, NULL, &r, &err), HGV_OK);
+    assert_int_equal(hgv_sim_run(&p.model, &o, p.x0, hgv_law_find("glide")->fn, (hgv_law_context[]){hgv_problem_law_context(&p)}, NULL, &r, &err), HGV_OK);
     assert_true(r.final.t < 500.0);
     hgv_trajectory_free(&tr);
 }

@@ -51,7 +51,7 @@ static void paper_problem(hgv_problem *p)
     p->sim_max_time = 1800.0;
     p->sim_min_altitude = 0.0;
     p->sim_min_velocity = 500.0;
-    p->heat_flux_max = p->dynamic_pressure_max = p->load_factor_max = INFINITY;
+    p->limit[HGV_P_HEAT] = p->limit[HGV_P_QBAR] = p->limit[HGV_P_LOAD] = INFINITY;
 }
 
 /* ---- 1. the independent reference ------------------------------------------
@@ -176,12 +176,12 @@ static hgv_sim_result lib_fly(const ref_case *c, hgv_model *m_out)
     cs->lift_to_drag = c->ld, cs->nose_radius = c->rn, cs->scale_height = c->H;
     hgv_model m;
     hgv_error err;
-    assert_int_equal(hgv_sim_case_model(&p, 0, &m, &err), HGV_OK);
-    hgv_sim_options o = hgv_sim_options_from_problem(&p);
+    assert_int_equal(hgv_problem_case_model(&p, 0, &m, &err), HGV_OK);
+    hgv_sim_options o = hgv_problem_sim_options(&p);
     hgv_sim_result r;
     const hgv_law *law = hgv_law_find(cs->law);
     assert_non_null(law);
-    assert_int_equal(hgv_sim_run(&m, &o, p.x0, law->fn, &p, NULL, &r, &err), HGV_OK);
+    assert_int_equal(hgv_sim_run(&m, &o, p.x0, law->fn, (hgv_law_context[]){hgv_problem_law_context(&p)}, NULL, &r, &err), HGV_OK);
     if (m_out) *m_out = m;
     return r;
 }
@@ -252,11 +252,11 @@ static void test_ballistic_allen_eggers(void **state)
     p.model.planet.g_const = 0.0;
     p.model.planet.radius = 1e15;
     p.x0[HGV_X_GAMMA] = -10.0 * DEG;
-    hgv_sim_options o = hgv_sim_options_from_problem(&p);
+    hgv_sim_options o = hgv_problem_sim_options(&p);
     hgv_trajectory tr = {0};
     hgv_sim_result r;
     hgv_error err;
-    assert_int_equal(hgv_sim_run(&p.model, &o, p.x0, hgv_law_find("ballistic")->fn, &p, &tr, &r, &err),
+    assert_int_equal(hgv_sim_run(&p.model, &o, p.x0, hgv_law_find("ballistic")->fn, (hgv_law_context[]){hgv_problem_law_context(&p)}, &tr, &r, &err),
                      HGV_OK);
     assert_int_equal(r.reason, HGV_STOP_VELOCITY);
     double sg = sin(-10.0 * DEG), c = 0.1 * 4.0 * 1.225 * 7500.0 / (2.0 * 1500.0 * sg), worst = 0.0;
@@ -282,11 +282,11 @@ static void test_glide_freezes_gamma(void **state)
     (void)state;
     hgv_problem p;
     paper_problem(&p);
-    hgv_sim_options o = hgv_sim_options_from_problem(&p);
+    hgv_sim_options o = hgv_problem_sim_options(&p);
     hgv_trajectory tr = {0};
     hgv_sim_result r;
     hgv_error err;
-    assert_int_equal(hgv_sim_run(&p.model, &o, p.x0, hgv_law_find("glide")->fn, &p, &tr, &r, &err), HGV_OK);
+    assert_int_equal(hgv_sim_run(&p.model, &o, p.x0, hgv_law_find("glide")->fn, (hgv_law_context[]){hgv_problem_law_context(&p)}, &tr, &r, &err), HGV_OK);
     int frozen = 0;
     for (int i = 1; i < tr.n; i++) {
         double c0 = tr.s[i - 1].u[HGV_U_LIFT], c1 = tr.s[i].u[HGV_U_LIFT];
@@ -311,12 +311,12 @@ static void test_loop_structure(void **state)
     (void)state;
     hgv_problem p;
     paper_problem(&p);
-    hgv_sim_options o = hgv_sim_options_from_problem(&p);
+    hgv_sim_options o = hgv_problem_sim_options(&p);
     hgv_trajectory tr = {0};
     hgv_sim_result r;
     hgv_error err;
     for (const char *const *l = law_name; l < law_name + 6; l++) {
-        assert_int_equal(hgv_sim_run(&p.model, &o, p.x0, hgv_law_find(*l)->fn, &p, &tr, &r, &err), HGV_OK);
+        assert_int_equal(hgv_sim_run(&p.model, &o, p.x0, hgv_law_find(*l)->fn, (hgv_law_context[]){hgv_problem_law_context(&p)}, &tr, &r, &err), HGV_OK);
         assert_int_equal(tr.n, r.steps + 1);
         for (int i = 0; i < tr.n; i++) {
             const hgv_sample *s = &tr.s[i];
@@ -332,7 +332,7 @@ static void test_loop_structure(void **state)
     }
     /* a flight that outlasts 1800 s ends on the time limit, at exactly 1800 s
      * after 3600 steps (the damped glide keeps flying in the paper's model) */
-    assert_int_equal(hgv_sim_run(&p.model, &o, p.x0, hgv_law_find("glide-damped")->fn, &p, &tr, &r, &err),
+    assert_int_equal(hgv_sim_run(&p.model, &o, p.x0, hgv_law_find("glide-damped")->fn, (hgv_law_context[]){hgv_problem_law_context(&p)}, &tr, &r, &err),
                      HGV_OK);
     assert_int_equal(r.reason, HGV_STOP_TIME);
     assert_true(r.final.t == 1800.0 && tr.s[tr.n - 1].t == 1800.0);

@@ -56,19 +56,17 @@ static int setup(void **state)
         int i = case_index(&f->p, case_names[k]);
         hgv_model m;
         assert_true(i >= 0);
-        assert_int_equal(hgv_sim_case_model(&f->p, i, &m, &err), HGV_OK);
-        hgv_sim_options o = hgv_sim_options_from_problem(&f->p);
+        assert_int_equal(hgv_problem_case_model(&f->p, i, &m, &err), HGV_OK);
+        hgv_sim_options o = hgv_problem_sim_options(&f->p);
         const hgv_law *law = hgv_law_find(f->p.cases[i].law);
         assert_non_null(law);
-        assert_int_equal(hgv_sim_run(&m, &o, f->p.x0, law->fn, &f->p, &f->tr[k], NULL, &err), HGV_OK);
+        assert_int_equal(hgv_sim_run(&m, &o, f->p.x0, law->fn, (hgv_law_context[]){hgv_problem_law_context(&f->p)}, &f->tr[k], NULL, &err), HGV_OK);
         f->s[k] = (hgv_plot_series){case_names[k], &f->tr[k], 0, 0};
     }
     hgv_plot_options_default(&f->o);
     f->o.title = f->p.name;
     f->o.model = &f->p.model;
-    f->o.limit[HGV_P_HEAT] = f->p.heat_flux_max;
-    f->o.limit[HGV_P_QBAR] = f->p.dynamic_pressure_max;
-    f->o.limit[HGV_P_LOAD] = f->p.load_factor_max;
+    memcpy(f->o.limit, f->p.limit, sizeof f->o.limit);
     snprintf(f->dir, sizeof f->dir, "/tmp/hgv_test_plot_XXXXXX");
     assert_non_null(mkdtemp(f->dir));
     *state = f;

@@ -100,9 +100,9 @@ static void test_metric_conversions(void **state)
     assert_true(p->x0[HGV_X_H] == 80000.0);                 /* 80 km: 80 * 1000 is exact */
     assert_true(p->x0[HGV_X_V] == 6500.0);
     assert_rel(p->x0[HGV_X_GAMMA], -0.034906585039886591, CONV_TOL, "-2 deg"); /* -2 pi / 180 */
-    assert_true(p->heat_flux_max == 5e6);
-    assert_true(p->dynamic_pressure_max == 8e4);
-    assert_true(p->load_factor_max == 8.0);
+    assert_true(p->limit[HGV_P_HEAT] == 5e6);
+    assert_true(p->limit[HGV_P_QBAR] == 8e4);
+    assert_true(p->limit[HGV_P_LOAD] == 8.0);
     assert_int_equal(p->ncases, 2);
     assert_string_equal(p->cases[0].name, "glide");
     assert_string_equal(p->cases[0].law, "glide");
@@ -188,9 +188,9 @@ static void test_english_conversions(void **state)
     assert_rel(p->xf[HGV_X_GAMMA].lo, -5.0 * DEG, CONV_TOL, "-5 deg");
     assert_true(isinf(p->xf[HGV_X_PHI].lo) && p->xf[HGV_X_PHI].lo < 0 && isinf(p->xf[HGV_X_PHI].hi));
     /* BTU_IT / ft^2 = 1055.05585262 / 0.09290304 W/m^2 */
-    assert_rel(p->heat_flux_max, 794956.86775588829, CONV_TOL, "70 BTU/ft2/s");
-    assert_rel(p->dynamic_pressure_max, 23940.12949016792, CONV_TOL, "500 psf"); /* lbf / ft^2 */
-    assert_true(isinf(p->load_factor_max));
+    assert_rel(p->limit[HGV_P_HEAT], 794956.86775588829, CONV_TOL, "70 BTU/ft2/s");
+    assert_rel(p->limit[HGV_P_QBAR], 23940.12949016792, CONV_TOL, "500 psf"); /* lbf / ft^2 */
+    assert_true(isinf(p->limit[HGV_P_LOAD]));
     assert_true(p->sim_max_time == 1800.0 && p->sim_min_velocity == 500.0);
     assert_true(p->time_guess == 2000.0);
     /* aero = shuttle: the lift control is alpha, default -90 deg .. 90 deg */
@@ -226,8 +226,8 @@ static void test_defaults(void **state)
         assert_true(p->xf[i].lo == -INFINITY && p->xf[i].hi == INFINITY);
         assert_true(p->xpath[i].lo == -INFINITY && p->xpath[i].hi == INFINITY);
     }
-    assert_true(p->heat_flux_max == INFINITY && p->dynamic_pressure_max == INFINITY &&
-                p->load_factor_max == INFINITY);
+    assert_true(p->limit[HGV_P_HEAT] == INFINITY && p->limit[HGV_P_QBAR] == INFINITY &&
+                p->limit[HGV_P_LOAD] == INFINITY);
     assert_int_equal(p->sim_model, HGV_SIM_3DOF);
     assert_true(p->sim_step == 0.5 && p->sim_max_time == 1800.0);
     assert_true(p->sim_min_altitude == 0.0 && p->sim_min_velocity == 500.0);
@@ -489,7 +489,7 @@ static void test_set_number(void **state)
     parse_ok(hgv_a1);
     hgv_error err;
     assert_int_equal(hgv_problem_set_number(&prob, "limits.heat_flux", 4e6, &err), HGV_OK);
-    assert_true(prob.heat_flux_max == 4e6);
+    assert_true(prob.limit[HGV_P_HEAT] == 4e6);
     assert_int_equal(hgv_problem_set_number(&prob, "vehicle.mass", 1800.0, &err), HGV_OK);
     assert_true(prob.model.vehicle.mass == 1800.0);
     assert_int_equal(hgv_problem_set_number(&prob, "vehicle.nose_radius", 0.6, &err), HGV_OK);

@@ -463,7 +463,7 @@ static void test_bad_params(void **state)
     assert_int_equal(hgv_sens_resolve(p, f->o.scaling, &f->s, constant_ld[0], 1.0, NULL, NULL, NULL, &err),
                      HGV_ERR_INPUT);
     *p = f->p;
-    p->load_factor_max = INFINITY; /* no such limit */
+    p->limit[HGV_P_LOAD] = INFINITY; /* no such limit */
     assert_int_equal(
         hgv_sens_resolve(p, f->o.scaling, &f->s, "limits.load_factor", 8.0, NULL, NULL, NULL, &err),
         HGV_ERR_INPUT);

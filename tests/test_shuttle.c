@@ -110,7 +110,7 @@ static void test_shuttle_heat_limit(void **state)
         x[HGV_X_PHI] * DEG, s.r.tf, s.mesh.stage[0].iterations, s.r.iterations, s.mesh.solve_time_s,
         s.mesh.eval_time_s, s.recheck.path_violation[HGV_P_HEAT]);
     assert_true(s.mesh.nstages == 1 && s.mesh.stages_used);
-    assert_true(fabs(p->heat_flux_max - qmax) < 1e-6 * qmax);
+    assert_true(fabs(p->limit[HGV_P_HEAT] - qmax) < 1e-6 * qmax);
     assert_true(fabs(x[HGV_X_PHI] * DEG - 30.6255) < LAT_TOL);
     assert_true(fabs(s.r.tf - 2198.6) < TF_TOL);
     assert_true(s.mesh.iterations_total <= MAX_ITER);

@@ -60,6 +60,10 @@ typedef struct {
     double weight_down, weight_cross;
 } hgv_entry;
 
+/* The OCP's state, control and final-time bounds for p ([bounds] within
+ * the safety bounds, x(0), x(tf)) into an hgv_ocp_init'ed o. */
+void hgv_entry_state_bounds(const hgv_problem *p, hgv_ocp *o);
+
 /* Fill e and ocp (ocp->ctx = e) from problem p. HGV_ERR_INPUT when p has no
  * [solve] section or its bounds are inconsistent (e.g. the start outside a
  * safety bound). */
@@ -215,10 +219,6 @@ typedef struct {
 hgv_status hgv_entry_solve(const hgv_problem *p, const hgv_entry_options *o, hgv_entry_solution *s,
                            hgv_error *err);
 void hgv_entry_solution_free(hgv_entry_solution *s);
-
-/* The problem's limit on path quantity q (HGV_P_HEAT [W/m^2], HGV_P_QBAR
- * [Pa], HGV_P_LOAD [g0]); INFINITY when none. */
-double hgv_entry_limit(const hgv_problem *p, int q);
 
 /* Unit of objective_value: "m", "s", "m/s" or "J/m2". */
 const char *hgv_entry_objective_unit(hgv_objective o);

@@ -8,6 +8,15 @@
 extern "C" {
 #endif
 
+/* What every law reads besides the model and the state: the bounds it
+ * clips its controls to, and which simulator flies it (paper mode sees
+ * the paper's density floor). A law's ctx is a const hgv_law_context *. */
+typedef struct {
+    hgv_sim_model mode;
+    double lift_min, lift_max; /* lift control: C_L, or alpha [rad] for alpha-controlled aero */
+    double bank_min, bank_max; /* [rad] */
+} hgv_law_context;
+
 typedef struct {
     const char *name;        /* "ballistic", "glide", "glide-damped", "skip",
                                 "bank-constant", "bank-sine", "bank-step" */
@@ -20,8 +29,6 @@ const hgv_law *hgv_law_find(const char *name);
 /* The table of all laws, terminated by an entry with name == NULL. */
 const hgv_law *hgv_law_table(void);
 
-/* Lift-coefficient bound the paper's laws clip to (HGV-A1: C_L <= 0.5). The
- * law context is the problem, for its lift_min / lift_max. */
 
 #ifdef __cplusplus
 }

@@ -26,7 +26,6 @@
 #define HGVOPT_OCP_H
 
 #include "hgvopt/jet.h"
-#include "hgvopt/problem.h" /* hgv_method, hgv_solver_option */
 #include "hgvopt/status.h"
 
 #ifdef __cplusplus
@@ -37,6 +36,26 @@ extern "C" {
 #define HGV_OCP_MAX_END 8   /* end-point constraint functions */
 #define HGV_OCP_NAME_LEN 24
 #define HGV_NLP_NOT_RUN (-1000) /* hgv_colloc_result.ipopt_status when Ipopt did not run */
+#define HGV_NAME_LEN 64         /* names and words: option names, laws, keys */
+#define HGV_OCP_MAX_OPTIONS 32  /* solver options of one solve */
+
+/* The transcription of the dynamics. */
+typedef enum {
+    HGV_METHOD_TRAPEZOIDAL,
+    HGV_METHOD_HERMITE_SIMPSON,      /* free control at each midpoint */
+    HGV_METHOD_HERMITE_SIMPSON_MEAN  /* midpoint control = mean of its nodes */
+} hgv_method;
+
+/* A solver (Ipopt) option by name, as typed by the user. */
+typedef enum { HGV_OPT_INT, HGV_OPT_NUM, HGV_OPT_STR } hgv_opt_type;
+typedef struct {
+    char name[HGV_NAME_LEN];
+    hgv_opt_type type;
+    long ival;
+    double nval;
+    char sval[HGV_NAME_LEN];
+    int line; /* where the user wrote it (0: not from a file) */
+} hgv_solver_option;
 
 /* ---- the problem ---------------------------------------------------------- */
 

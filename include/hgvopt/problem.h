@@ -6,6 +6,9 @@
 #define HGVOPT_PROBLEM_H
 
 #include "hgvopt/dynamics.h"
+#include "hgvopt/ocp.h"
+#include "hgvopt/laws.h"
+#include "hgvopt/sim.h"
 #include "hgvopt/status.h"
 
 #ifdef __cplusplus
@@ -13,19 +16,12 @@ extern "C" {
 #endif
 
 #define HGV_MAX_CASES 64
-#define HGV_MAX_SOLVER_OPTIONS 32
-#define HGV_NAME_LEN 64
+#define HGV_MAX_SOLVER_OPTIONS HGV_OCP_MAX_OPTIONS
 /* Most RK4 steps one flight may take: [simulate] max_time / step and
  * [solve] final_time_max / recheck_step are at most this (so a problem file
  * cannot ask for an endless flight; 1e6 steps is ~10 s and ~100 MB of
  * samples, 280x the paper's 1800 s / 0.5 s). */
 #define HGV_MAX_STEPS 1000000
-
-/* Which equations the simulator integrates. */
-typedef enum {
-    HGV_SIM_3DOF, /* the 3-DOF point-mass model of dynamics.h, with the problem's models */
-    HGV_SIM_PAPER /* the source paper's 5-state simplified simulator, quirks included */
-} hgv_sim_model;
 
 /* One simulation case of [case NAME]: a law, and optional parameter
  * overrides (NAN = keep the problem's baseline). */
@@ -53,23 +49,6 @@ typedef enum {
     HGV_OBJ_MAX_VELOCITY   /* final speed */
 } hgv_objective;
 
-typedef enum {
-    HGV_METHOD_TRAPEZOIDAL,
-    HGV_METHOD_HERMITE_SIMPSON,      /* free control at each midpoint */
-    HGV_METHOD_HERMITE_SIMPSON_MEAN  /* midpoint control = mean of its nodes */
-} hgv_method;
-
-/* An Ipopt option passed through from [ipopt]: by name, as typed in the file. */
-typedef enum { HGV_OPT_INT, HGV_OPT_NUM, HGV_OPT_STR } hgv_opt_type;
-typedef struct {
-    char name[HGV_NAME_LEN];
-    hgv_opt_type type;
-    long ival;
-    double nval;
-    char sval[HGV_NAME_LEN];
-    int line;
-} hgv_solver_option;
-
 typedef struct {
     char file[256];               /* path the problem was read from */
     char name[HGV_NAME_LEN];      /* [problem] name */
@@ -83,9 +62,8 @@ typedef struct {
     hgv_bound xf[HGV_NX];         /* [final] conditions (free when unset) */
     hgv_bound xpath[HGV_NX];      /* [bounds] on the state along the path */
 
-    double heat_flux_max;         /* [limits] [W/m^2]; INFINITY = none */
-    double dynamic_pressure_max;  /* [Pa]; INFINITY = none */
-    double load_factor_max;       /* [g0]; INFINITY = none */
+    double limit[HGV_NP];         /* [limits] by path quantity (HGV_P_*): heat flux [W/m^2],
+                                     dynamic pressure [Pa], load factor [g0]; INFINITY = none */
 
     /* [simulate] */
     hgv_sim_model sim_model;
@@ -145,6 +123,19 @@ hgv_status hgv_problem_parse_number(const hgv_problem *p, const char *key, const
 /* SI unit of numeric key "section.key" ("W/m2", "rad", "g", "" when
  * dimensionless), or NULL for an unknown key. */
 const char *hgv_problem_key_unit(const hgv_problem *p, const char *key);
+
+/* Options of a problem's [simulate] section (record_every = 1). */
+hgv_sim_options hgv_problem_sim_options(const hgv_problem *p);
+
+/* The model case number icase of p flies: p->model with the case's
+ * lift_to_drag / nose_radius / scale_height overrides applied. Returns
+ * HGV_ERR_INPUT (naming the file, the case's line and key) when an override
+ * does not apply to the model (lift_to_drag needs aero = constant-ld,
+ * scale_height an exponential atmosphere) or paper mode lacks constant L/D. */
+hgv_status hgv_problem_case_model(const hgv_problem *p, int icase, hgv_model *m, hgv_error *err);
+
+/* The guidance-law context of p: its control bounds and simulator model. */
+hgv_law_context hgv_problem_law_context(const hgv_problem *p);
 
 /* Names of the objective and method, as written in problem files. */
 const char *hgv_objective_name(hgv_objective o);

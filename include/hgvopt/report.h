@@ -35,7 +35,7 @@ typedef struct {
 } hgv_case_summary;
 
 /* Fill s from one flight of case c with model m (the case's model, see
- * hgv_sim_case_model) starting at p->x0. */
+ * hgv_problem_case_model) starting at p->x0. */
 void hgv_report_summarize(const hgv_problem *p, const hgv_case *c, const hgv_model *m,
                           const hgv_sim_result *res, hgv_case_summary *s);
 

@@ -3,7 +3,6 @@
 #ifndef HGVOPT_SIM_H
 #define HGVOPT_SIM_H
 
-#include "hgvopt/problem.h"
 #include "hgvopt/trajectory.h"
 
 #ifdef __cplusplus
@@ -15,6 +14,12 @@ extern "C" {
  * Returns 0, or non-zero to stop the flight with HGV_ERR_EVAL. */
 typedef int (*hgv_control_fn)(void *ctx, const hgv_model *m, double t, const double x[HGV_NX],
                               double u[HGV_NU]);
+
+/* Which equations the simulator integrates. */
+typedef enum {
+    HGV_SIM_3DOF, /* the 3-DOF point-mass model of dynamics.h */
+    HGV_SIM_PAPER /* the source paper's 5-state simplified simulator, quirks included */
+} hgv_sim_model;
 
 typedef enum {
     HGV_STOP_NONE,
@@ -38,16 +43,6 @@ typedef struct {
     double peak[HGV_NP]; /* maxima over every step (not only recorded samples) */
     hgv_sample final;    /* the last sample (on the stop event in 3-DOF mode) */
 } hgv_sim_result;
-
-/* Options of a problem's [simulate] section (record_every = 1). */
-hgv_sim_options hgv_sim_options_from_problem(const hgv_problem *p);
-
-/* The model case number icase of p flies: p->model with the case's
- * lift_to_drag / nose_radius / scale_height overrides applied. Returns
- * HGV_ERR_INPUT (naming the file, the case's line and key) when an override
- * does not apply to the model (lift_to_drag needs aero = constant-ld,
- * scale_height an exponential atmosphere) or paper mode lacks constant L/D. */
-hgv_status hgv_sim_case_model(const hgv_problem *p, int icase, hgv_model *m, hgv_error *err);
 
 /* Downrange and cross-range [m] of state x relative to the start x0. 3-DOF:
  * hgv_range_eval along the initial great circle (x0's heading). Paper mode:

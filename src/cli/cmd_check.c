@@ -132,15 +132,15 @@ static void describe_limits(para *b, const hgv_problem *p)
     describe_final(b, "latitude", p->xf[HGV_X_PHI], DEG, "deg", &n);
     describe_final(b, "longitude", p->xf[HGV_X_THETA], DEG, "deg", &n);
     if (n) add(b, ".");
-    if (isinf(p->heat_flux_max) && isinf(p->dynamic_pressure_max) && isinf(p->load_factor_max)) {
+    if (isinf(p->limit[HGV_P_HEAT]) && isinf(p->limit[HGV_P_QBAR]) && isinf(p->limit[HGV_P_LOAD])) {
         add(b, " No path limits.");
         return;
     }
     const char *sep = " Limits: ";
-    if (!isinf(p->heat_flux_max)) add(b, "%sq <= %g MW/m2", sep, p->heat_flux_max / 1e6), sep = ", ";
-    if (!isinf(p->dynamic_pressure_max))
-        add(b, "%sqbar <= %g kPa", sep, p->dynamic_pressure_max / 1e3), sep = ", ";
-    if (!isinf(p->load_factor_max)) add(b, "%sn <= %g g", sep, p->load_factor_max);
+    if (!isinf(p->limit[HGV_P_HEAT])) add(b, "%sq <= %g MW/m2", sep, p->limit[HGV_P_HEAT] / 1e6), sep = ", ";
+    if (!isinf(p->limit[HGV_P_QBAR]))
+        add(b, "%sqbar <= %g kPa", sep, p->limit[HGV_P_QBAR] / 1e3), sep = ", ";
+    if (!isinf(p->limit[HGV_P_LOAD])) add(b, "%sn <= %g g", sep, p->limit[HGV_P_LOAD]);
     add(b, ".");
 }
 
@@ -179,7 +179,7 @@ static void describe_runs(para *b, const hgv_problem *p)
 }
 
 /* The input checks `simulate` and `solve` make beyond the parser, by the
- * very functions those commands call: hgv_sim_case_model for every case
+ * very functions those commands call: hgv_problem_case_model for every case
  * (overrides that do not apply, paper mode without constant L/D) and, with
  * [solve], hgv_entry_precheck then hgv_entry_setup (the transcription's
  * bounds), in hgv_entry_solve's order. Only HGV_ERR_INPUT rejects the file;
@@ -191,7 +191,7 @@ static hgv_status check_runs(const hgv_problem *p, hgv_error *note, hgv_error *e
     hgv_error_clear(note);
     for (int c = 0; c < p->ncases; c++) {
         hgv_model m;
-        hgv_status st = hgv_sim_case_model(p, c, &m, err);
+        hgv_status st = hgv_problem_case_model(p, c, &m, err);
         if (st != HGV_OK) return st;
     }
     if (!p->has_solve) return HGV_OK;

@@ -305,9 +305,7 @@ static void choose_options(const plot_args *a, const inputs *in, const hgv_probl
     if (p) o->model = &p->model;
     double from_problem[HGV_NP] = {INFINITY, INFINITY, INFINITY};
     if (p) {
-        from_problem[HGV_P_HEAT] = p->heat_flux_max;
-        from_problem[HGV_P_QBAR] = p->dynamic_pressure_max;
-        from_problem[HGV_P_LOAD] = p->load_factor_max;
+        memcpy(from_problem, p->limit, sizeof p->limit);
     }
     for (int q = 0; q < HGV_NP; q++)
         o->limit[q] = a->problem || isnan(in->limit[q]) ? from_problem[q] : in->limit[q];

@@ -65,7 +65,7 @@ static hgv_status run_case(const hgv_problem *p, int i, hgv_trajectory *tr, hgv_
 {
     const hgv_case *c = &p->cases[i];
     hgv_model m;
-    hgv_status st = hgv_sim_case_model(p, i, &m, err);
+    hgv_status st = hgv_problem_case_model(p, i, &m, err);
     if (st != HGV_OK) return st;
     const hgv_law *law = hgv_law_find(c->law);
     if (!law) {
@@ -74,9 +74,10 @@ static hgv_status run_case(const hgv_problem *p, int i, hgv_trajectory *tr, hgv_
         return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p->file, c->line, key, "unknown law '%s'",
                                 c->law);
     }
-    hgv_sim_options o = hgv_sim_options_from_problem(p);
+    hgv_sim_options o = hgv_problem_sim_options(p);
     hgv_sim_result res;
-    st = hgv_sim_run(&m, &o, p->x0, law->fn, (void *)p, tr, &res, err);
+    hgv_law_context lc = hgv_problem_law_context(p);
+    st = hgv_sim_run(&m, &o, p->x0, law->fn, &lc, tr, &res, err);
     if (st != HGV_OK) return st;
     hgv_report_summarize(p, c, &m, &res, s);
     return HGV_OK;
@@ -89,7 +90,9 @@ static const double limit_unit[HGV_NP] = {1e6, 1e3, 1.0};
 
 static int any_limit(const hgv_problem *p)
 {
-    return isfinite(p->heat_flux_max) || isfinite(p->dynamic_pressure_max) || isfinite(p->load_factor_max);
+    for (int q = 0; q < HGV_NP; q++)
+        if (isfinite(p->limit[q])) return 1;
+    return 0;
 }
 
 static void print_header(const hgv_case_summary *s, int width)
@@ -191,7 +194,7 @@ static hgv_status write_csvs(const sim_args *a, const hgv_problem *p, const hgv_
         char path[1024];
         hgv_model m;
         snprintf(path, sizeof path, "%s/%s.csv", a->csv, p->cases[i].name);
-        st = hgv_sim_case_model(p, i, &m, err);
+        st = hgv_problem_case_model(p, i, &m, err);
         if (st == HGV_OK) st = hgv_report_write_csv(path, &tr[i], &m, p->sim_model, err);
         if (st == HGV_OK) csv_path_for_json(a->json, path, s[i].csv, sizeof s[i].csv);
         if (st == HGV_OK && !a->quiet) printf("wrote %s\n", path);
@@ -215,9 +218,7 @@ static hgv_status write_plots(const sim_args *a, const hgv_problem *p, const hgv
     hgv_plot_options_default(&o);
     o.title = p->name;
     o.model = &p->model;
-    o.limit[HGV_P_HEAT] = p->heat_flux_max;
-    o.limit[HGV_P_QBAR] = p->dynamic_pressure_max;
-    o.limit[HGV_P_LOAD] = p->load_factor_max;
+    memcpy(o.limit, p->limit, sizeof o.limit);
     hgv_status st = hgv_cli_plot_standard(a->plot, HGV_PLOT_PNG, series, p->ncases, &o, a->quiet, err);
     free(series);
     return st;

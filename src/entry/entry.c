@@ -3,7 +3,6 @@
  * [solve] section. Guesses are in entry_guess.c, the solve driver in
  * entry_solve.c. */
 #include "hgvopt/entry.h"
-#include "entry/entry_diagnose.h" /* hgv_entry_state_bounds */
 
 #include <math.h>
 #include <stdio.h>
@@ -89,13 +88,6 @@ static void state_bounds(const hgv_problem *p, hgv_ocp *o)
 
 void hgv_entry_state_bounds(const hgv_problem *p, hgv_ocp *o) { state_bounds(p, o); }
 
-double hgv_entry_limit(const hgv_problem *p, int q)
-{
-    return q == HGV_P_HEAT   ? p->heat_flux_max
-           : q == HGV_P_QBAR ? p->dynamic_pressure_max
-                             : p->load_factor_max;
-}
-
 static const char *path_names[HGV_NP] = {"heat flux", "dynamic pressure", "load factor"};
 
 /* One path constraint c <= limit per finite limit, scaled by the limit. */
@@ -103,7 +95,7 @@ static void path_constraints(const hgv_problem *p, hgv_entry *e, hgv_ocp *o)
 {
     e->npath = 0;
     for (int q = 0; q < HGV_NP; q++) {
-        double lim = hgv_entry_limit(p, q);
+        double lim = p->limit[q];
         if (!isfinite(lim)) continue;
         int j = e->npath++;
         e->path_quantity[j] = q;
@@ -143,7 +135,7 @@ static void reference_scales(const hgv_problem *p, hgv_entry_scaling s, hgv_entr
  * else the flux at the start. */
 static double heat_scale(const hgv_problem *p)
 {
-    if (isfinite(p->heat_flux_max) && p->heat_flux_max > 0.0) return p->heat_flux_max;
+    if (isfinite(p->limit[HGV_P_HEAT]) && p->limit[HGV_P_HEAT] > 0.0) return p->limit[HGV_P_HEAT];
     double u[HGV_NU] = {p->lift_max, 0.0}, f[HGV_NX], q[HGV_NP];
     hgv_dynamics_eval_d(&p->model, p->x0, u, f, q);
     return isfinite(q[HGV_P_HEAT]) && q[HGV_P_HEAT] > 0.0 ? q[HGV_P_HEAT] : 1.0;

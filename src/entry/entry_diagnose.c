@@ -174,7 +174,7 @@ static const char *lift_range(const hgv_problem *p, char *buf, size_t n)
 static hgv_status entry_limits(const hgv_problem *p, hgv_entry_diagnosis *d, hgv_error *err)
 {
     for (int q = 0; q < HGV_NP; q++) {
-        double lim = hgv_entry_limit(p, q), u;
+        double lim = p->limit[q], u;
         if (!isfinite(lim)) continue;
         double v = min_over_lift(p, p->x0, q, &u);
         char sv[32], sl[32], sh[32], sV[32], range[96];
@@ -207,7 +207,7 @@ static hgv_status final_limits(const hgv_problem *p, const hgv_ocp *o, hgv_entry
     x[HGV_X_V] = fmax(o->xf_lo[HGV_X_V], o->x_lo[HGV_X_V]);
     if (!isfinite(x[HGV_X_H])) return HGV_OK;
     for (int q = 0; q < HGV_NP; q++) {
-        double lim = hgv_entry_limit(p, q);
+        double lim = p->limit[q];
         if (!isfinite(lim)) continue;
         double v = min_over_lift(p, x, q, &u);
         if (!isfinite(v) || !(v > lim * (1.0 + REL_SLACK)))
@@ -543,7 +543,7 @@ void hgv_entry_diagnose_recheck(const hgv_problem *p, const hgv_recheck *rc, hgv
         int q = 0;
         for (int j = 1; j < HGV_NP; j++)
             if (rc->path_violation[j] > rc->path_violation[q]) q = j;
-        double lim = hgv_entry_limit(p, q);
+        double lim = p->limit[q];
         f = fields(HGV_DIAG_RECHECK, path_name[q], rc->peak_time[q], rc->peak[q], lim, rc->peak[q] - lim,
                    path_kind[q]);
     }

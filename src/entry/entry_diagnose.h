@@ -1,15 +1,10 @@
-/* Private to the entry optimiser (entry_solve.c, diagnose.c, entry.c): the
+/* Private to the entry optimiser (entry_solve.c, entry_diagnose.c): the
  * failure diagnosis of entry.h ("Failure diagnosis") at each stage of a
  * solve. Each function fills d and rewrites err with the same sentence. */
 #ifndef HGV_DIAGNOSE_H
 #define HGV_DIAGNOSE_H
 
 #include "hgvopt/entry.h"
-
-/* The OCP's state, control and final-time bounds for p (entry.c's
- * state_bounds: [bounds] within the safety bounds, x(0), x(tf)) into an
- * hgv_ocp_init'ed o. */
-void hgv_entry_state_bounds(const hgv_problem *p, hgv_ocp *o);
 
 /* Evaluate the model at every collocation point of c's current guess:
  * HGV_ERR_EVAL naming the first non-finite function, its time and state. */

@@ -91,7 +91,7 @@ hgv_status hgv_entry_guess_straight_line(const hgv_problem *p, const hgv_entry *
  * final-time bound as time limit, stopping at the final targets (entry.h). */
 static hgv_sim_options guess_options(const hgv_problem *p)
 {
-    hgv_sim_options o = hgv_sim_options_from_problem(p);
+    hgv_sim_options o = hgv_problem_sim_options(p);
     o.model = HGV_SIM_3DOF;
     o.record_every = 1;
     o.max_time = p->final_time.hi;
@@ -128,21 +128,17 @@ hgv_status hgv_entry_guess_law(const hgv_problem *p, const char *law, hgv_colloc
         return hgv_error_set_at(
             err, HGV_ERR_INPUT, __func__, p->file, 0, "solve.guess",
             "'%s' is neither straight-line nor a guidance law (hgvopt simulate --list-laws)", law);
-    /* the laws read the problem (lift bounds, which density the simulator
-     * sees): fly them as a 3-DOF problem */
-    hgv_problem *q = hgv_malloc(sizeof *q);
-    if (!q) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "no memory for the problem copy");
-    *q = *p;
-    q->sim_model = HGV_SIM_3DOF;
+    /* the guess flies in the optimiser's model: 3-DOF */
+    hgv_law_context lc = hgv_problem_law_context(p);
+    lc.mode = HGV_SIM_3DOF;
     hgv_sim_options o = guess_options(p);
     hgv_trajectory tr = {0, 0, NULL};
-    hgv_status st = hgv_sim_run(&p->model, &o, p->x0, l->fn, q, &tr, NULL, err);
+    hgv_status st = hgv_sim_run(&p->model, &o, p->x0, l->fn, &lc, &tr, NULL, err);
     if (st == HGV_OK && (tr.n < 2 || !(tr.s[tr.n - 1].t > 0.0)))
         st = hgv_error_set(err, HGV_ERR_INPUT, __func__, "the guess law '%s' does not fly (%d samples)", law,
                            tr.n);
     if (st == HGV_OK) st = table_from_flight(&tr, c, err);
     hgv_trajectory_free(&tr);
-    hgv_free(q);
     return st;
 }
 

@@ -191,7 +191,7 @@ static json_t *summary_json(const hgv_problem *p, const hgv_entry_solution *s)
     if (!ok) json_object_set_new(o, "last_iterate", last_iterate_json(s));
     double lim[HGV_NP];
     for (int q = 0; q < HGV_NP; q++)
-        lim[q] = hgv_entry_limit(p, q);
+        lim[q] = p->limit[q];
     json_object_set_new(o, "limits", path_json(lim, NULL));
     json_object_set_new(o, "recheck", s->has_recheck ? recheck_json(p, &s->recheck) : json_null());
     json_object_set_new(o, "timing", timing_json(s));

@@ -48,7 +48,7 @@ static hgv_status derive(const hgv_problem *p, const hgv_entry *e, hgv_entry_sol
     if (!s->path) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_entry_solve", "no memory for path values");
     for (int q = 0; q < HGV_NP; q++) {
         s->peak[q] = -INFINITY;
-        s->limit[q] = hgv_entry_limit(p, q);
+        s->limit[q] = p->limit[q];
     }
     for (int k = 0; k < r->npoints; k++) {
         double f[HGV_NX], *q = s->path + (size_t)k * HGV_NP;

@@ -1,7 +1,6 @@
 /* The recheck (recheck.h): re-fly an optimal control history with the RK4
  * simulator and compare the final state and the path limits. */
 #include "hgvopt/recheck.h"
-#include "hgvopt/entry.h" /* hgv_entry_limit */
 
 #include <math.h>
 #include <stdio.h>
@@ -46,7 +45,7 @@ static void compare_path(const hgv_problem *p, const hgv_sim_result *res, hgv_re
 {
     rc->max_path_violation = 0.0;
     for (int q = 0; q < HGV_NP; q++) {
-        double lim = hgv_entry_limit(p, q);
+        double lim = p->limit[q];
         rc->peak[q] = res->peak[q];
         rc->path_violation[q] = isfinite(lim) && lim > 0.0 ? fmax(res->peak[q] / lim - 1.0, 0.0) : 0.0;
         rc->max_path_violation = fmax(rc->max_path_violation, rc->path_violation[q]);
@@ -129,6 +128,6 @@ void hgv_recheck_explain(const hgv_problem *p, const hgv_recheck *rc, char *buf,
     snprintf(
         buf, size,
         "the re-flown %s reaches %.4g %s at t = %.3f s, above its limit %.4g %s by %.3g%% (tolerance %.3g%%)",
-        names[q], rc->peak[q] / div[q], units[q], rc->peak_time[q], hgv_entry_limit(p, q) / div[q], units[q],
+        names[q], rc->peak[q] / div[q], units[q], rc->peak_time[q], p->limit[q] / div[q], units[q],
         100.0 * rc->path_violation[q], 100.0 * p->recheck_path_tolerance);
 }

@@ -49,9 +49,7 @@ void hgv_report_summarize(const hgv_problem *p, const hgv_case *c, const hgv_mod
     hgv_sim_range(m, p->sim_model, p->x0, res->final.x, &s->downrange, &s->crossrange);
     for (int i = 0; i < HGV_NP; i++)
         s->peak[i] = res->peak[i];
-    s->limit[HGV_P_HEAT] = p->heat_flux_max;
-    s->limit[HGV_P_QBAR] = p->dynamic_pressure_max;
-    s->limit[HGV_P_LOAD] = p->load_factor_max;
+    memcpy(s->limit, p->limit, sizeof s->limit);
 }
 
 int hgv_report_limit_violated(const hgv_case_summary *s, int i)

@@ -184,9 +184,9 @@ static const key_def keys[] = {
     STATES(FINAL),
     STATES(BOUND),
 
-    NUM(SEC_LIMITS, "heat_flux", HGV_DIM_HEAT_FLUX, C_POS, heat_flux_max, INFINITY),
-    NUM(SEC_LIMITS, "dynamic_pressure", HGV_DIM_PRESSURE, C_POS, dynamic_pressure_max, INFINITY),
-    NUM(SEC_LIMITS, "load_factor", HGV_DIM_LOAD, C_POS, load_factor_max, INFINITY),
+    NUM(SEC_LIMITS, "heat_flux", HGV_DIM_HEAT_FLUX, C_POS, limit[HGV_P_HEAT], INFINITY),
+    NUM(SEC_LIMITS, "dynamic_pressure", HGV_DIM_PRESSURE, C_POS, limit[HGV_P_QBAR], INFINITY),
+    NUM(SEC_LIMITS, "load_factor", HGV_DIM_LOAD, C_POS, limit[HGV_P_LOAD], INFINITY),
 
     ENUM(SEC_SIMULATE, "model", sim_model, sim_words, 0),
     NUM(SEC_SIMULATE, "step", HGV_DIM_TIME, C_POS, sim_step, 0.5),

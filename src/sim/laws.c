@@ -1,6 +1,6 @@
 /* The heuristic guidance laws of the source paper (design.md), plus a
  * stabilised quasi-equilibrium glide (glide-damped). Each is an
- * hgv_control_fn whose context is the const hgv_problem * being flown: the
+ * hgv_control_fn whose context is a const hgv_law_context *: the
  * lift control is clipped to [lift_min, lift_max] and the bank to
  * [bank_min, bank_max]. Density, gravity and aerodynamics come from the
  * shared model layer; in paper mode the density carries the paper's floor,
@@ -23,16 +23,16 @@ static double clip(double v, double lo, double hi)
 }
 
 /* Density [kg/m^3] at h [m] as the flown model sees it. */
-static double law_density(const hgv_problem *p, const hgv_model *m, double h)
+static double law_density(const hgv_law_context *p, const hgv_model *m, double h)
 {
-    if (p->sim_model == HGV_SIM_PAPER) return hgv_paper_density(&m->atmosphere, h);
+    if (p->mode == HGV_SIM_PAPER) return hgv_paper_density(&m->atmosphere, h);
     return hgv_atmosphere_density(&m->atmosphere, hgv_jet_const(h)).v;
 }
 
 /* Lift control giving lift coefficient cl, clipped to [lift_min, lift_max].
  * C_L-controlled aero: u = C_L. Angle-of-attack aero (Shuttle): Newton on
  * C_L(alpha) = cl with the model's own derivative. */
-static double lift_control(const hgv_problem *p, const hgv_model *m, double cl)
+static double lift_control(const hgv_law_context *p, const hgv_model *m, double cl)
 {
     const hgv_aero *a = &m->vehicle.aero;
     if (!hgv_aero_control_is_alpha(a) || !isfinite(cl)) return clip(cl, p->lift_min, p->lift_max);
@@ -51,7 +51,7 @@ static double lift_control(const hgv_problem *p, const hgv_model *m, double cl)
 /* The equilibrium-glide lift coefficient, unclipped:
  * C_L,eq = m (g - V^2/r) cos(gamma) / (q S), q = rho V^2 / 2, r = R + h.
  * With q = 0 it is +-inf by the sign of the numerator (clipped later). */
-static double glide_cl(const hgv_problem *p, const hgv_model *m, const double x[HGV_NX], double *qbar)
+static double glide_cl(const hgv_law_context *p, const hgv_model *m, const double x[HGV_NX], double *qbar)
 {
     double v = x[HGV_X_V], r = m->planet.radius + x[HGV_X_H];
     double g = hgv_gravity_accel(&m->planet, hgv_jet_const(r)).v;
@@ -61,7 +61,7 @@ static double glide_cl(const hgv_problem *p, const hgv_model *m, const double x[
     return need / (*qbar * m->vehicle.area);
 }
 
-static int set(double u[HGV_NU], const hgv_problem *p, double lift, double bank)
+static int set(double u[HGV_NU], const hgv_law_context *p, double lift, double bank)
 {
     u[HGV_U_LIFT] = lift;
     u[HGV_U_BANK] = clip(bank, p->bank_min, p->bank_max);
@@ -73,7 +73,7 @@ static int set(double u[HGV_NU], const hgv_problem *p, double lift, double bank)
 /* ballistic: C_L = 0, sigma = 0. */
 static int law_ballistic(void *ctx, const hgv_model *m, double t, const double x[HGV_NX], double u[HGV_NU])
 {
-    const hgv_problem *p = ctx;
+    const hgv_law_context *p = ctx;
     (void)t, (void)x;
     if (!p) return 1;
     return set(u, p, lift_control(p, m, 0.0), 0.0);
@@ -83,7 +83,7 @@ static int law_ballistic(void *ctx, const hgv_model *m, double t, const double x
  * lift_max), sigma = 0, unstabilised as printed. */
 static int law_glide(void *ctx, const hgv_model *m, double t, const double x[HGV_NX], double u[HGV_NU])
 {
-    const hgv_problem *p = ctx;
+    const hgv_law_context *p = ctx;
     double qbar;
     (void)t;
     if (!p) return 1;
@@ -93,7 +93,7 @@ static int law_glide(void *ctx, const hgv_model *m, double t, const double x[HGV
 /* skip: C_L = clip(0.35 sin(2 pi t / 400 s), lift_min, lift_max), sigma = 0. */
 static int law_skip(void *ctx, const hgv_model *m, double t, const double x[HGV_NX], double u[HGV_NU])
 {
-    const hgv_problem *p = ctx;
+    const hgv_law_context *p = ctx;
     (void)x;
     if (!p) return 1;
     return set(u, p, lift_control(p, m, 0.35 * sin(2.0 * M_PI * t / 400.0)), 0.0);
@@ -103,7 +103,7 @@ static int law_skip(void *ctx, const hgv_model *m, double t, const double x[HGV_
  * by cos sigma). */
 static int glide_banked(void *ctx, const hgv_model *m, const double x[HGV_NX], double sigma, double u[HGV_NU])
 {
-    const hgv_problem *p = ctx;
+    const hgv_law_context *p = ctx;
     double qbar;
     if (!p) return 1;
     return set(u, p, lift_control(p, m, glide_cl(p, m, x, &qbar)), sigma);
@@ -157,7 +157,7 @@ static double glide_gamma_ref(const hgv_model *m, const double x[HGV_NX], double
  * RK4 step and short against the ~100 s over which gamma_ref changes. */
 static int law_glide_damped(void *ctx, const hgv_model *m, double t, const double x[HGV_NX], double u[HGV_NU])
 {
-    const hgv_problem *p = ctx;
+    const hgv_law_context *p = ctx;
     double qbar;
     (void)t;
     if (!p) return 1;

@@ -14,6 +14,7 @@
  * equations above live here. The state is kept in km, as printed, so that
  * the rounding matches the paper's; it is converted to metres at the API. */
 #include "sim/paper.h"
+#include "sim/sim_impl.h"
 
 #include <math.h>
 

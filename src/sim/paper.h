@@ -14,12 +14,6 @@
 /* rho = max(hgv_atmosphere_density(a, h), 1e-12) [kg/m^3] at h [m]. */
 double hgv_paper_density(const hgv_atmosphere *a, double h);
 
-/* Shared by both simulators (defined in sim.c): fold sample s into res
- * (peaks, final sample) and, when keep is set and traj is not NULL, append
- * it to traj. */
-hgv_status hgv_sim_record_sample(hgv_trajectory *traj, hgv_sim_result *res, const hgv_sample *s, int keep,
-                                 hgv_error *err);
-
 /* Fly the paper's loop from x0 (3-DOF layout, h in m; heading ignored):
  * each step record the state and the Sutton-Graves q at it, then stop if
  * h <= o->min_altitude or V <= o->min_velocity or t has reached

@@ -2,7 +2,7 @@
  * the last step landed on the stop event, and dispatch to the source paper's
  * simplified model (paper.c). */
 #include "hgvopt/sim.h"
-#include "sim/paper.h"
+#include "sim/sim_impl.h"
 
 #include <float.h>
 #include <math.h>
@@ -31,52 +31,7 @@ const char *hgv_stop_reason_str(hgv_stop_reason r)
     return "unknown";
 }
 
-hgv_sim_options hgv_sim_options_from_problem(const hgv_problem *p)
-{
-    hgv_sim_options o;
-    o.model = p->sim_model;
-    o.step = p->sim_step;
-    o.max_time = p->sim_max_time;
-    o.min_altitude = p->sim_min_altitude;
-    o.min_velocity = p->sim_min_velocity;
-    o.record_every = 1;
-    return o;
-}
-
-/* ---- case model and ranges ---------------------------------------------- */
-
-static hgv_status case_error(const hgv_problem *p, const hgv_case *c, const char *field, const char *why,
-                             hgv_error *err)
-{
-    char key[96];
-    snprintf(key, sizeof key, "case.%s.%s", c->name, field); /* as the parser names case keys */
-    return hgv_error_set_at(err, HGV_ERR_INPUT, "hgv_sim_case_model", p->file, c->line, key, "%s", why);
-}
-
-hgv_status hgv_sim_case_model(const hgv_problem *p, int icase, hgv_model *m, hgv_error *err)
-{
-    if (!p || !m || icase < 0 || icase >= p->ncases)
-        return hgv_error_set(err, HGV_ERR_INPUT, __func__, "no case number %d", icase);
-    const hgv_case *c = &p->cases[icase];
-    *m = p->model;
-    if (!isnan(c->lift_to_drag)) {
-        if (m->vehicle.aero.kind != HGV_AERO_CONSTANT_LD)
-            return case_error(p, c, "lift_to_drag", "lift_to_drag applies only to aero = constant-ld", err);
-        m->vehicle.aero.lift_to_drag = c->lift_to_drag;
-    }
-    if (!isnan(c->nose_radius)) m->vehicle.heating.nose_radius = c->nose_radius;
-    if (!isnan(c->scale_height)) {
-        if (m->atmosphere.kind != HGV_ATMOSPHERE_EXPONENTIAL)
-            return case_error(p, c, "scale_height", "scale_height applies only to the exponential atmosphere",
-                              err);
-        m->atmosphere.scale_height = c->scale_height;
-    }
-    if (p->sim_model == HGV_SIM_PAPER && m->vehicle.aero.kind != HGV_AERO_CONSTANT_LD)
-        return hgv_error_set_at(
-            err, HGV_ERR_INPUT, __func__, p->file, 0, "vehicle.aero",
-            "simulate model = paper needs aero = constant-ld (the paper's C_D = C_L / LD)");
-    return HGV_OK;
-}
+/* ---- ranges ------------------------------------------------------------- */
 
 void hgv_sim_range(const hgv_model *m, hgv_sim_model mode, const double x0[HGV_NX], const double x[HGV_NX],
                    double *downrange, double *crossrange)
@@ -95,16 +50,6 @@ void hgv_sim_range(const hgv_model *m, hgv_sim_model mode, const double x0[HGV_N
 }
 
 /* ---- recording ------------------------------------------------------------ */
-
-hgv_status hgv_sim_record_sample(hgv_trajectory *traj, hgv_sim_result *res, const hgv_sample *s, int keep,
-                                 hgv_error *err)
-{
-    for (int i = 0; i < HGV_NP; i++)
-        if (s->path[i] > res->peak[i]) res->peak[i] = s->path[i];
-    res->final = *s;
-    if (keep && traj) return hgv_trajectory_push(traj, s, err);
-    return HGV_OK;
-}
 
 /* ---- 3-DOF RK4 ------------------------------------------------------------ */
 
@@ -252,40 +197,10 @@ static hgv_status run_3dof(const sim_sys *s, const hgv_sim_options *o, const dou
     return st;
 }
 
-/* ---- entry point -------------------------------------------------------- */
-
-static hgv_status check_args(const hgv_model *m, const hgv_sim_options *o, const double x0[HGV_NX],
-                             hgv_control_fn law, hgv_error *err)
+hgv_status hgv_sim_run_3dof(const hgv_model *m, const hgv_sim_options *o, const double x0[HGV_NX],
+                            hgv_control_fn law, void *law_ctx, hgv_trajectory *traj, hgv_sim_result *res,
+                            hgv_error *err)
 {
-    if (!m || !o || !x0 || !law)
-        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run", "model, options, x0 and law are required");
-    if (!(o->step > 0.0) || !isfinite(o->step))
-        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run", "step must be positive (got %g s)", o->step);
-    if (!isfinite(o->max_time) || isnan(o->min_altitude) || isnan(o->min_velocity))
-        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run", "max_time must be finite, floors not NaN");
-    if (o->record_every < 1)
-        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run", "record_every must be >= 1");
-    if (!all_finite(x0, HGV_NX))
-        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run", "the initial state is not finite");
-    if (o->model == HGV_SIM_PAPER && m->vehicle.aero.kind != HGV_AERO_CONSTANT_LD)
-        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run", "paper mode needs a constant-L/D aero model");
-    return HGV_OK;
-}
-
-hgv_status hgv_sim_run(const hgv_model *m, const hgv_sim_options *o, const double x0[HGV_NX],
-                       hgv_control_fn law, void *law_ctx, hgv_trajectory *traj, hgv_sim_result *res,
-                       hgv_error *err)
-{
-    hgv_sim_result local;
-    hgv_status st = check_args(m, o, x0, law, err);
-    if (st != HGV_OK) return st;
-    if (!res) res = &local;
-    res->reason = HGV_STOP_NONE;
-    res->steps = 0;
-    for (int i = 0; i < HGV_NP; i++)
-        res->peak[i] = -INFINITY;
-    if (traj) hgv_trajectory_clear(traj);
-    if (o->model == HGV_SIM_PAPER) return hgv_paper_run(m, o, x0, law, law_ctx, traj, res, err);
     sim_sys s = {m, law, law_ctx};
     return run_3dof(&s, o, x0, traj, res, err);
 }

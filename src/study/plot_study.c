@@ -347,8 +347,7 @@ static hgv_status compare_plots(const hgv_study *s, const hgv_study_record *recs
     hgv_plot_options o;
     hgv_plot_options_default(&o);
     if (st == HGV_OK) {
-        o.limit[HGV_P_HEAT] = p->heat_flux_max, o.limit[HGV_P_QBAR] = p->dynamic_pressure_max;
-        o.limit[HGV_P_LOAD] = p->load_factor_max;
+        memcpy(o.limit, p->limit, sizeof o.limit);
         o.model = &p->model;
     }
     char title[200];

@@ -202,12 +202,13 @@ static hgv_status fly(hgv_problem *q, const char *name, hgv_trajectory *traj, hg
     const hgv_law *law = hgv_law_find(name);
     if (!law) return hgv_error_set(err, HGV_ERR_INPUT, "hgv_study_fly", "unknown law '%s'", name);
     q->sim_model = HGV_SIM_3DOF; /* the laws read the problem: fly it as 3-DOF */
-    hgv_sim_options o = hgv_sim_options_from_problem(q);
+    hgv_sim_options o = hgv_problem_sim_options(q);
     o.model = HGV_SIM_3DOF;
     if (isfinite(q->xf[HGV_X_H].lo)) o.min_altitude = q->xf[HGV_X_H].lo;
     if (isfinite(q->xf[HGV_X_V].lo)) o.min_velocity = q->xf[HGV_X_V].lo;
     if (q->has_solve && isfinite(q->final_time.hi)) o.max_time = q->final_time.hi;
-    return hgv_sim_run(&q->model, &o, q->x0, law->fn, q, traj, res, err);
+    hgv_law_context lc = hgv_problem_law_context(q);
+    return hgv_sim_run(&q->model, &o, q->x0, law->fn, &lc, traj, res, err);
 }
 
 hgv_status hgv_study_fly(const hgv_study *s, const hgv_problem *base, int i, hgv_trajectory *traj,
@@ -239,9 +240,8 @@ static hgv_status fly_point(const hgv_study_point *pt, hgv_problem *q, hgv_study
     rec->final_time = res.final.t;
     for (int k = 0; k < HGV_NX; k++)
         rec->final_state[k] = res.final.x[k];
-    const double lim[HGV_NP] = {q->heat_flux_max, q->dynamic_pressure_max, q->load_factor_max};
     for (int k = 0; k < HGV_NP; k++) {
-        rec->c[k].limit = lim[k];
+        rec->c[k].limit = q->limit[k];
         rec->c[k].peak = res.peak[k]; /* over every RK4 step */
     }
     rec->minimise = q->objective == HGV_OBJ_MIN_HEAT_LOAD || q->objective == HGV_OBJ_MIN_TIME;

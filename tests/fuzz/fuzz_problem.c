@@ -5,7 +5,7 @@
  * record must be a complete bad-input (or out-of-memory) report; on success
  * the problem must satisfy the invariants the parser promises (problem.h),
  * and the cheap paths that consume a parsed problem — hgv_problem_set_number,
- * hgv_sim_options_from_problem, hgv_sim_case_model and one evaluation of the
+ * hgv_problem_sim_options, hgv_problem_case_model and one evaluation of the
  * model layer at the initial state — must run without undefined behaviour.
  * A broken invariant calls abort(), which libFuzzer reports as a crash.
  * No output: only src/cli prints.
@@ -71,7 +71,7 @@ static void check_problem(const hgv_problem *p)
     require(p->x0[HGV_X_V] > 0.0 && fabs(p->x0[HGV_X_GAMMA]) < 90.0 * DEG);
     require(fabs(p->x0[HGV_X_PHI]) < 90.0 * DEG);
     require(p->x0[HGV_X_H] > -m->planet.radius); /* r = R + h > 0 */
-    require(p->heat_flux_max > 0.0 && p->dynamic_pressure_max > 0.0 && p->load_factor_max > 0.0);
+    require(p->limit[HGV_P_HEAT] > 0.0 && p->limit[HGV_P_QBAR] > 0.0 && p->limit[HGV_P_LOAD] > 0.0);
     require(positive(p->sim_step) && positive(p->sim_max_time));
     require(p->sim_max_time / p->sim_step <= HGV_MAX_STEPS);
     require(p->ncases >= 0 && p->ncases <= HGV_MAX_CASES);
@@ -134,16 +134,16 @@ static void consume(hgv_problem *p)
     check_set_number(p, "atmosphere.scale_height", p->model.atmosphere.scale_height);
     check_set_number(p, "simulate.step", p->sim_step);
     check_set_number(p, "solve.intervals", p->intervals);
-    if (isfinite(p->heat_flux_max)) check_set_number(p, "limits.heat_flux", p->heat_flux_max);
+    if (isfinite(p->limit[HGV_P_HEAT])) check_set_number(p, "limits.heat_flux", p->limit[HGV_P_HEAT]);
     const hgv_bound *hf = &p->xf[HGV_X_H];
     if (hf->lo == hf->hi) check_set_number(p, "final.altitude", hf->lo);
-    hgv_sim_options o = hgv_sim_options_from_problem(p);
+    hgv_sim_options o = hgv_problem_sim_options(p);
     require(o.step == p->sim_step && o.record_every >= 1);
     eval_model(&p->model, p, 1);
     for (int c = 0; c < p->ncases; c++) {
         hgv_model m;
         hgv_error err;
-        hgv_status st = hgv_sim_case_model(p, c, &m, &err);
+        hgv_status st = hgv_problem_case_model(p, c, &m, &err);
         require(st == HGV_OK || st == HGV_ERR_INPUT);
         if (st == HGV_OK)
             eval_model(&m, p, 0);
