@@ -1,7 +1,8 @@
 /* hgvopt — mesh refinement for the direct-collocation core (ocp.h): an
  * error estimate per mesh interval, a refined mesh from it, and the loop
  * that solves, estimates, refines and re-solves (warm-started from the
- * previous pass) until the estimate meets a tolerance.
+ * previous pass) until the estimate meets a tolerance. The measurements
+ * behind the settings below: results/bench/solver-options.md.
  *
  * Error estimate (Betts, Practical Methods for Optimal Control, 2nd ed.,
  * sec. 4.7.1). The transcription represents the state by an interpolant
@@ -11,85 +12,41 @@
  *   Hermite-Simpson  x~ the cubic Hermite through (x_k, f_k), (x_k+1, f_k+1),
  *                    u~ quadratic through node, midpoint and node
  *                    (HS-mean: linear, the midpoint being the mean),
- * with f_k = f(x_k, u_k). x~ satisfies the differential equation at the
- * collocation points only; in between the residual
+ * with f_k = f(x_k, u_k). In between the collocation points the residual
  *   eps_i(t) = x~_i'(t) - f_i(x~(t), u~(t))
- * measures how far it is from a solution. The relative local error of
+ * measures how far x~ is from a solution. The relative local error of
  * interval k is
  *   eta_k = max_i  integral over interval k of |eps_i(t)| dt / (1 + w_i),
  *   w_i   = max over the collocation points of |x_i|,
- * the integral by composite Simpson on HGV_MESH_QUAD_STEPS sub-steps. So
- * eta_k is the state error the interval adds, as a fraction of each
- * state's size (physical units: metres of altitude per 80 km, radians of
- * an angle per radian): the quantity the tolerance bounds. The Lagrange
- * integrand's quadrature error is not included.
+ * the integral by composite Simpson on HGV_MESH_QUAD_STEPS sub-steps: the
+ * state error the interval adds, as a fraction of each state's size. The
+ * Lagrange integrand's quadrature error is not included. The error of the
+ * whole trajectory is about the sum of the eta_k.
  *
- * Refinement (Betts sec. 4.7.4, simplified: intervals are only split,
- * never merged). An interval with eta_k > tol is split into n_k equal
- * pieces, n_k = ceil((eta_k / (kappa tol))^(1/p)) clamped to
- * 2 .. HGV_MESH_MAX_SPLIT, with p the order at which eta falls with the
- * interval length h: 4 for Hermite-Simpson, 3 for trapezoidal (measured on
- * the brachistochrone: eta drops by 16.0 and 7.99 per halving of h; the
- * residual is O(h^3) and O(h^2), integrated over h). kappa = 1/4 aims a
- * little below the tolerance. When the splits would exceed max_intervals
- * the intervals with the largest errors are split first.
+ * Refinement (Betts sec. 4.7.4, simplified: intervals are only split).
+ * An interval with eta_k > tol is split into n_k equal pieces,
+ * n_k = ceil((eta_k / (kappa tol))^(1/p)) clamped to 2 .. HGV_MESH_MAX_SPLIT,
+ * p = 4 for Hermite-Simpson and 3 for trapezoidal (the order at which eta
+ * falls with the interval length), kappa = 1/4 (aim below the tolerance).
+ * When the splits would exceed max_intervals the worst intervals go first.
  *
  * Warm start. Each refined pass starts from the previous solution's
- * interpolant (states by the transcription's own polynomials, so the new
- * defects start at the size of the error estimate) with Ipopt's mu_init,
- * bound_push and bound_frac at 1e-8 (before the caller's options, which
- * override them): the start is then almost optimal and is not pushed off
- * its active bounds. Measured on the bundled problems refined to 1e-6
- * (iterations of the refined passes, default options -> these): Shuttle
- * 17 -> 6, Shuttle with heat limit 24, 23 -> 9, 9; HGV-A1 max-range
- * 19, 20 -> 16, 18; HGV-A1 max-crossrange did not meet 1e-6 in 8 passes
- * (chatter of the free midpoint control on the zero-lift arc moved the
- * worst interval from pass to pass) and now meets it in 4.
+ * interpolant with hgv_nlp_settings.start_push = 1e-8 (the caller's
+ * options override it), so the start is not pushed off its active bounds.
  *
- * eta bounds each interval's own contribution; the error of the whole
- * trajectory is (for dynamics that do not amplify errors much) about their
- * sum, so up to N tol: the textbook tests measure it.
+ * Coarse start (mesh continuation). With coarse_intervals = n0 >= 2 the
+ * first mesh of N intervals is preceded by solves on uniform meshes of n0,
+ * 4 n0, 16 n0, ... intervals (each at most N / 2), the first from the first
+ * mesh's own guess, each next one and finally the first mesh warm from the
+ * previous solution. Coarse solves stop at HGV_MESH_COARSE_TOL (or the
+ * caller's looser tol). A coarse solve that fails ends the continuation and
+ * the first mesh is solved from its own guess. Not used when the first mesh
+ * starts from multipliers. On multimodal problems it is a different start
+ * and may find another local optimum.
  *
- * Coarse start (mesh continuation). From a poor guess (a straight line)
- * most of Ipopt's iterations move the trajectory a long way, and each costs
- * in proportion to N. With coarse_intervals = n0 >= 2 the first mesh of N
- * intervals is preceded by solves on uniform meshes of n0, 4 n0, 16 n0, ...
- * intervals (each at most N / 2), the first started from the first mesh's
- * own guess (sampled at its nodes), each next one, and finally the first
- * mesh, from the previous solution's interpolant with the warm-start
- * options above. The coarse solves stop at Ipopt tol HGV_MESH_COARSE_TOL
- * (or the caller's tol when looser): their optimum is a start, not a
- * result. A coarse solve that fails ends the continuation and the first
- * mesh is solved from its own guess, as without it. Not used when the first
- * mesh starts from multipliers (a warm start of the same transcription).
- * Measured (hgvopt solve, N = 100, straight-line guess; iterations cold
- * -> coarse + first mesh): Shuttle 60 -> 52 + 7, Shuttle with heat limit
- * 43 -> 29 + 10, HGV-A1 max-range 54 -> 26 + 17, max-crossrange 60 ->
- * 36 + 20, constant L/D 50 -> 39 + 17; the same optima (the largest
- * difference, 2.6 m of 3340 km cross-range, is within Ipopt's tolerance).
- * From the straight line on N = 1600 the Shuttle takes 58 + 6 iterations
- * instead of 101, 1.0-1.4 s instead of 15-16 s (results/bench/solve.md). On
- * multimodal problems the start decides which local optimum Ipopt finds,
- * and a coarse start is a different start: tests/test_entry.c
- * (test_objectives) has one where it finds a worse one. n0 = 20 is too
- * coarse for the Shuttle (its 2000 s flight in 100 s intervals): that
- * solve wanders for 416 iterations to a worse optimum, which is why the
- * default (problem.h) is 25.
- *
- * Linear algebra. A warm-started solve (a refined pass, a later coarse
- * stage, the first mesh after the coarse start) and a first coarse stage
- * of at most HGV_MESH_LIGHT_INTERVALS intervals run MUMPS with the AMD
- * ordering and without its scaling (mumps_pivot_order 0, mumps_scaling 0;
- * the caller's options override them). Their systems are small or start
- * next to an optimum, where MUMPS' automatic ordering and its scaling,
- * recomputed at every factorisation, cost more than they save: same
- * iterates, 10-22 % fewer instructions in Ipopt on the five bundled
- * problems at N = 100 (callgrind), 0.47 -> 0.31 s and 1.38 -> 0.98 s on
- * the Shuttle at N = 400 and 1600. A cold solve of a large system keeps
- * MUMPS' defaults: from the straight line on N = 400 the AMD ordering
- * doubles the Shuttle's time and on N = 1600 multiplies it by 25 (the
- * fill grows while the Hessian is heavily regularised), and without the
- * scaling N = 800 and 1600 take 24 % and 44 % longer (nlp.c).
+ * Linear algebra. Warm-started solves and a first coarse stage of at most
+ * HGV_MESH_LIGHT_INTERVALS intervals use hgv_nlp_settings.light_factorisation;
+ * cold solves of large systems keep MUMPS' defaults.
  */
 #ifndef HGVOPT_MESH_H
 #define HGVOPT_MESH_H
@@ -105,7 +62,7 @@ extern "C" {
 #define HGV_MESH_MAX_PASSES 100 /* most passes one refinement may take */
 #define HGV_MESH_MAX_STAGES 8   /* most coarse-start solves: 2 4^8 > 100000 / 2 */
 #define HGV_MESH_COARSE_TOL 1e-4 /* Ipopt tol of a coarse-start solve */
-#define HGV_MESH_LIGHT_INTERVALS 100 /* largest cold coarse stage with the light MUMPS options (below) */
+#define HGV_MESH_LIGHT_INTERVALS 100 /* largest cold coarse stage with the light factorisation (above) */
 
 typedef struct {
     double tolerance;  /* relative error target eta (above); <= 0: solve once, estimate, stop */

@@ -252,11 +252,27 @@ typedef struct {
 typedef int (*hgv_colloc_progress_fn)(void *ctx, const hgv_colloc_progress *p);
 void hgv_colloc_set_progress(hgv_colloc *c, hgv_colloc_progress_fn fn, void *ctx);
 
+#define HGV_NLP_TOL 1e-8 /* Ipopt tol unless the user or hgv_nlp_settings set one */
+
+/* What a caller (mesh refinement, the sensitivity polish) sets for one
+ * solve, by meaning; nlp.c turns it into Ipopt options. Zero: unset. */
+typedef struct {
+    /* defaults that the user's options override */
+    double start_push;       /* > 0: mu_init, bound_push, bound_frac (a start near the optimum) */
+    int light_factorisation; /* 1: MUMPS AMD ordering without its scaling */
+    /* settings that override the user's options */
+    double tol;              /* > 0: the convergence tolerance */
+    double mu_init;          /* > 0: the barrier parameter to start at */
+    int keep_interior;       /* 1: return the interior iterate, not its projection onto the bounds */
+} hgv_nlp_settings;
+
+/* The convergence tolerance opts set, or HGV_NLP_TOL. */
+double hgv_nlp_tol(const hgv_solver_option *opts, int nopts);
+
 /* Solve the NLP with Ipopt from the current guess. Defaults: exact Hessian,
  * linear_solver mumps, mumps_mem_percent 10, mumps_permuting_scaling 0,
- * min_refinement_steps 0,
- * tol 1e-8, max_iter 3000, print_level 0 (design.md, "What has been
- * measured about Ipopt here"; nlp.c says why each). MUMPS orders large
+ * min_refinement_steps 0, tol HGV_NLP_TOL, max_iter 3000, print_level 0
+ * (why each: results/bench/solver-options.md). MUMPS orders large
  * systems with SCOTCH, which is threaded: for repeatable iterates set the
  * environment variable SCOTCH_PTHREAD_NUMBER=1 (the hgvopt command does).
  * opts[nopts] (may be NULL) override any
@@ -273,6 +289,9 @@ void hgv_colloc_set_progress(hgv_colloc *c, hgv_colloc_progress_fn fn, void *ctx
  * multipliers and costates after it), with a message in err. */
 hgv_status hgv_colloc_solve(hgv_colloc *c, const hgv_solver_option *opts, int nopts,
                             hgv_colloc_result *res, hgv_error *err);
+/* The same with the caller's settings applied around opts. */
+hgv_status hgv_colloc_solve_with(hgv_colloc *c, const hgv_nlp_settings *set, const hgv_solver_option *opts,
+                                 int nopts, hgv_colloc_result *res, hgv_error *err);
 
 /* Map an Ipopt ApplicationReturnStatus to a status and a sentence. */
 hgv_status hgv_nlp_status(int ipopt_status, const char **name, const char **message);

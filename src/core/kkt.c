@@ -602,18 +602,12 @@ hgv_status hgv_sens_polish(hgv_colloc *c, const hgv_colloc_result *r, const hgv_
     if (!c || !r || !out || nopts < 0 || (nopts > 0 && !opts) || !(tol > 0.0))
         return hgv_error_set(err, HGV_ERR_INPUT, f, "c, r, out and a tolerance > 0 are required");
     memset(out, 0, sizeof *out);
-    if (nopts + 3 > HGV_MAX_SOLVER_OPTIONS)
-        return hgv_error_set(err, HGV_ERR_INPUT, f, "too many solver options to add the polish's three");
-    hgv_solver_option all[HGV_MAX_SOLVER_OPTIONS];
-    if (nopts > 0) memcpy(all, opts, sizeof *all * (size_t)nopts);
-    hgv_solver_option t = {"tol", HGV_OPT_NUM, 0, tol, "", 0};
-    hgv_solver_option mu = {"mu_init", HGV_OPT_NUM, 0, 1e-9, "", 0}; /* the barrier the start sits at */
-    /* Keep the interior point: projected onto the bounds, a control at 0
-     * (C_L) makes the load factor sqrt(L^2 + D^2) non-differentiable. */
-    hgv_solver_option hb = {"honor_original_bounds", HGV_OPT_STR, 0, 0.0, "no", 0};
-    all[nopts] = t, all[nopts + 1] = mu, all[nopts + 2] = hb;
+    /* start at the barrier the optimum sits at; keep the interior point:
+     * projected onto the bounds, a control at 0 (C_L) makes the load factor
+     * sqrt(L^2 + D^2) non-differentiable */
+    hgv_nlp_settings set = {.tol = tol, .mu_init = 1e-9, .keep_interior = 1};
     hgv_status st = hgv_colloc_set_guess_result(c, r, 1, err);
-    if (!st) st = hgv_colloc_solve(c, all, nopts + 3, out, err);
+    if (!st) st = hgv_colloc_solve_with(c, &set, opts, nopts, out, err);
     if (!st && strcmp(out->ipopt_status_name, "Solve_Succeeded"))
         st = hgv_error_set(err, HGV_ERR_NOT_CONVERGED, f, "the polish stopped at %s, not at tol = %g",
                            out->ipopt_status_name, tol);

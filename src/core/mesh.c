@@ -301,55 +301,17 @@ static hgv_status check_options(const hgv_colloc *c, const hgv_mesh_options *o, 
     return HGV_OK;
 }
 
-/* The Ipopt tol the caller's options set, or the default (ocp.h). */
-static double caller_tol(const hgv_solver_option *opts, int nopts)
+/* The settings of a solve of N intervals: a warm start begins near the
+ * optimum (WARM_PUSH); warm solves and small coarse stages factorise with
+ * the light ordering (mesh.h, "Linear algebra"); a coarse stage stops at
+ * HGV_MESH_COARSE_TOL, or at the caller's tolerance when looser. */
+static hgv_nlp_settings solve_settings(const hgv_solver_option *opts, int nopts, int N, int warm, int coarse)
 {
-    double tol = 1e-8;
-    for (int i = 0; i < nopts; i++)
-        if (!strcmp(opts[i].name, "tol"))
-            tol = opts[i].type == HGV_OPT_INT ? (double)opts[i].ival : opts[i].nval;
-    return tol;
-}
-
-static void num_option(hgv_solver_option *o, const char *name, double v)
-{
-    memset(o, 0, sizeof *o);
-    snprintf(o->name, sizeof o->name, "%s", name);
-    o->type = HGV_OPT_NUM;
-    o->nval = v;
-}
-
-static void int_option(hgv_solver_option *o, const char *name, long v)
-{
-    num_option(o, name, (double)v);
-    o->type = HGV_OPT_INT;
-    o->ival = v;
-}
-
-/* The options of a solve of N intervals: with warm, WARM_PUSH for mu_init,
- * bound_push and bound_frac (a warm-started pass or stage); with warm, or
- * coarse and N <= HGV_MESH_LIGHT_INTERVALS, MUMPS' AMD ordering without
- * its scaling (mesh.h, "Linear algebra"); then opts (which may override
- * all of them); then with coarse, tol = HGV_MESH_COARSE_TOL or the
- * caller's when looser (a coarse-start stage). *all: hgv_free. */
-static hgv_status solve_options(const hgv_solver_option *opts, int nopts, int N, int warm, int coarse,
-                                hgv_solver_option **all, int *n, hgv_error *err)
-{
-    static const char *names[3] = {"mu_init", "bound_push", "bound_frac"};
-    *all = hgv_calloc((size_t)nopts + 6, sizeof **all);
-    if (!*all) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "no memory for the solver options");
-    int k = 0;
-    for (int i = 0; warm && i < 3; i++)
-        num_option(&(*all)[k++], names[i], WARM_PUSH);
-    if (warm || (coarse && N <= HGV_MESH_LIGHT_INTERVALS)) {
-        int_option(&(*all)[k++], "mumps_pivot_order", 0);
-        int_option(&(*all)[k++], "mumps_scaling", 0);
-    }
-    if (nopts > 0) memcpy(*all + k, opts, sizeof *opts * (size_t)nopts);
-    k += nopts;
-    if (coarse) num_option(&(*all)[k++], "tol", fmax(HGV_MESH_COARSE_TOL, caller_tol(opts, nopts)));
-    *n = k;
-    return HGV_OK;
+    hgv_nlp_settings s = {0};
+    if (warm) s.start_push = WARM_PUSH;
+    s.light_factorisation = warm || (coarse && N <= HGV_MESH_LIGHT_INTERVALS);
+    if (coarse) s.tol = fmax(HGV_MESH_COARSE_TOL, hgv_nlp_tol(opts, nopts));
+    return s;
 }
 
 /* Solve c into ps and hist's totals (warm, coarse: solve_options). */
@@ -359,11 +321,8 @@ static hgv_status solve_one(hgv_colloc *c, const hgv_solver_option *opts, int no
     ps->intervals = c->N;
     ps->max_error = NAN;
     ps->worst = -1;
-    hgv_solver_option *all = NULL;
-    int n = 0;
-    if ((ps->status = solve_options(opts, nopts, c->N, warm, coarse, &all, &n, err))) return ps->status;
-    ps->status = hgv_colloc_solve(c, all, n, res, err);
-    hgv_free(all);
+    hgv_nlp_settings set = solve_settings(opts, nopts, c->N, warm, coarse);
+    ps->status = hgv_colloc_solve_with(c, &set, opts, nopts, res, err);
     ps->iterations = res->iterations;
     hist->iterations_total += res->iterations;
     hist->solve_time_s += res->solve_time_s;

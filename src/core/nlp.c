@@ -187,29 +187,15 @@ static Bool set_str(IpoptProblem nlp, const char *name, const char *v)
     return AddIpoptStrOption(nlp, (char *)name, (char *)v);
 }
 
-/* Defaults from design.md's measurements: MUMPS with 10 % workspace
- * over-allocation (2.7x less time per iteration than the default 1000 %)
- * and without its permuting scaling (which misbehaves with the heating
- * constraint); exact Hessian; silent. "sb" suppresses Ipopt's banner.
- * min_refinement_steps 0: Ipopt still refines a solve whose residual is
- * too large, but no longer always does one round: 6 % fewer instructions
- * on the Shuttle (N = 100), same iterates (callgrind). MUMPS' own scaling
- * and ordering stay for a cold solve (mesh.h, "Linear algebra", sets
- * lighter ones for warm starts and small coarse stages). Without its
- * scaling (mumps_scaling 0) the Shuttle at N = 100 solves 11 % faster, but
- * from the straight line on N = 800 and 1600 it takes 24 % and 44 % longer
- * (11.9 -> 14.7 s, 14.8 -> 21.3 s);
- * AMD (mumps_pivot_order 0) factorises the Shuttle's N = 100 system in
- * 19 % fewer instructions, but from the straight line on N = 400 takes
- * twice the time (3.4 -> 7.0 s) and on N = 1600 25 times (the fill grows
- * while the Hessian is heavily regularised). */
+/* The defaults of ocp.h (silent, MUMPS, exact Hessian); why each is
+ * chosen, with the measurements: results/bench/solver-options.md. */
 static int set_defaults(IpoptProblem nlp, int warm)
 {
     int ok = set_str(nlp, "sb", "yes") && set_int(nlp, "print_level", 0) &&
              set_str(nlp, "linear_solver", "mumps") && set_int(nlp, "mumps_mem_percent", 10) &&
              set_int(nlp, "mumps_permuting_scaling", 0) &&
              set_int(nlp, "min_refinement_steps", 0) &&
-             set_str(nlp, "hessian_approximation", "exact") && set_num(nlp, "tol", 1e-8) &&
+             set_str(nlp, "hessian_approximation", "exact") && set_num(nlp, "tol", HGV_NLP_TOL) &&
              set_int(nlp, "max_iter", 3000);
     if (ok && warm) /* start close to the previous solution, barrier already small */
         ok = set_str(nlp, "warm_start_init_point", "yes") &&
@@ -256,12 +242,43 @@ static void unmute_stdout(int saved)
     close(saved);
 }
 
-static hgv_status apply_options(IpoptProblem nlp, int warm, const hgv_solver_option *opts,
-                                int nopts, hgv_error *err)
+/* The settings the user's options may override. */
+static int set_before_user(IpoptProblem nlp, const hgv_nlp_settings *s)
 {
-    int saved = mute_stdout(), bad = -1, ok = set_defaults(nlp, warm);
+    int ok = 1;
+    if (s->start_push > 0.0)
+        ok = set_num(nlp, "mu_init", s->start_push) && set_num(nlp, "bound_push", s->start_push) &&
+             set_num(nlp, "bound_frac", s->start_push);
+    if (ok && s->light_factorisation)
+        ok = set_int(nlp, "mumps_pivot_order", 0) && set_int(nlp, "mumps_scaling", 0);
+    return ok;
+}
+
+/* The settings that override the user's options. */
+static int set_after_user(IpoptProblem nlp, const hgv_nlp_settings *s)
+{
+    int ok = 1;
+    if (s->tol > 0.0) ok = set_num(nlp, "tol", s->tol);
+    if (ok && s->mu_init > 0.0) ok = set_num(nlp, "mu_init", s->mu_init);
+    if (ok && s->keep_interior) ok = set_str(nlp, "honor_original_bounds", "no");
+    return ok;
+}
+
+double hgv_nlp_tol(const hgv_solver_option *opts, int nopts)
+{
+    double tol = HGV_NLP_TOL;
+    for (int i = 0; i < nopts; i++)
+        if (!strcmp(opts[i].name, "tol")) tol = opts[i].type == HGV_OPT_INT ? (double)opts[i].ival : opts[i].nval;
+    return tol;
+}
+
+static hgv_status apply_options(IpoptProblem nlp, int warm, const hgv_nlp_settings *set,
+                                const hgv_solver_option *opts, int nopts, hgv_error *err)
+{
+    int saved = mute_stdout(), bad = -1, ok = set_defaults(nlp, warm) && set_before_user(nlp, set);
     for (int i = 0; i < nopts && ok && bad < 0; i++)
         if (!set_user_option(nlp, &opts[i])) bad = i;
+    if (ok && bad < 0) ok = set_after_user(nlp, set);
     unmute_stdout(saved);
     if (!ok)
         return hgv_error_set(err, HGV_ERR_SOLVER, "hgv_colloc_solve",
@@ -468,7 +485,14 @@ static hgv_status run_ipopt(hgv_colloc *c, IpoptProblem nlp, hgv_colloc_result *
 hgv_status hgv_colloc_solve(hgv_colloc *c, const hgv_solver_option *opts, int nopts,
                             hgv_colloc_result *res, hgv_error *err)
 {
-    if (!c || !res || (nopts > 0 && !opts))
+    const hgv_nlp_settings none = {0};
+    return hgv_colloc_solve_with(c, &none, opts, nopts, res, err);
+}
+
+hgv_status hgv_colloc_solve_with(hgv_colloc *c, const hgv_nlp_settings *set, const hgv_solver_option *opts,
+                                 int nopts, hgv_colloc_result *res, hgv_error *err)
+{
+    if (!c || !set || !res || (nopts > 0 && !opts))
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_colloc_solve", "NULL argument");
     memset(res, 0, sizeof *res);
     res->ipopt_status_name = "Not_Run";
@@ -476,7 +500,7 @@ hgv_status hgv_colloc_solve(hgv_colloc *c, const hgv_solver_option *opts, int no
     IpoptProblem nlp = CreateIpoptProblem(c->n, c->z_lo, c->z_hi, c->m, c->g_lo, c->g_hi,
                                           c->nnz_jac, c->nnz_hess, 0, cb_f, cb_g, cb_grad, cb_jac, cb_h);
     if (!nlp) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_colloc_solve", "cannot create the Ipopt problem");
-    hgv_status s = apply_options(nlp, c->warm, opts, nopts, err);
+    hgv_status s = apply_options(nlp, c->warm, set, opts, nopts, err);
     if (!s) {
         SetIntermediateCallback(nlp, cb_iter);
         s = run_ipopt(c, nlp, res, err);
