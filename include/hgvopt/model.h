@@ -63,6 +63,9 @@ typedef struct {
 void hgv_aero_coefficients(const hgv_aero *a, hgv_jet u, hgv_jet *cl, hgv_jet *cd);
 /* 1 when the lift control is the angle of attack, 0 when it is C_L. */
 int hgv_aero_control_is_alpha(const hgv_aero *a);
+/* (L/D)max: constant L/D, or the polar's 1 / (2 sqrt(C_D0 K)); NAN for
+ * other models or a polar without positive C_D0 and K. */
+double hgv_aero_lift_to_drag_max(const hgv_aero *a);
 
 /* ---- heating ------------------------------------------------------------- */
 typedef enum {

@@ -98,7 +98,7 @@ static void polar_lift_to_drag(const hgv_problem *p, hgv_sens_pdef *d)
     d->keys[0] = "vehicle.cd0", d->keys[1] = "vehicle.k";
     d->base[0] = a->cd0, d->base[1] = a->k;
     d->expo[0] = d->expo[1] = -1.0; /* C_D scaled by (L/D)_0 / (L/D) */
-    d->value = 1.0 / (2.0 * sqrt(a->cd0 * a->k));
+    d->value = hgv_aero_lift_to_drag_max(a);
 }
 
 hgv_status hgv_sens_pdef_find(const hgv_problem *p, const char *key, hgv_sens_pdef *d, hgv_error *err)

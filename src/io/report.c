@@ -24,14 +24,6 @@ const char *hgv_report_crossrange_note(void)
 
 /* ---- summaries ----------------------------------------------------------- */
 
-static double summary_lift_to_drag(const hgv_aero *a)
-{
-    if (a->kind == HGV_AERO_CONSTANT_LD) return a->lift_to_drag;
-    if (a->kind == HGV_AERO_POLAR && a->cd0 > 0 && a->k > 0)
-        return 0.5 / sqrt(a->cd0 * a->k); /* 1/(2 sqrt(C_D0 K)) */
-    return NAN;
-}
-
 void hgv_report_summarize(const hgv_problem *p, const hgv_case *c, const hgv_model *m,
                           const hgv_sim_result *res, hgv_case_summary *s)
 {
@@ -40,7 +32,7 @@ void hgv_report_summarize(const hgv_problem *p, const hgv_case *c, const hgv_mod
     snprintf(s->law, sizeof s->law, "%s", c->law);
     s->model = p->sim_model;
     s->aero = m->vehicle.aero.kind;
-    s->lift_to_drag = summary_lift_to_drag(&m->vehicle.aero);
+    s->lift_to_drag = hgv_aero_lift_to_drag_max(&m->vehicle.aero);
     s->nose_radius = m->vehicle.heating.nose_radius;
     s->scale_height = m->atmosphere.kind == HGV_ATMOSPHERE_EXPONENTIAL ? m->atmosphere.scale_height : NAN;
     s->reason = res->reason;

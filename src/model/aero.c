@@ -18,3 +18,10 @@ void hgv_aero_coefficients(const hgv_aero *a, hgv_jet u, hgv_jet *cl, hgv_jet *c
 }
 
 int hgv_aero_control_is_alpha(const hgv_aero *a) { return a->kind == HGV_AERO_SHUTTLE; }
+
+double hgv_aero_lift_to_drag_max(const hgv_aero *a)
+{
+    if (a->kind == HGV_AERO_CONSTANT_LD) return a->lift_to_drag;
+    if (a->kind == HGV_AERO_POLAR && a->cd0 > 0 && a->k > 0) return 1.0 / (2.0 * sqrt(a->cd0 * a->k));
+    return NAN;
+}
