@@ -27,24 +27,12 @@ static void usage(FILE *out)
         "and their time span, and the slope of the optimum with respect to each key from the\n"
         "multipliers (limits.*, initial.*, final.*) and from the neighbouring points; the table says\n"
         "DISAGREE where they differ by more than max(5 %%, 2x the neighbour error estimate, the\n"
-        "solver's noise 1e-5 |objective / value|); see src/sweep.c for the definitions.\n"
+        "solver's noise 1e-5 |objective / value|); see src/study/sweep.c for the definitions.\n"
         "  --vary KEY=FROM:TO:STEPS[ UNIT]   e.g. --vary 'limits.heat_flux=1:10:10 MW/m2'\n");
     hgv_study_cli_help(out);
     fprintf(out,
-            "\nExample: 40 points on 4 machines as a Slurm job array, then one merge:\n\n"
-            "  #!/bin/bash\n"
-            "  #SBATCH --job-name=hgv-sweep\n"
-            "  #SBATCH --array=1-4\n"
-            "  #SBATCH --cpus-per-task=2          # 40 points in chains of 5: 2 chains per task\n"
-            "  #SBATCH --time=01:00:00\n"
-            "  export OMP_NUM_THREADS=1\n"
-            "  hgvopt sweep problems/hgv-a1-max-range.ini --vary 'limits.heat_flux=1:10:40 MW/m2' \\\n"
-            "      --chain 5 --shard ${SLURM_ARRAY_TASK_ID}/4 -j ${SLURM_CPUS_PER_TASK} \\\n"
-            "      --out sweep-${SLURM_ARRAY_TASK_ID} --quiet\n\n"
-            "  # after the array (sbatch --dependency=afterok:JOBID ...):\n"
-            "  hgvopt merge --out sweep sweep-1 sweep-2 sweep-3 sweep-4\n\n"
-            "A task that was cut off resumes where it stopped when it is resubmitted. GNU parallel:\n"
-            "  parallel hgvopt sweep P.ini --vary ... --shard {}/4 --out sweep-{} --quiet ::: 1 2 3 4\n");
+            "\nOn many machines: --shard K/N per task, then hgvopt merge. Ready-made Slurm\n"
+            "array and merge jobs and a GNU parallel variant: examples/slurm/ (README.md, "Studies on many machines").\n");
 }
 
 /* A --vary as typed: KEY=FROM:TO:STEPS[ UNIT]; the numbers are converted
