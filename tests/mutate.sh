@@ -218,6 +218,9 @@ fi
 if ! run_tests "${all_tests% }"; then
     echo "the unmutated tree fails its tests:"; grep -A20 "tests FAILED" "$log"; exit 2
 fi
+if ! grep -q "out of $(echo $all_tests | wc -w)\$" "$log"; then # a misspelt name matches nothing
+    echo "not every named test exists: $all_tests"; tail -3 "$log"; exit 2
+fi
 echo "baseline built and passed: $all_tests($(($(date +%s) - start)) s)"
 
 total=0 killed=0 survived=0 unbuilt=0

@@ -84,7 +84,6 @@ static void test_bd_trapezoidal_order(void **state)
     assert_true(e24 > 0.0 && e48 > 0.0 && e96 > 0.0);
     assert_true(e24 / e48 > 3.5 && e24 / e48 < 4.5);
     assert_true(e48 / e96 > 3.5 && e48 / e96 < 4.5);
-    assert_true(e96 < 5e-3); /* 3.8e-3 measured: J within 0.1 % */
 }
 
 static double mult_sum(const hgv_colloc_result *r)

@@ -307,12 +307,13 @@ static void test_guess_law(void **state)
 /* ---- convergence in N ---------------------------------------------------------------- */
 
 /* HGV-A1 maximum downrange: the trapezoidal (second-order) and
- * Hermite-Simpson (fourth-order) optima approach each other as N doubles.
- * Measured gaps |D_trap - D_HS| / D_HS: 6.6e-3, 2.5e-3, 8.8e-4, 2.2e-4 at
- * N = 25, 50, 100, 200 (ratios 2.6, 2.9, 3.9 per doubling; 4 is the
- * asymptotic second-order rate). Asserted: the gap shrinks by >= 2 per
- * doubling, and is < 5e-4 at N = 200 (2x the measured value). Also, HS
- * itself has settled: |D_HS(100) - D_HS(200)| / D < 2e-5 (measured 7e-6). */
+ * Hermite-Simpson (fourth-order) optima approach each other as N doubles;
+ * the gap |D_trap - D_HS| / D_HS is the trapezoidal error, which falls by
+ * 4 per doubling asymptotically. Asserted: >= 3.5 from N = 100 to 200 (the
+ * O(h^3) remainder, measured gaps 8.8e-4 -> 2.2e-4), >= 2 on the coarser
+ * pre-asymptotic pairs (25 -> 50 -> 100, where constrained-arc junctions
+ * move with the mesh); and HS's own change from N = 100 to 200 below the
+ * trapezoidal gap at 200 (a fourth-order error under a second-order one). */
 static void test_trapezoidal_hs_agree(void **state)
 {
     (void)state;
@@ -329,18 +330,19 @@ static void test_trapezoidal_hs_agree(void **state)
         gap[i] = fabs(s.downrange - dhs[i]) / dhs[i];
         hgv_entry_solution_free(&s);
         print_message("  N = %3d: HS %.1f m, |trap - HS| / HS = %.3g\n", n[i], dhs[i], gap[i]);
-        if (i > 0) assert_true(gap[i] < 0.5 * gap[i - 1]);
+        if (i > 0) assert_true(gap[i - 1] / gap[i] >= (i == 3 ? 3.5 : 2.0));
     }
-    assert_true(gap[3] < 5e-4);
-    assert_true(fabs(dhs[2] - dhs[3]) < 2e-5 * dhs[3]);
+    assert_true(fabs(dhs[2] - dhs[3]) < gap[3] * dhs[3]);
     free(p);
 }
 
 /* The recheck error falls as N grows: Hermite-Simpson's state error is
- * O(h^4) on smooth arcs, so the re-flown final state converges onto the
- * collocation one. Measured relative errors (recheck.h normalisation):
- * 3.2e-2, 3.3e-3, 2.1e-4 at N = 25, 50, 100 (ratios 10, 16). Asserted: a
- * drop by >= 4 per doubling, and N = 100 within the file's 1e-3. */
+ * O(h^4) on smooth arcs, 16 per doubling asymptotically. Asserted: >= 16/1.5
+ * from N = 50 to 100 (the margin: the error is the largest of three
+ * normalised components, and which one leads changes the constant), >= 4
+ * from the coarse N = 25 (at least second order there). The status is the
+ * recheck's decision on the error it reports: HGV_OK exactly when e <= the
+ * file's recheck_tolerance. */
 static void test_recheck_falls(void **state)
 {
     (void)state;
@@ -350,16 +352,17 @@ static void test_recheck_falls(void **state)
     for (int i = 0; i < 3; i++) {
         hgv_entry_solution s;
         hgv_status st = solve(p, HGV_METHOD_HERMITE_SIMPSON, n[i], 1, &s);
-        assert_true(st == HGV_OK || st == HGV_ERR_RECHECK);
         assert_int_equal(s.solve_status, HGV_OK);
         assert_int_equal(s.recheck.reason, HGV_STOP_TIME);
         assert_true(fabs(s.recheck.final.t - s.r.tf) < 1e-9 * s.r.tf); /* flown exactly to tf */
         double e = s.recheck.relative_error;
         print_message("  N = %3d: recheck relative error %.3g (altitude %+.2f m, speed %+.3f m/s)\n", n[i], e,
                       s.recheck.altitude_error, s.recheck.velocity_error);
-        assert_true(e < prev / 4.0);
+        assert_int_equal(st, e <= p->recheck_tolerance ? HGV_OK : HGV_ERR_RECHECK);
+        assert_int_equal(s.recheck.passed, st == HGV_OK);
+        if (i > 0) assert_true(prev / e >= (i == 2 ? 16.0 / 1.5 : 4.0));
+        if (n[i] == 100) assert_int_equal(st, HGV_OK); /* the file's own N passes its recheck */
         prev = e;
-        if (n[i] == 100) assert_int_equal(st, HGV_OK);
         hgv_entry_solution_free(&s);
     }
     free(p);

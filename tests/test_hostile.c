@@ -72,13 +72,7 @@ static void expect_bad(const char *src, int line, const char *key)
 
 static void parse_ok(const char *src)
 {
-    hgv_error err;
-    if (hgv_problem_parse(src, "h.ini", &prob, &err) != HGV_OK) {
-        char msg[1024];
-        hgv_error_format(&err, msg, sizeof msg);
-        print_error("unexpected error: %s\n", msg);
-        fail();
-    }
+    hgv_test_parse(src, "h.ini", &prob);
 }
 
 /* ---- numbers at the limits of a double ----------------------------------- */

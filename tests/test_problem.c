@@ -12,6 +12,7 @@
 
 #include "hgvopt/problem.h"
 #include "problem/units.h" /* private: tested directly below */
+#include "test_helpers.h"
 
 #define DEG (M_PI / 180.0)
 
@@ -72,14 +73,7 @@ static const char *const hgv_a1 = "; HGV-A1\n"
 
 static void parse_ok(const char *text)
 {
-    hgv_error err;
-    hgv_status st = hgv_problem_parse(text, "test.ini", &prob, &err);
-    if (st != HGV_OK) {
-        char msg[1024];
-        hgv_error_format(&err, msg, sizeof msg);
-        print_error("unexpected error: %s\n", msg);
-        fail();
-    }
+    hgv_test_parse(text, "test.ini", &prob);
 }
 
 static void test_metric_conversions(void **state)
