@@ -20,6 +20,7 @@
 
 #include "hgvopt/problem.h"
 #include "problem/units.h" /* private: tested directly */
+#include "test_helpers.h"
 
 static hgv_problem prob; /* large: keep it off the stack */
 
