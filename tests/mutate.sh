@@ -202,8 +202,13 @@ mkdir -p "$tree" "$build"
 # Files a mutant touches: newer than any object a previous run left.
 table | cut -f2 | sort -u | while read -r f; do touch "$tree/$f"; done
 
-build() {
-    cmake -S "$tree" -B "$build" -DCMAKE_BUILD_TYPE=Release >"$log" 2>&1 && cmake --build "$build" -j"$jobs" >>"$log" 2>&1
+build() { # $1: the tests to build for (their programs; the command for e2e_*), default all
+    local targets=""
+    for t in ${1:-}; do
+        case $t in e2e_*) targets="$targets hgvopt_cli" ;; *) targets="$targets $t" ;; esac
+    done
+    cmake -S "$tree" -B "$build" -DCMAKE_BUILD_TYPE=Release >"$log" 2>&1 &&
+        cmake --build "$build" -j"$jobs" ${targets:+--target $targets} >>"$log" 2>&1
 }
 run_tests() { # $1: blank-separated test names
     local re="^($(echo "$1" | tr ' ' '|'))\$"
@@ -233,7 +238,7 @@ while IFS=$'\t' read -r id file tests from to <&3; do
     fi
     cp -p "$tree/$file" "$work/orig"
     apply "$tree/$file" "$from" "$to"
-    if ! build; then
+    if ! build "$tests"; then
         result=unbuilt detail="does not compile"
         unbuilt=$((unbuilt + 1))
     elif run_tests "$tests"; then
@@ -247,6 +252,6 @@ while IFS=$'\t' read -r id file tests from to <&3; do
     cat "$work/orig" >"$tree/$file" # new mtime: rebuilt by the next build
     printf '%-9s %-32s %-28s %4d s  %s\n' "$result" "$id" "$file" $(($(date +%s) - t0)) "$detail"
 done 3< <(table)
-build >/dev/null
+build >/dev/null # leave the scratch build unmutated
 echo "mutants $total: killed $killed, survived $survived, stale $stale, unbuilt $unbuilt; $(($(date +%s) - start)) s"
 [ $killed = $total ] && [ $stale = 0 ]
