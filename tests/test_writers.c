@@ -103,7 +103,7 @@ static void test_summary_json(void **state)
     static const char *pk[HGV_NP] = {"heat_flux_W_m2", "dynamic_pressure_Pa", "load_factor_g"};
     for (int q = 0; q < HGV_NP; q++) {
         digits(pk[q], jnum(o, "peak", pk[q]), sol.peak[q]);
-        digits(pk[q], jnum(o, "limits", pk[q]), hgv_entry_limit(&point, q));
+        digits(pk[q], jnum(o, "limits", pk[q]), point.limit[q]);
     }
     digits("limits.heat", jnum(o, "limits", pk[HGV_P_HEAT]), 3e6);
     digits("recheck.relative_error", jnum(o, "recheck", "relative_error"), sol.recheck.relative_error);

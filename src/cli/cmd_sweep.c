@@ -32,7 +32,7 @@ static void usage(FILE *out)
     hgv_study_cli_help(out);
     fprintf(out,
             "\nOn many machines: --shard K/N per task, then hgvopt merge. Ready-made Slurm\n"
-            "array and merge jobs and a GNU parallel variant: examples/slurm/ (README.md, "Studies on many machines").\n");
+            "array and merge jobs and a GNU parallel variant: examples/slurm/ (README.md, \"Studies on many machines\").\n");
 }
 
 /* A --vary as typed: KEY=FROM:TO:STEPS[ UNIT]; the numbers are converted
