@@ -5,7 +5,7 @@
 
 #include <math.h>
 
-#include "hgvopt/ocp.h"
+#include "hgvopt/colloc.h"
 
 typedef hgv_jet J;
 

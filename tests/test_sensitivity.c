@@ -81,7 +81,7 @@ static void test_bryson_denham_limit(void **state)
     bd_setup(&om, BD_L * (1.0 - REL));
     hgv_colloc *c = make(&o, 12), *cp = make(&op, 12), *cm = make(&om, 12);
     solve_ok(c, &r0);
-    assert_int_equal(hgv_sens_polish(c, &r0, NULL, 0, 1e-11, &r, &err), HGV_OK);
+    assert_int_equal(hgv_kkt_polish(c, &r0, NULL, 0, 1e-11, &r, &err), HGV_OK);
     hgv_colloc_result_free(&r0);
     hgv_kkt *k = kkt_ok(c, &r);
     hgv_kkt_info info;
@@ -137,7 +137,7 @@ static void brg_solve(double *g, hgv_colloc_result *out)
     hgv_error err;
     hgv_colloc *c = brg_make(&o, g, 24);
     solve_ok(c, &tmp);
-    assert_int_equal(hgv_sens_polish(c, &tmp, NULL, 0, 1e-11, out, &err), HGV_OK);
+    assert_int_equal(hgv_kkt_polish(c, &tmp, NULL, 0, 1e-11, out, &err), HGV_OK);
     hgv_colloc_result_free(&tmp);
     hgv_colloc_free(&c);
 }

@@ -20,7 +20,7 @@
 #define HGVOPT_ENTRY_H
 
 #include "hgvopt/mesh.h"
-#include "hgvopt/ocp.h"
+#include "hgvopt/colloc.h"
 #include "hgvopt/problem.h"
 #include "hgvopt/recheck.h"
 

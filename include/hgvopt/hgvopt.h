@@ -15,9 +15,12 @@
 #include "hgvopt/csvread.h"
 #include "hgvopt/plot.h"
 #include "hgvopt/ocp.h"
+#include "hgvopt/nlp.h"
+#include "hgvopt/colloc.h"
 #include "hgvopt/mesh.h"
 #include "hgvopt/recheck.h"
 #include "hgvopt/entry.h"
+#include "hgvopt/kkt.h"
 #include "hgvopt/sensitivity.h"
 #include "hgvopt/study.h"
 

@@ -51,7 +51,7 @@
 #ifndef HGVOPT_MESH_H
 #define HGVOPT_MESH_H
 
-#include "hgvopt/ocp.h"
+#include "hgvopt/colloc.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -25,7 +25,7 @@
 #ifndef HGVOPT_RECHECK_H
 #define HGVOPT_RECHECK_H
 
-#include "hgvopt/ocp.h"
+#include "hgvopt/colloc.h"
 #include "hgvopt/problem.h"
 #include "hgvopt/sim.h"
 

@@ -15,7 +15,7 @@
 #ifndef HGV_COLLOC_IMPL_H
 #define HGV_COLLOC_IMPL_H
 
-#include "hgvopt/ocp.h"
+#include "hgvopt/colloc.h"
 
 #define HGV_NLP_INF 2e19 /* beyond Ipopt's nlp_{lower,upper}_bound_inf = -+1e19 */
 

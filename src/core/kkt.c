@@ -16,7 +16,7 @@
  * refilled through UMFPACK's triplet-to-column map. */
 #include "base/alloc.h"
 #include "core/colloc_impl.h"
-#include "hgvopt/sensitivity.h"
+#include "hgvopt/kkt.h"
 
 #include <math.h>
 #include <string.h>
@@ -595,10 +595,10 @@ hgv_status hgv_kkt_parameter(hgv_kkt *k, hgv_colloc *plus, hgv_colloc *minus, do
 
 /* ---- polish ------------------------------------------------------------------------ */
 
-hgv_status hgv_sens_polish(hgv_colloc *c, const hgv_colloc_result *r, const hgv_solver_option *opts,
+hgv_status hgv_kkt_polish(hgv_colloc *c, const hgv_colloc_result *r, const hgv_solver_option *opts,
                            int nopts, double tol, hgv_colloc_result *out, hgv_error *err)
 {
-    static const char *f = "hgv_sens_polish";
+    static const char *f = "hgv_kkt_polish";
     if (!c || !r || !out || nopts < 0 || (nopts > 0 && !opts) || !(tol > 0.0))
         return hgv_error_set(err, HGV_ERR_INPUT, f, "c, r, out and a tolerance > 0 are required");
     memset(out, 0, sizeof *out);

@@ -263,7 +263,7 @@ static hgv_status fill_header(const hgv_problem *p, const hgv_entry_solution *s,
 }
 
 /* Polish the optimum before the active set is read from it: a warm
- * re-solve to tol (hgv_sens_polish). At Ipopt's tol
+ * re-solve to tol (hgv_kkt_polish). At Ipopt's tol
  * 1e-8 the barrier parameter is still mu ~ 1e-9, so an inactive entry at
  * slack s carries a multiplier mu / s and a point of a long constrained
  * arc may carry a multiplier as small as its slack (both ~ sqrt(mu) = 3e-5):
@@ -276,7 +276,7 @@ static void polish(sens_ctx *x, hgv_sens_result *res)
     x->r = &x->s->r;
     if (!(x->opt.polish_tol > 0.0)) return;
     hgv_error err;
-    hgv_status st = hgv_sens_polish(x->base->c, &x->s->r, x->p->solver_options, x->p->nsolver_options,
+    hgv_status st = hgv_kkt_polish(x->base->c, &x->s->r, x->p->solver_options, x->p->nsolver_options,
                                     x->opt.polish_tol, &x->pol, &err);
     res->polish_iterations = x->pol.iterations;
     res->polish_failed = st != HGV_OK;

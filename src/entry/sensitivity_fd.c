@@ -25,7 +25,7 @@ static hgv_status warm_solve(const hgv_problem *p, const hgv_problem *q, hgv_ent
     if (!st) st = hgv_colloc_set_guess_result(b->c, &s->r, 1, err);
     if (!st) st = hgv_colloc_solve(b->c, q->solver_options, q->nsolver_options, r, err);
     hgv_colloc_result pol;
-    if (!st && !hgv_sens_polish(b->c, r, q->solver_options, q->nsolver_options, POLISH_TOL, &pol, NULL)) {
+    if (!st && !hgv_kkt_polish(b->c, r, q->solver_options, q->nsolver_options, POLISH_TOL, &pol, NULL)) {
         pol.iterations += r->iterations;
         hgv_colloc_result_free(r);
         *r = pol; /* the polished optimum, like the base one (sensitivity.c) */
