@@ -14,6 +14,7 @@
  * equations above live here. The state is kept in km, as printed, so that
  * the rounding matches the paper's; it is converted to metres at the API. */
 #include "sim/paper.h"
+#include "sim/rk4.h"
 #include "sim/sim_impl.h"
 
 #include <math.h>
@@ -86,24 +87,10 @@ static int rhs(const paper_sys *s, double t, const double y[P_N], double dy[P_N]
     return 0;
 }
 
-/* Classical RK4 step of length dt from (t, y), in place:
- * y += dt/6 (k1 + 2 k2 + 2 k3 + k4). */
-static int rk4(const paper_sys *s, double t, double dt, double y[P_N])
+/* hgv_rk4_rhs over the paper's state. */
+static int rk4_rhs(const void *ctx, double t, const double *y, double *dy)
 {
-    double k1[P_N], k2[P_N], k3[P_N], k4[P_N], tmp[P_N];
-    if (rhs(s, t, y, k1)) return 1;
-    for (int i = 0; i < P_N; i++)
-        tmp[i] = y[i] + 0.5 * dt * k1[i];
-    if (rhs(s, t + 0.5 * dt, tmp, k2)) return 1;
-    for (int i = 0; i < P_N; i++)
-        tmp[i] = y[i] + 0.5 * dt * k2[i];
-    if (rhs(s, t + 0.5 * dt, tmp, k3)) return 1;
-    for (int i = 0; i < P_N; i++)
-        tmp[i] = y[i] + dt * k3[i];
-    if (rhs(s, t + dt, tmp, k4)) return 1;
-    for (int i = 0; i < P_N; i++)
-        y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    return 0;
+    return rhs(ctx, t, y, dy);
 }
 
 /* The sample the paper records at (t, y): state, control, Sutton-Graves q,
@@ -163,7 +150,7 @@ hgv_status hgv_paper_run(const hgv_model *m, const hgv_sim_options *o, const dou
             res->steps = (int)n;
             return HGV_OK;
         }
-        if (rk4(&s, t, o->step, y))
+        if (hgv_rk4_step(P_N, rk4_rhs, &s, t, o->step, y, y))
             return hgv_error_set(err, HGV_ERR_EVAL, __func__,
                                  "the control law failed in the step from t = %g s", t);
         if (!all_finite(y))

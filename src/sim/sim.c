@@ -2,6 +2,7 @@
  * the last step landed on the stop event, and dispatch to the source paper's
  * simplified model (paper.c). */
 #include "hgvopt/sim.h"
+#include "sim/rk4.h"
 #include "sim/sim_impl.h"
 
 #include <float.h>
@@ -69,24 +70,17 @@ static int rhs(const sim_sys *s, double t, const double x[HGV_NX], double xdot[H
     return !all_finite(xdot, HGV_NX);
 }
 
-/* One classical RK4 step of length dt from (t, x) into xn (x untouched):
- * xn = x + dt/6 (k1 + 2 k2 + 2 k3 + k4). Stack memory only. */
+/* hgv_rk4_rhs over the 3-DOF state. */
+static int rk4_rhs(const void *ctx, double t, const double *x, double *xdot)
+{
+    return rhs(ctx, t, x, xdot);
+}
+
+/* One RK4 step of length dt from (t, x) into xn (x untouched); non-zero
+ * when a stage fails or xn is not finite. */
 static int rk4_step(const sim_sys *s, double t, const double x[HGV_NX], double dt, double xn[HGV_NX])
 {
-    double k1[HGV_NX], k2[HGV_NX], k3[HGV_NX], k4[HGV_NX], tmp[HGV_NX];
-    if (rhs(s, t, x, k1)) return 1;
-    for (int i = 0; i < HGV_NX; i++)
-        tmp[i] = x[i] + 0.5 * dt * k1[i];
-    if (rhs(s, t + 0.5 * dt, tmp, k2)) return 1;
-    for (int i = 0; i < HGV_NX; i++)
-        tmp[i] = x[i] + 0.5 * dt * k2[i];
-    if (rhs(s, t + 0.5 * dt, tmp, k3)) return 1;
-    for (int i = 0; i < HGV_NX; i++)
-        tmp[i] = x[i] + dt * k3[i];
-    if (rhs(s, t + dt, tmp, k4)) return 1;
-    for (int i = 0; i < HGV_NX; i++)
-        xn[i] = x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    return !all_finite(xn, HGV_NX);
+    return hgv_rk4_step(HGV_NX, rk4_rhs, s, t, dt, x, xn) || !all_finite(xn, HGV_NX);
 }
 
 /* Sample at (t, x): control from the law, path quantities from the model. */
