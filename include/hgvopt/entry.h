@@ -38,10 +38,8 @@ extern "C" {
  * radians, path constraints by their limit and the objective by its natural
  * size (R for ranges, the time scale for times, the speed scale for speed,
  * heat-flux scale x time scale for the heat load).
- * Measured (N = 100 Hermite-Simpson, straight-line guess, Ipopt iterations,
- * NONDIM / VARIABLE): Shuttle 255 / 60, Shuttle with heat limit 208 / 43,
- * HGV-A1 max-range 259 / 54, max-crossrange 194 / 60; both reach the same
- * optima. VARIABLE is the default. */
+ * VARIABLE is the default: it takes a quarter of NONDIM's iterations to the
+ * same optima (results/bench/solver-options.md). */
 typedef enum { HGV_ENTRY_SCALE_NONDIM, HGV_ENTRY_SCALE_VARIABLE } hgv_entry_scaling;
 
 /* What the OCP callbacks need (ocp.ctx points at it: keep it alive, and
