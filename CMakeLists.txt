@@ -32,36 +32,95 @@ find_library(CXSPARSE_LIBRARY cxsparse REQUIRED)
 find_library(AMD_LIBRARY amd REQUIRED)
 
 # ---- the library: every src/LAYER/*.c but the command's src/cli ----
-set(HGV_LAYERS base model sim core problem io entry study)
+# One set of position-independent objects makes both libhgvopt.so.0 (target
+# hgvopt) and libhgvopt.a (target hgvopt_static). -fno-semantic-interposition
+# keeps calls inside the library inlinable, as in a non-PIC build.
+set(HGV_LAYERS base model sim core problem io entry study api)
 set(HGV_LIB_SOURCES "")
 foreach(layer ${HGV_LAYERS})
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${layer}/*.c)
   list(APPEND HGV_LIB_SOURCES ${layer_sources})
 endforeach()
-add_library(hgvopt ${HGV_LIB_SOURCES})
-target_include_directories(hgvopt
+add_library(hgvopt_objects OBJECT ${HGV_LIB_SOURCES})
+set_target_properties(hgvopt_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(hgvopt_objects PRIVATE -fno-semantic-interposition)
+endif()
+target_include_directories(hgvopt_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${SUITESPARSE_INCLUDE_DIR})
-target_link_libraries(hgvopt
-  PUBLIC PkgConfig::IPOPT PkgConfig::INIH PkgConfig::JANSSON
-         ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${CXSPARSE_LIBRARY} ${AMD_LIBRARY}
-         ${SUITESPARSE_CONFIG_LIBRARY} m)
-target_link_libraries(hgvopt PRIVATE PkgConfig::PLPLOT)
-set_target_properties(hgvopt PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+target_link_libraries(hgvopt_objects PRIVATE PkgConfig::IPOPT PkgConfig::INIH PkgConfig::JANSSON PkgConfig::PLPLOT)
+set(HGV_LIB_DEPS PkgConfig::IPOPT PkgConfig::INIH PkgConfig::JANSSON PkgConfig::PLPLOT
+    ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${CXSPARSE_LIBRARY} ${AMD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY} m)
+# No public header includes a dependency's header: they are link-time only.
+foreach(lib hgvopt hgvopt_static)
+  if(lib STREQUAL "hgvopt")
+    add_library(${lib} SHARED $<TARGET_OBJECTS:hgvopt_objects>)
+    set_target_properties(${lib} PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+  else()
+    add_library(${lib} STATIC $<TARGET_OBJECTS:hgvopt_objects>)
+    set_target_properties(${lib} PROPERTIES OUTPUT_NAME hgvopt)
+  endif()
+  target_include_directories(${lib}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${lib} PRIVATE ${HGV_LIB_DEPS} INTERFACE m)  # m: inline jet_ops.h
+endforeach()
+add_library(hgvopt::hgvopt ALIAS hgvopt)
+add_library(hgvopt::hgvopt_static ALIAS hgvopt_static)
 
 # ---- the command: src/cli/*.c ----
 file(GLOB HGV_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)
 add_executable(hgvopt_cli ${HGV_CLI_SOURCES})
 set_target_properties(hgvopt_cli PROPERTIES OUTPUT_NAME hgvopt)
 target_include_directories(hgvopt_cli PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/src/cli)
-target_link_libraries(hgvopt_cli PRIVATE hgvopt)
+target_link_libraries(hgvopt_cli PRIVATE hgvopt_static)
 
-install(TARGETS hgvopt hgvopt_cli
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS hgvopt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/hgvopt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY problems/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hgvopt/problems)
+
+# ---- packaging: shared + static library, hgvopt.pc, CMake package config,
+# Python package (cmake/, python/) ----
+install(TARGETS hgvopt hgvopt_static EXPORT hgvoptTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(HGV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hgvopt)
+install(EXPORT hgvoptTargets NAMESPACE hgvopt:: DESTINATION ${HGV_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/hgvoptConfig.cmake.in ${CMAKE_BINARY_DIR}/hgvoptConfig.cmake
+  INSTALL_DESTINATION ${HGV_CMAKE_DIR} PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/hgvoptConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/hgvoptConfig.cmake ${CMAKE_BINARY_DIR}/hgvoptConfigVersion.cmake
+  DESTINATION ${HGV_CMAKE_DIR})
+# pkg-config: SuiteSparse 5 has no .pc files, so its libraries go in
+# Libs.private; the prefix is found from the .pc file's own place, so the
+# installed tree can move.
+set(HGV_PC_LIBS_PRIVATE "")
+set(HGV_PC_LIBDIRS "")
+foreach(path ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${CXSPARSE_LIBRARY} ${AMD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
+  get_filename_component(dir ${path} DIRECTORY)
+  get_filename_component(name ${path} NAME_WE)
+  string(REGEX REPLACE "^lib" "" name ${name})
+  if(NOT dir IN_LIST HGV_PC_LIBDIRS)
+    list(APPEND HGV_PC_LIBDIRS ${dir})
+    string(APPEND HGV_PC_LIBS_PRIVATE " -L${dir}")
+  endif()
+  string(APPEND HGV_PC_LIBS_PRIVATE " -l${name}")
+endforeach()
+file(RELATIVE_PATH HGV_PC_TO_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+string(REGEX REPLACE "/$" "" HGV_PC_TO_PREFIX "${HGV_PC_TO_PREFIX}")
+configure_file(cmake/hgvopt.pc.in ${CMAKE_BINARY_DIR}/hgvopt.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/hgvopt.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+# Python: the hgvopt package, with the path from it to the shared library.
+set(HGV_PYTHON_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CACHE STRING
+    "Where the hgvopt Python package is installed, relative to the prefix")
+file(RELATIVE_PATH HGV_PY_TO_LIB /${HGV_PYTHON_DIR}/hgvopt /${CMAKE_INSTALL_LIBDIR})
+configure_file(cmake/_paths.py.in ${CMAKE_BINARY_DIR}/python/_paths.py @ONLY)
+install(DIRECTORY python/hgvopt DESTINATION ${HGV_PYTHON_DIR} PATTERN __pycache__ EXCLUDE)
+install(FILES ${CMAKE_BINARY_DIR}/python/_paths.py DESTINATION ${HGV_PYTHON_DIR}/hgvopt)
+# ---- end of packaging ----
 
 # ---- tests: every tests/test_*.c is a cmocka program; every tests/e2e_*.sh
 # a shell test given the hgvopt binary and the source tree ----
@@ -73,7 +132,7 @@ foreach(src ${HGV_TESTS})
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE HGV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_link_libraries(${name} PRIVATE hgvopt PkgConfig::CMOCKA)
+  target_link_libraries(${name} PRIVATE hgvopt_static PkgConfig::CMOCKA)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
@@ -84,6 +143,31 @@ foreach(src ${HGV_E2E})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
 
+# ---- Python: tests/python/test_api.py over the built shared library -----
+# The interpreter must import numpy (Debian's python3-numpy): the first of
+# HGV_PYTHON, python3 on PATH and /usr/bin/python3 that does. Not under
+# HGV_SANITIZE: an ASan library cannot be loaded into an uninstrumented python.
+find_program(HGV_PYTHON_ON_PATH python3)
+set(HGV_PYTHON "" CACHE FILEPATH "Python 3 with numpy for the Python test")
+foreach(py ${HGV_PYTHON} ${HGV_PYTHON_ON_PATH} /usr/bin/python3)
+  if(NOT HGV_PYTHON_NUMPY AND EXISTS ${py})
+    execute_process(COMMAND ${py} -c "import numpy" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+    if(rc EQUAL 0)
+      set(HGV_PYTHON_NUMPY ${py})
+    endif()
+  endif()
+endforeach()
+if(HGV_SANITIZE)
+  message(STATUS "python_api test: off under HGV_SANITIZE")
+elseif(NOT HGV_PYTHON_NUMPY)
+  message(WARNING "no python3 with numpy (python3-numpy): the python_api test is not added")
+else()
+  add_test(NAME python_api COMMAND ${HGV_PYTHON_NUMPY} ${CMAKE_SOURCE_DIR}/tests/python/test_api.py)
+  set_tests_properties(python_api PROPERTIES ENVIRONMENT
+    "OMP_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_SOURCE_DIR}/python;HGVOPT_LIBRARY=$<TARGET_FILE:hgvopt>;HGV_CLI=$<TARGET_FILE:hgvopt_cli>;HGV_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endif()
+# ---- end of Python ----
+
 # ---- benchmarks: tests/bench/*.c, built, never run by ctest ----
 file(GLOB HGV_BENCH CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/bench/*.c)
 foreach(src ${HGV_BENCH})
@@ -91,7 +175,7 @@ foreach(src ${HGV_BENCH})
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE HGV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_link_libraries(${name} PRIVATE hgvopt)
+  target_link_libraries(${name} PRIVATE hgvopt_static)
 endforeach()
 
 # ---- fuzzing (tests/fuzz, .ci/fuzz): HGV_FUZZ=ON, clang only --------------

@@ -14,14 +14,9 @@
 set -u
 bin=${1:?usage: e2e_check.sh HGVOPT_BIN SOURCE_DIR}
 src=${2:?usage: e2e_check.sh HGVOPT_BIN SOURCE_DIR}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh" # fail, HGV_TMP, json_get, check_near
+HGV_KEEP_GOING=1 # count failures, report at the end
+tmp=$HGV_TMP
 
 # run FILE...: sets rc, out, err
 run() {

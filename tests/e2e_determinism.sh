@@ -16,11 +16,9 @@ set -euo pipefail
 
 BIN=$1
 SRC=$2
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh" # fail, HGV_TMP, json_get, check_near
+WORK=$HGV_TMP
 export OMP_NUM_THREADS=1
-
-fail() { echo "e2e_determinism: FAIL: $*" >&2; exit 1; }
 
 same_json() { # A B: equal outside the timing fields, in value and order
     python3 - "$1" "$2" <<'EOF' || fail "JSON differs: $1 $2"

@@ -13,15 +13,10 @@
 set -u
 bin=${1:?usage: e2e_hostile.sh HGVOPT_BIN SOURCE_DIR}
 src=${2:?usage: e2e_hostile.sh HGVOPT_BIN SOURCE_DIR}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh" # fail, HGV_TMP, json_get, check_near
+HGV_KEEP_GOING=1 # count failures, report at the end
+tmp=$HGV_TMP
 limit=20 # seconds: parsing any of these takes milliseconds
-
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
 
 # run COMMAND FILE: sets rc and err (stdout is discarded)
 run() {

@@ -11,10 +11,9 @@ set -euo pipefail
 
 BIN=$1
 SRC=$2
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh" # fail, HGV_TMP, json_get, check_near
+WORK=$HGV_TMP
 
-fail() { echo "e2e_plot: FAIL: $*" >&2; exit 1; }
 FIGS="corridor states path groundtrack"
 
 # check_figs DIR EXT MIN_SERIES: the standard set in DIR, valid and drawn.

@@ -13,15 +13,10 @@
 set -u
 bin=${1:?usage: e2e_sensitivity.sh HGVOPT_BIN SOURCE_DIR}
 src=${2:?usage: e2e_sensitivity.sh HGVOPT_BIN SOURCE_DIR}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh" # fail, HGV_TMP, json_get, check_near
+HGV_KEEP_GOING=1 # count failures, report at the end
+tmp=$HGV_TMP
 problem="$src/problems/hgv-a1-max-range.ini"
-
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
 
 # run ARGS...: sets rc, out, err
 run() {

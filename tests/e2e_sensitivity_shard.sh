@@ -19,17 +19,12 @@
 set -u
 bin=${1:?usage: e2e_sensitivity_shard.sh HGVOPT_BIN SOURCE_DIR}
 src=${2:?usage: e2e_sensitivity_shard.sh HGVOPT_BIN SOURCE_DIR}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh" # fail, HGV_TMP, json_get, check_near
+HGV_KEEP_GOING=1 # count failures, report at the end
+tmp=$HGV_TMP
 export OMP_NUM_THREADS=1
-failures=0
 args=("$src/problems/hgv-a1-max-range.ini" --intervals 20
     --params vehicle.cd0,vehicle.mass,atmosphere.scale_height --check-fd --resolve)
-
-fail() {
-    echo "FAIL: $*" >&2
-    failures=$((failures + 1))
-}
 
 # sens DIR [ARGS...]: sets rc and err
 sens() {

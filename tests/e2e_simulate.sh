@@ -9,10 +9,8 @@ set -euo pipefail
 
 BIN=$1
 SRC=$2
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
-
-fail() { echo "e2e_simulate: FAIL: $*" >&2; exit 1; }
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh" # fail, HGV_TMP, json_get, check_near
+WORK=$HGV_TMP
 
 # Case names of a problem file, in file order.
 cases_of() { sed -n 's/^\[case \([^]]*\)\]/\1/p' "$1"; }

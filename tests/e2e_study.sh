@@ -15,12 +15,10 @@ set -euo pipefail
 
 BIN=$1
 SRC=$2
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh" # fail, HGV_TMP, json_get, check_near
+WORK=$HGV_TMP
 export OMP_NUM_THREADS=1
 P=$SRC/problems/hgv-a1-max-range.ini
-
-fail() { echo "e2e_study: FAIL: $*" >&2; exit 1; }
 
 "$BIN" footprint "$P" --directions 5 --intervals 20 --no-recheck --no-plots --out "$WORK/fp" --quiet || fail "footprint"
 # the plain optima on the same mesh: max-downrange and max-crossrange (one-point sweeps)

@@ -21,14 +21,13 @@ set -euo pipefail
 
 BIN=$1
 SRC=$2
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh" # fail, HGV_TMP, json_get, check_near
+WORK=$HGV_TMP
 export OMP_NUM_THREADS=1
 P=$SRC/problems/hgv-a1-max-range.ini
 VARY='limits.heat_flux=1.6:2.6:6 MW/m2'
 COMMON=(--intervals 30 --no-recheck --chain 2 --no-plots)
 
-fail() { echo "e2e_sweep: FAIL: $*" >&2; exit 1; }
 # table.csv without the last two (timing) columns
 untimed() { awk -F, -v OFS=, '{NF -= 2; print}' "$1"; }
 

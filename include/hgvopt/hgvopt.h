@@ -20,5 +20,6 @@
 #include "hgvopt/entry.h"
 #include "hgvopt/sensitivity.h"
 #include "hgvopt/study.h"
+#include "hgvopt/api.h"
 
 #endif
