@@ -5,7 +5,10 @@
 # each case's CSV (relative to the JSON, so the outputs can be moved);
 # hgvopt plot redraws them from the JSON (also after moving it), from CSVs
 # with --problem, and from a solve's JSON + CSV, as PNG, PDF and SVG, each
-# file valid for its format and non-trivial; nothing is printed on stderr
+# file valid for its format and non-trivial; the SVG ground track's axes
+# are those of the data (its tick labels span the CSVs' longitudes and
+# latitudes in degrees to within one tick, no wider than twice the data
+# plus a tick: catches a wrong column, radians, or a default axis); nothing is printed on stderr
 # when all goes well; bad input exits 2, missing files 3, naming the file.
 set -euo pipefail
 
@@ -66,6 +69,37 @@ check_figs "$WORK/svg" svg "$NCASES"
 # the JSON names the problem file, so the corridor gets its limit lines and
 # their legend entries ("kPa", as the SVG driver escapes it)
 grep -q "&#x6b;&#x50;&#x61;" "$WORK/svg/corridor.svg" || fail "corridor.svg has no dynamic-pressure limit entry"
+
+python3 - "$WORK/svg/groundtrack.svg" "$WORK"/moved/csv/*.csv <<'EOF' || fail "groundtrack.svg axes do not fit the data"
+import csv, html, re, sys
+text = open(sys.argv[1]).read()
+labels = [html.unescape(re.sub(r"<[^>]*>", "", t)) for t in re.findall(r"<text[^>]*>(.*?)</text>", text, re.S)]
+nums = []
+for t in labels:
+    try:
+        nums.append(float(t))
+    except ValueError:
+        pass
+# tick labels come axis by axis, each an arithmetic progression: split where the step changes
+axes, cur = [], nums[:2]
+for v in nums[2:]:
+    if len(cur) < 2 or abs((v - cur[-1]) - (cur[1] - cur[0])) < 1e-9 * max(1.0, abs(v)):
+        cur.append(v)
+    else:
+        axes.append(cur)
+        cur = [v]
+axes.append(cur)
+assert len(axes) == 2 and all(len(a) >= 3 for a in axes), axes
+data = {"longitude_deg": [], "latitude_deg": []}
+for path in sys.argv[2:]:
+    for r in csv.DictReader(open(path)):
+        for k in data:
+            data[k].append(float(r[k]))
+for ticks, (col, vals) in zip(axes, data.items()):
+    step, lo, hi = ticks[1] - ticks[0], min(vals), max(vals)
+    assert ticks[0] - step <= lo and hi <= ticks[-1] + step, (col, ticks, lo, hi)
+    assert ticks[-1] - ticks[0] <= 2 * (hi - lo) + 2 * step, (col, ticks, lo, hi)
+EOF
 
 # 3. from CSVs with --problem, as PDF; "wrote" lines on stdout
 "$BIN" plot "$WORK/moved/csv/glide.csv" "$WORK/moved/csv/skip.csv" --problem "$PROB" --out "$WORK/pdf" \

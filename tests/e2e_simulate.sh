@@ -3,7 +3,12 @@
 #   usage: bash tests/e2e_simulate.sh HGVOPT_BIN SOURCE_DIR
 # Checks: exit 0; the summary JSON parses and lists every [case] of the file
 # with the schema's keys (crossrange_note in paper mode, limits in 3-DOF);
-# one CSV per case with the unit-suffixed header; and that a bad problem
+# one CSV per case with the unit-suffixed header; the values: the JSON's
+# numbers those of results/answers (tests/answers.py compare: 1e-9
+# relative, deterministic RK4), and each CSV's last row and column maxima
+# the JSON's final state and peaks (2e-11 relative: the same doubles
+# printed to 12 significant digits in both; every step is a CSV row, so
+# the peak over the steps is the column's maximum); and that a bad problem
 # file exits 2, names the file, line and key, and writes no output.
 set -euo pipefail
 
@@ -59,6 +64,26 @@ check_csvs() { # DIR MODE CASES...
     [ -z "$(ls "$dir" | grep '\.tmp$' || true)" ] || fail "temporary files left in $dir"
 }
 
+check_values() { # NAME: the JSON against its answer file, each CSV against the JSON
+    local answers="$SRC/results/answers/$1.simulate.json"
+    python3 "$SRC/tests/answers.py" compare "$answers" "$WORK/$1.json" >"$WORK/$1.cmp" ||
+        fail "$1: values differ from $answers: $(head -3 "$WORK/$1.cmp")"
+    python3 - "$WORK/$1.json" "$WORK/$1" <<'EOF' || fail "$1: CSV values differ from the JSON"
+import csv, json, sys
+doc = json.load(open(sys.argv[1]))
+def near(a, b, what):
+    assert abs(a - b) <= 2e-11 * max(abs(a), abs(b)) + 1e-9, (what, a, b)
+for c in doc["cases"]:
+    rows = list(csv.DictReader(open(f"{sys.argv[2]}/{c['name']}.csv")))
+    assert len(rows) == c["steps"] + 1, (c["name"], len(rows), c["steps"])  # the start and every step
+    last = rows[-1]
+    for k, v in c["final"].items():
+        near(float(last[k]), v, (c["name"], "final", k))
+    for k, v in c["peak"].items():
+        near(max(float(r[k]) for r in rows), v, (c["name"], "peak", k))
+EOF
+}
+
 run_problem() { # NAME MODE
     local ini=$SRC/problems/$1.ini mode=$2
     mapfile -t names < <(cases_of "$ini")
@@ -67,6 +92,7 @@ run_problem() { # NAME MODE
         fail "simulate $1 exited $?"
     check_json "$WORK/$1.json" "$mode" "${names[@]}"
     check_csvs "$WORK/$1" "$mode" "${names[@]}"
+    check_values "$1"
     for c in "${names[@]}"; do grep -q "^$c " "$WORK/$1.out" || fail "table lacks case $c"; done
 }
 

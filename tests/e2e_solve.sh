@@ -4,7 +4,8 @@
 # Checks:
 # - the Shuttle benchmark solves (exit 0), its summary JSON has the schema's
 #   keys and Betts' optimum (34.1412 deg, 2008.59 s; the tolerance of
-#   test_shuttle.c), its CSV one row per collocation point (2N + 1 for
+#   test_shuttle.c), the values of results/answers (tests/answers.py),
+#   its CSV one row per collocation point (2N + 1 for
 #   Hermite-Simpson) with the unit-suffixed header, and the progress lines
 #   go to stderr (every 10 iterations when stderr is not a terminal);
 # - HGV-A1 on N = 25 converges but misses the recheck tolerance (its
@@ -49,6 +50,9 @@ grep -q "latitude 34.14" "$WORK/out" || fail "summary does not show the final la
 grep -q "recheck" "$WORK/out" || fail "summary does not show the recheck"
 grep -q "iter   10" "$WORK/err" || fail "no progress line on stderr"
 [ ! -e "$WORK/s.json.tmp" ] && [ ! -e "$WORK/s.csv.tmp" ] || fail "temporary file left behind"
+# the numbers that matter against results/answers (tolerances: tests/answers.py)
+python3 "$SRC/tests/answers.py" compare "$SRC/results/answers/shuttle-max-crossrange.solve.json" "$WORK/s.json" \
+    >"$WORK/cmp" || fail "Shuttle values differ from results/answers: $(head -3 "$WORK/cmp")"
 python3 - "$WORK/s.json" "$WORK/s.csv" <<'EOF' || fail "Shuttle JSON / CSV check"
 import csv, json, math, sys
 doc = json.load(open(sys.argv[1]))

@@ -8,7 +8,10 @@
 #    own problem files on the same mesh (1e-6 relative: Ipopt optima at tol
 #    1e-8 of the same NLP, written once as cos(a) downrange + sin(a)
 #    crossrange and once as the plain objective);
-#  compare: one row per law plus the optimum; the optimum meets every limit
+#  compare (the file's N = 100, where the RK4 recheck passes): one row per
+#    law plus the optimum; the optimum has status ok, meets every limit, is
+#    the bundled solve's answer (results/answers, 1e-6 relative: the
+#    objective's tolerance in tests/answers.py; the table prints 10 digits)
 #    and flies at least as far as every heuristic that meets them all; the
 #    excess columns agree with peak / limit - 1.
 set -euo pipefail
@@ -47,16 +50,18 @@ dr = [float(r["downrange_km"]) for r in rows]
 assert cr[0] < cr[1] < cr[2] and dr == sorted(dr, reverse=True), (cr, dr)
 EOF
 
-"$BIN" compare "$P" --intervals 20 --no-plots --out "$WORK/cmp" --quiet || fail "compare"
-python3 - "$WORK/cmp" <<'EOF' || fail "compare check"
+"$BIN" compare "$P" --no-plots --out "$WORK/cmp" --quiet || fail "compare"
+python3 - "$WORK/cmp" "$SRC/results/answers/hgv-a1-max-range.solve.json" <<'EOF' || fail "compare check"
 import csv, json, sys
 rows = list(csv.DictReader(open(sys.argv[1] + "/table.csv")))
 laws = [r for r in rows if r["kind"] == "heuristic"]
 opt = [r for r in rows if r["kind"] == "optimal"]
 assert len(laws) == 7 and len(opt) == 1, len(rows)
 opt = opt[0]
-assert opt["status"] in ("ok", "recheck-failed"), opt["status"]
+assert opt["status"] == "ok", opt["status"]
 assert opt["violates"] == "none", opt["violates"]
+best = json.load(open(sys.argv[2]))["values"]["objective_value"] / 1e3
+assert abs(float(opt["downrange_km"]) - best) <= 1e-6 * best, (opt["downrange_km"], best)
 limits = json.load(open(sys.argv[1] + "/summary.json"))["cases"][0]["limits"]
 for r in laws:
     if r["violates"] == "none":
