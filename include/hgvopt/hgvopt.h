@@ -23,5 +23,6 @@
 #include "hgvopt/kkt.h"
 #include "hgvopt/sensitivity.h"
 #include "hgvopt/study.h"
+#include "hgvopt/api.h"
 
 #endif
