@@ -42,8 +42,8 @@ int main(int argc, char **argv)
     bank_reversal b = {0.25, 30.0 / DEG, 300.0}; /* HGV-A1: C_D0 = 0.05, K = 0.8 */
     hgv_sim_options o;
     if (st == HGV_OK) {
-        b.lift = sqrt(p->model.vehicle.aero.cd0 / p->model.vehicle.aero.k); /* (L/D)max of the polar */
-        o = hgv_sim_options_from_problem(p);
+        b.lift = sqrt(p->model.vehicle.aero.cd0 / p->model.vehicle.aero.k); /* the polar's C_L at (L/D)max */
+        o = hgv_problem_sim_options(p);
         st = hgv_sim_run(&p->model, &o, p->x0, law, &b, &tr, &res, &err);
     }
     if (st != HGV_OK) {

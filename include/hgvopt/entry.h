@@ -204,6 +204,11 @@ typedef struct {
     hgv_entry_diagnosis diagnosis; /* stage HGV_DIAG_NONE when status is HGV_OK */
 } hgv_entry_solution;
 
+/* 1 for a failure the library diagnosed (not converged, recheck failed,
+ * infeasible, iteration limit, evaluation, solver), as opposed to bad
+ * input or an I/O or memory error: its JSON is worth writing. */
+int hgv_entry_diagnosed(hgv_status st);
+
 /* Set up, precheck, guess, solve (refining the mesh when
  * mesh_tolerance > 0), recheck. s is overwritten and owned by the caller
  * (hgv_entry_solution_free) whenever Ipopt ran, also on failure.

@@ -137,6 +137,12 @@ hgv_status hgv_problem_case_model(const hgv_problem *p, int icase, hgv_model *m,
 /* The guidance-law context of p: its control bounds and simulator model. */
 hgv_law_context hgv_problem_law_context(const hgv_problem *p);
 
+/* Fly case icase of p as hgvopt simulate does: its model into *m, its law
+ * from [simulate]'s options, samples into tr (may be NULL), res filled.
+ * HGV_ERR_INPUT naming the case's line for an unknown law. */
+hgv_status hgv_problem_fly_case(const hgv_problem *p, int icase, hgv_model *m, hgv_trajectory *tr,
+                                hgv_sim_result *res, hgv_error *err);
+
 /* Names of the objective and method, as written in problem files. */
 const char *hgv_objective_name(hgv_objective o);
 const char *hgv_method_name(hgv_method m);

@@ -238,13 +238,6 @@ static hgv_status alloc_traj(hgv_api *r, int n)
 
 /* ---- solve ----------------------------------------------------------------- */
 
-/* A failure the library diagnosed (entry.h): the command writes its JSON. */
-static int diagnosed(hgv_status st)
-{
-    return st == HGV_ERR_NOT_CONVERGED || st == HGV_ERR_RECHECK || st == HGV_ERR_INFEASIBLE ||
-           st == HGV_ERR_ITERATION_LIMIT || st == HGV_ERR_EVAL || st == HGV_ERR_SOLVER;
-}
-
 static hgv_status solve_outputs(hgv_api *r, const hgv_entry_solution *s, hgv_status solved, hgv_error *err)
 {
     static const char *const files[] = {"summary.json", "summary.json.tmp", "trajectory.csv",
@@ -276,7 +269,7 @@ hgv_status hgv_api_solve(hgv_api *r)
     hgv_entry_options_default(r->p, &o);
     hgv_entry_solution s;
     hgv_status st = hgv_entry_solve(r->p, &o, &s, &r->err);
-    if (st == HGV_OK || diagnosed(st)) {
+    if (st == HGV_OK || hgv_entry_diagnosed(st)) {
         hgv_error werr;
         hgv_status wst = solve_outputs(r, &s, st, &werr);
         if (wst != HGV_OK && st == HGV_OK) {
@@ -294,17 +287,9 @@ hgv_status hgv_api_solve(hgv_api *r)
 static hgv_status fly_case(const hgv_problem *p, int i, hgv_trajectory *tr, hgv_case_summary *s, hgv_model *m,
                            hgv_error *err)
 {
-    const hgv_case *c = &p->cases[i];
-    hgv_status st = hgv_sim_case_model(p, i, m, err);
-    if (st != HGV_OK) return st;
-    const hgv_law *law = hgv_law_find(c->law);
-    if (!law)
-        return hgv_error_set_at(err, HGV_ERR_INPUT, "hgv_api_simulate", p->file, c->line, "law", "unknown law '%s'",
-                                c->law);
-    hgv_sim_options o = hgv_sim_options_from_problem(p);
     hgv_sim_result res;
-    st = hgv_sim_run(m, &o, p->x0, law->fn, (void *)p, tr, &res, err);
-    if (st == HGV_OK) hgv_report_summarize(p, c, m, &res, s);
+    hgv_status st = hgv_problem_fly_case(p, i, m, tr, &res, err);
+    if (st == HGV_OK) hgv_report_summarize(p, &p->cases[i], m, &res, s);
     return st;
 }
 

@@ -63,23 +63,11 @@ static void list_laws(void)
 static hgv_status run_case(const hgv_problem *p, int i, hgv_trajectory *tr, hgv_case_summary *s,
                            hgv_error *err)
 {
-    const hgv_case *c = &p->cases[i];
     hgv_model m;
-    hgv_status st = hgv_problem_case_model(p, i, &m, err);
-    if (st != HGV_OK) return st;
-    const hgv_law *law = hgv_law_find(c->law);
-    if (!law) {
-        char key[96];
-        snprintf(key, sizeof key, "case %s.law", c->name);
-        return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p->file, c->line, key, "unknown law '%s'",
-                                c->law);
-    }
-    hgv_sim_options o = hgv_problem_sim_options(p);
     hgv_sim_result res;
-    hgv_law_context lc = hgv_problem_law_context(p);
-    st = hgv_sim_run(&m, &o, p->x0, law->fn, &lc, tr, &res, err);
+    hgv_status st = hgv_problem_fly_case(p, i, &m, tr, &res, err);
     if (st != HGV_OK) return st;
-    hgv_report_summarize(p, c, &m, &res, s);
+    hgv_report_summarize(p, &p->cases[i], &m, &res, s);
     return HGV_OK;
 }
 

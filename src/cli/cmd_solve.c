@@ -248,25 +248,17 @@ static void print_summary(const hgv_problem *p, const hgv_entry_solution *s)
 
 /* ---- main --------------------------------------------------------------------------- */
 
-/* A failure the library diagnosed (entry.h), as opposed to bad input or
- * an I/O or memory error: its JSON is worth writing. */
-static int diagnosed(hgv_status st)
-{
-    return st == HGV_ERR_NOT_CONVERGED || st == HGV_ERR_RECHECK || st == HGV_ERR_INFEASIBLE ||
-           st == HGV_ERR_ITERATION_LIMIT || st == HGV_ERR_EVAL || st == HGV_ERR_SOLVER;
-}
-
 /* JSON for a solution or a diagnosed failure; CSV for a solution only (on
  * failure an old file at its path is removed). */
 static hgv_status write_outputs(const solve_args *a, const hgv_problem *p, const hgv_entry_solution *s,
                                 hgv_error *err)
 {
     hgv_status st = HGV_OK;
-    if (a->json && (s->status == HGV_OK || diagnosed(s->status)))
+    if (a->json && (s->status == HGV_OK || hgv_entry_diagnosed(s->status)))
         st = hgv_entry_write_json(a->json, p, s, err);
     if (st != HGV_OK || !a->csv) return st;
     if (s->status == HGV_OK) return hgv_entry_write_csv(a->csv, p, s, err);
-    if (!diagnosed(s->status) || unlink(a->csv) == 0 || errno == ENOENT) return HGV_OK;
+    if (!hgv_entry_diagnosed(s->status) || unlink(a->csv) == 0 || errno == ENOENT) return HGV_OK;
     return hgv_error_set(err, HGV_ERR_IO, "hgvopt solve", "cannot remove the old trajectory %s: %s", a->csv,
                          strerror(errno));
 }
@@ -274,7 +266,7 @@ static hgv_status write_outputs(const solve_args *a, const hgv_problem *p, const
 /* The diagnosis of a failed solve, and what was (not) written. */
 static int report_failure(const solve_args *a, const hgv_problem *p, hgv_status st, const hgv_error *err)
 {
-    if (!diagnosed(st)) return hgv_cli_fail("solve", err);
+    if (!hgv_entry_diagnosed(st)) return hgv_cli_fail("solve", err);
     fprintf(stderr, "hgvopt solve: %s: %s: %s\n", p->file, hgv_status_str(st), err->message);
     if (a->csv) fprintf(stderr, "hgvopt solve: no solution: the trajectory CSV %s was not written\n", a->csv);
     return hgv_status_exit_code(st);

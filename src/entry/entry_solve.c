@@ -161,3 +161,9 @@ hgv_status hgv_entry_solve(const hgv_problem *p, const hgv_entry_options *o, hgv
     s->status = st;
     return st;
 }
+
+int hgv_entry_diagnosed(hgv_status st)
+{
+    return st == HGV_ERR_NOT_CONVERGED || st == HGV_ERR_RECHECK || st == HGV_ERR_INFEASIBLE ||
+           st == HGV_ERR_ITERATION_LIMIT || st == HGV_ERR_EVAL || st == HGV_ERR_SOLVER;
+}

@@ -55,3 +55,20 @@ hgv_law_context hgv_problem_law_context(const hgv_problem *p)
     hgv_law_context c = {p->sim_model, p->lift_min, p->lift_max, p->bank_min, p->bank_max};
     return c;
 }
+
+hgv_status hgv_problem_fly_case(const hgv_problem *p, int icase, hgv_model *m, hgv_trajectory *tr,
+                                hgv_sim_result *res, hgv_error *err)
+{
+    hgv_status st = hgv_problem_case_model(p, icase, m, err);
+    if (st != HGV_OK) return st;
+    const hgv_case *c = &p->cases[icase];
+    const hgv_law *law = hgv_law_find(c->law);
+    if (!law) {
+        char key[96];
+        snprintf(key, sizeof key, "case.%s.law", c->name);
+        return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p->file, c->line, key, "unknown law '%s'", c->law);
+    }
+    hgv_sim_options o = hgv_problem_sim_options(p);
+    hgv_law_context lc = hgv_problem_law_context(p);
+    return hgv_sim_run(m, &o, p->x0, law->fn, &lc, tr, res, err);
+}
