@@ -6,6 +6,7 @@
 #include "hgvopt/status.h"
 #include "hgvopt/jet.h"
 #include "hgvopt/model.h"
+#include "hgvopt/gas.h"
 #include "hgvopt/dynamics.h"
 #include "hgvopt/problem.h"
 #include "hgvopt/trajectory.h"
