@@ -19,6 +19,7 @@ int hgv_cmd_sweep(int argc, char **argv);
 int hgv_cmd_merge(int argc, char **argv);
 int hgv_cmd_footprint(int argc, char **argv);
 int hgv_cmd_compare(int argc, char **argv);
+int hgv_cmd_gas(int argc, char **argv);
 
 /* Write the standard figure set (hgv_plot_figures) of n series to
  * DIR/NAME.EXT, creating DIR; prints "wrote PATH" unless quiet (cmd_plot.c). */

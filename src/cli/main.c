@@ -15,6 +15,7 @@ static const hgv_cli_command commands[] = {
     {"sweep", "solve a problem over a grid of values of its keys (warm-started, parallel, sharded)", hgv_cmd_sweep},
     {"footprint", "the boundary of the reachable end points under the path limits (a polygon)", hgv_cmd_footprint},
     {"compare", "fly every heuristic law and the optimum under the same limits, tabulated", hgv_cmd_compare},
+    {"gas", "gas properties (Kn, Re, density against USSA76) on an altitude grid or a trajectory", hgv_cmd_gas},
     {"merge", "join the shards of a sweep, footprint or comparison into one table", hgv_cmd_merge},
     {NULL, NULL, NULL},
 };
