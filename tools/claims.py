@@ -18,6 +18,7 @@ import json
 import math
 import os
 import shlex
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -163,6 +164,7 @@ def gather(r, quick):
         F(f"opt.{name}.qbar_kPa", js["peak"]["dynamic_pressure_Pa"] / 1e3, c, "opt")
         F(f"opt.{name}.n_g", js["peak"]["load_factor_g"], c, "opt")
     if not quick:
+        shutil.rmtree(f"{o}/footprint", ignore_errors=True)  # solve afresh, no resumed points
         _, _, c = r.cmd("footprint", "problems/hgv-a1-max-range.ini", "--directions", 19, "--chain", 10, "-j", 2,
                         "--quiet", "--out", rel(f"{o}/footprint"))
         fp = json.load(open(f"{o}/footprint/summary.json"))
@@ -324,10 +326,11 @@ def rotation(r, quick):
             f.write(text)
     r.fact("rot.available", 1, f"./build/hgvopt check {rel(files['rotating'])}", "arith")
     for tag in ("still", "rotating"):
-        _, _, c = r.cmd("solve", rel(files[tag]), "--json", rel(f"{o}/crossrange-45n-{tag}.json"))
+        _, _, c = r.cmd("solve", rel(files[tag]), "--json", rel(f"{o}/crossrange-45n-{tag}.json"), ok=range(10))
         js = json.load(open(f"{o}/crossrange-45n-{tag}.json"))
-        r.fact(f"rot.{tag}.crossrange_km", js["final"]["crossrange_m"] / 1e3, c, "opt")
-        r.fact(f"rot.{tag}.downrange_km", js["final"]["downrange_m"] / 1e3, c, "opt")
+        fin = js.get("final") or {}  # null when the solve failed: the report shows nan
+        r.fact(f"rot.{tag}.crossrange_km", fin.get("crossrange_m", float("nan")) / 1e3, c, "opt")
+        r.fact(f"rot.{tag}.downrange_km", fin.get("downrange_m", float("nan")) / 1e3, c, "opt")
 
 
 def figures(o, facts):
@@ -435,7 +438,11 @@ def render(data):
             f"trajectories last {min(val(f'paper.{n}.time_s') for n in laws_all(False)):.0f}–"
             f"{max(val(f'paper.{n}.time_s') for n in laws_all(False)):.0f} s, not 1800 s; the flat-Earth drift estimate along the max-cross-range optimum is "
             f"{val('cor.drift.opt.max-crossrange_km'):.0f} km "
-            f"({100 * val('cor.drift.opt.max-crossrange_km') / opt_x:.0f} % of it, not 6–8 %)")
+            f"({100 * val('cor.drift.opt.max-crossrange_km') / opt_x:.0f} % of it, not 6–8 %)" +
+            (f"; the rotating-Earth optimum from 45° N moves the maximum cross-range by "
+             f"{val('rot.rotating.crossrange_km') - val('rot.still.crossrange_km'):+.0f} km "
+             f"({100 * (val('rot.rotating.crossrange_km') / val('rot.still.crossrange_km') - 1):+.1f} %)"
+             if f.get("rot.available", {}).get("value") else "; the rotating-Earth optimum is pending"))
     # claim 4
     kn = val("gas.kn_80km")
     V[4] = ("holds" if kn < 0.01 else "does not hold",
