@@ -63,7 +63,7 @@ hgv_status hgv_report_write_csv(const char *path, const hgv_trajectory *tr, cons
  * naming the path when one cannot be created or is not a directory. */
 hgv_status hgv_report_make_dir(const char *dir, hgv_error *err);
 
-/* Write len bytes to path atomically (path.tmp, then rename). */
+/* Write len bytes to path atomically (path.PID.tmp, fsync, rename). */
 hgv_status hgv_report_write_file(const char *path, const char *data, size_t len, hgv_error *err);
 
 #ifdef __cplusplus

@@ -249,6 +249,11 @@ hgv_status hgv_study_load(const char *const *dirs, int ndirs, hgv_study *s, hgv_
                           int *missing, hgv_error *err);
 void hgv_study_records_free(hgv_study_record **recs);
 
+/* HGV_OK when out may hold study s: out/study.json is absent or is s's
+ * manifest; HGV_ERR_INPUT naming the other study (or the damage) when it
+ * is not, so that no run or merge replaces another study's outputs. */
+hgv_status hgv_study_check_dir(const hgv_study *s, const char *out, hgv_error *err);
+
 /* Write the manifest of s to OUT/study.json (atomically). */
 hgv_status hgv_study_write_manifest(const hgv_study *s, const char *out, hgv_error *err);
 

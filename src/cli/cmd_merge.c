@@ -3,7 +3,7 @@
  * Joins the study directories of the shards of one study (study.h): every
  * SHARD_DIR/points/NNNN.json whose hash is its point's, into DIR's table,
  * summary and figures, exactly as one unsharded run would have written
- * them. DIR may be one of the SHARD_DIRs. */
+ * them. DIR may be one of the SHARD_DIRs; it must not hold another study. */
 #include "commands.h"
 #include "study_cli.h"
 
@@ -51,7 +51,7 @@ int hgv_cmd_merge(int argc, char **argv)
         free(dirs);
         return hgv_cli_fail("merge", &err);
     }
-    if (hgv_report_make_dir(out, &err)) {
+    if (hgv_study_check_dir(&s, out, &err) || hgv_report_make_dir(out, &err)) {
         rc = hgv_cli_fail("merge", &err);
     } else if (hgv_study_write_manifest(&s, out, &err)) {
         rc = hgv_cli_fail("merge", &err);

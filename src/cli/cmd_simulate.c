@@ -77,6 +77,12 @@ static hgv_status run_case(const hgv_problem *p, int i, hgv_trajectory *tr, hgv_
     hgv_sim_options o = hgv_sim_options_from_problem(p);
     hgv_sim_result res;
     st = hgv_sim_run(&m, &o, p->x0, law->fn, (void *)p, tr, &res, err);
+    if (st != HGV_OK && err && st != HGV_ERR_NOMEM) { /* name the case: which of the file's flights failed */
+        char msg[sizeof err->message], key[96];
+        snprintf(msg, sizeof msg, "%s", err->message);
+        snprintf(key, sizeof key, "case %s", c->name);
+        return hgv_error_set_at(err, st, err->func, p->file, c->line, key, "%s (law %s)", msg, c->law);
+    }
     if (st != HGV_OK) return st;
     hgv_report_summarize(p, c, &m, &res, s);
     return HGV_OK;

@@ -1,6 +1,7 @@
 /* The study commands' common options, progress line, run and outputs
  * (study_cli.h). */
 #include "study_cli.h"
+#include "hgvopt/laws.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -78,6 +79,12 @@ void hgv_study_cli_help(FILE *out)
 
 int hgv_study_cli_apply(const hgv_study_cli *a, hgv_study *s)
 {
+    if (a->guess && strcmp(a->guess, "straight-line") && !hgv_law_find(a->guess)) /* as solve: before any output */
+        return fprintf(stderr,
+                       "hgvopt %s: --guess takes straight-line or a law (hgvopt simulate --list-laws), not "
+                       "'%s' (see hgvopt %s --help)\n",
+                       a->cmd, a->guess, a->cmd),
+               2;
     if (a->guess) snprintf(s->guess, sizeof s->guess, "%s", a->guess);
     s->recheck = !a->no_recheck;
     s->warm_multipliers = a->warm_multipliers;
@@ -231,8 +238,10 @@ int hgv_study_cli_outputs(const char *cmd, const hgv_study *s, const hgv_study_r
     if (!quiet && k->print) k->print(s, recs);
     if (!quiet) fprintf(stderr, "hgvopt %s: wrote %s/table.csv and %s/summary.json\n", cmd, out, out);
     if (no_plots) return 0;
-    if (hgv_study_plot(s, recs, out, "png", &err)) { /* the tables stand without the figures */
-        char buf[1200];
+    if (hgv_study_plot(s, recs, out, "png", &err)) {
+        if (err.status == HGV_ERR_IO || err.status == HGV_ERR_NOMEM) /* a figure that cannot be written */
+            return hgv_cli_fail(cmd, &err);
+        char buf[1200]; /* nothing to draw: the tables stand without the figures */
         hgv_error_format(&err, buf, sizeof buf);
         fprintf(stderr, "hgvopt %s: warning: no figures: %s\n", cmd, buf);
     } else if (!quiet) {

@@ -1,10 +1,11 @@
 /* Output of a re-entry solve (entry.h): the summary JSON and the
  * trajectory CSV, one row per collocation point. Keys and columns carry
  * their unit as a suffix; files are written atomically through
- * hgv_report_write_file. */
+ * base/atomic.h. */
 #include "hgvopt/entry.h"
 #include "hgvopt/report.h"
 #include "base/alloc.h"
+#include "base/atomic.h"
 
 #include <jansson.h>
 #include <math.h>
@@ -204,21 +205,9 @@ hgv_status hgv_entry_write_json(const char *path, const hgv_problem *p, const hg
     if (!path || !p || !s || (s->r.npoints < 1 && s->status == HGV_OK))
         return hgv_error_set(err, HGV_ERR_INPUT, __func__, "no solution to write");
     json_t *root = summary_json(p, s);
-    char *text =
-        root ? json_dumps(root, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(12)) : NULL;
+    if (!root) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the summary JSON");
+    hgv_status st = hgv_atomic_write_json(path, root, 12, err);
     json_decref(root);
-    if (!text) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the summary JSON");
-    size_t len = strlen(text);
-    hgv_status st = HGV_OK;
-    char *withnl = hgv_malloc(len + 2);
-    if (!withnl) st = hgv_error_set(err, HGV_ERR_NOMEM, __func__, "no memory");
-    if (st == HGV_OK) {
-        memcpy(withnl, text, len);
-        withnl[len] = '\n';
-        st = hgv_report_write_file(path, withnl, len + 1, err);
-    }
-    hgv_free(withnl);
-    free(text);
     return st;
 }
 
@@ -281,10 +270,5 @@ hgv_status hgv_entry_write_csv(const char *path, const hgv_problem *p, const hgv
     csv_header(f, p);
     for (int k = 0; k < s->r.npoints; k++)
         csv_row(f, p, s, k);
-    int bad = ferror(f);
-    bad |= fclose(f) != 0;
-    hgv_status st = bad ? hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the trajectory CSV")
-                        : hgv_report_write_file(path, buf, len, err);
-    free(buf);
-    return st;
+    return hgv_atomic_write_stream(f, &buf, &len, path, err);
 }

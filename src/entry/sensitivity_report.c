@@ -5,6 +5,7 @@
  * columns give the rest. Files are written atomically. */
 #include "hgvopt/report.h"
 #include "hgvopt/sensitivity.h"
+#include "base/atomic.h"
 
 #include <jansson.h>
 #include <math.h>
@@ -20,12 +21,8 @@ static const char *const path_key[HGV_NP] = {"heat_flux", "dynamic_pressure", "l
  * valid after fclose) to path. */
 static hgv_status finish(FILE *f, char **buf, size_t *len, const char *path, const char *func, hgv_error *err)
 {
-    int bad = ferror(f);
-    bad |= fclose(f) != 0;
-    hgv_status st = bad ? hgv_error_set(err, HGV_ERR_NOMEM, func, "cannot build %s", path)
-                        : hgv_report_write_file(path, *buf, *len, err);
-    free(*buf);
-    return st;
+    (void)func;
+    return hgv_atomic_write_stream(f, buf, len, path, err);
 }
 
 /* A number, or empty when not finite / not available. */
@@ -182,17 +179,10 @@ hgv_status hgv_sens_write_json(const char *path, const hgv_sens_result *res, hgv
 {
     if (!path || !res) return hgv_error_set(err, HGV_ERR_INPUT, __func__, "nothing to write");
     json_t *root = result_json(res);
-    char *text =
-        root ? json_dumps(root, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(12)) : NULL;
+    if (!root) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the sensitivity JSON");
+    hgv_status st = hgv_atomic_write_json(path, root, 12, err);
     json_decref(root);
-    if (!text) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the sensitivity JSON");
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *f = open_memstream(&buf, &len);
-    if (f) fprintf(f, "%s\n", text);
-    free(text);
-    if (!f) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the sensitivity JSON");
-    return finish(f, &buf, &len, path, __func__, err);
+    return st;
 }
 
 /* ---- trajectory CSV ------------------------------------------------------------------ */

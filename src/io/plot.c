@@ -1,7 +1,8 @@
 /* Figures of trajectories with PLplot (plot.h).
  *
  * Each figure is drawn on a PLplot stream of its own (plmkstrm ... plend1),
- * into FILE.tmp, renamed over FILE once PLplot has closed it. PLplot's
+ * into FILE.PID.tmp, checked whole, synced and renamed over FILE
+ * (base/atomic.h) once PLplot has closed it. PLplot's
  * errors: plabort() messages go into the stream's plsError buffer instead
  * of stderr; plexit() — which would print and exit(), forbidden in the
  * library — is intercepted by an exit handler that longjmps back to
@@ -14,6 +15,7 @@
 #include "hgvopt/plot.h"
 #include "hgvopt/dynamics.h"
 #include "base/alloc.h"
+#include "base/atomic.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -22,7 +24,6 @@
 #include <setjmp.h>
 #include <stdio.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #define DEG (180.0 / M_PI)  /* [deg/rad] */
 #define CORRIDOR_POINTS 240 /* speeds at which the corridor's limit lines are solved */
@@ -743,6 +744,30 @@ static hgv_status check_writable(const char *tmp, hgv_error *err)
     return HGV_OK;
 }
 
+/* 1 when the file ends as a whole figure of format fmt does (PNG: the IEND
+ * chunk; PDF: %%EOF; SVG: </svg>). PLplot and its drivers ignore write
+ * errors, so a full disk would otherwise leave a cut figure that looks
+ * written. */
+static int figure_complete(const char *tmp, hgv_plot_format fmt)
+{
+    static const unsigned char png_end[8] = {'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+    unsigned char tail[16] = {0};
+    FILE *f = fopen(tmp, "rb");
+    if (!f) return 0;
+    long n = fseek(f, -(long)sizeof tail, SEEK_END) == 0 ? (long)fread(tail, 1, sizeof tail, f) : 0;
+    fclose(f);
+    if (n != (long)sizeof tail) return 0;
+    size_t e = sizeof tail;
+    while (fmt != HGV_PLOT_PNG && e > 0 && (tail[e - 1] == '\n' || tail[e - 1] == '\r' || tail[e - 1] == ' '))
+        e--;
+    if (fmt == HGV_PLOT_PNG) return !memcmp(tail + 8, png_end, 8);
+    if (fmt == HGV_PLOT_PDF) return e >= 5 && !memcmp(tail + e - 5, "%%EOF", 5);
+    return e >= 6 && !memcmp(tail + e - 6, "</svg>", 6);
+}
+
+/* Draw into path's temporary (base/atomic.h), check that the figure is
+ * whole, then fsync and rename it over path: on any failure an earlier
+ * figure at path is left as it was. */
 static hgv_status render(const char *path, figure *f, draw_fn draw, hgv_error *err)
 {
     hgv_plot_format fmt;
@@ -752,9 +777,8 @@ static hgv_status render(const char *path, figure *f, draw_fn draw, hgv_error *e
     if (!device_available(dev))
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_plot", "PLplot has no %s device (install its driver)",
                              dev);
-    char tmp[1100];
-    if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", path) >= sizeof tmp)
-        return hgv_error_set(err, HGV_ERR_IO, "hgv_plot", "path too long: %s", path);
+    char tmp[4200];
+    if ((st = hgv_atomic_tmp_name(path, tmp, sizeof tmp, err)) != HGV_OK) return st;
     if ((st = check_writable(tmp, err)) != HGV_OK) return st;
     PLINT code = 0;
     char msg[1024] = "";
@@ -763,16 +787,17 @@ static hgv_status render(const char *path, figure *f, draw_fn draw, hgv_error *e
         return hgv_error_set(err, HGV_ERR_INTERNAL, "hgv_plot", "PLplot failed drawing %s: %s", path,
                              exit_message);
     }
-    struct stat sb;
     msg[strcspn(msg, "\n")] = '\0'; /* PLplot ends its message with a newline */
     if (code)
         st = hgv_error_set(err, HGV_ERR_INTERNAL, "hgv_plot", "PLplot error drawing %s: %s", path, msg);
-    else if (stat(tmp, &sb) != 0 || sb.st_size == 0)
-        st = hgv_error_set(err, HGV_ERR_IO, "hgv_plot", "PLplot wrote nothing to %s", tmp);
-    else if (rename(tmp, path) != 0)
-        st = hgv_error_set(err, HGV_ERR_IO, "hgv_plot", "cannot write %s: %s", path, strerror(errno));
-    if (st != HGV_OK) remove(tmp);
-    return st;
+    else if (!figure_complete(tmp, fmt))
+        st = hgv_error_set(err, HGV_ERR_IO, "hgv_plot", "cannot write %s: the figure was cut short (disk full?)",
+                           path);
+    if (st != HGV_OK) {
+        remove(tmp);
+        return st;
+    }
+    return hgv_atomic_commit_tmp(tmp, path, err);
 }
 
 /* ---- setup: check arguments, allocate scratch, draw ------------------------------------ */

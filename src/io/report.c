@@ -1,6 +1,7 @@
 /* Reports: case summaries, the simulate summary JSON (jansson) and
- * trajectory CSV files, all written atomically (FILE.tmp, then rename). */
+ * trajectory CSV files, all written atomically (base/atomic.h). */
 #include "hgvopt/report.h"
+#include "base/atomic.h"
 
 #include <errno.h>
 #include <jansson.h>
@@ -61,39 +62,9 @@ int hgv_report_limit_violated(const hgv_case_summary *s, int i)
 
 /* ---- atomic files ---------------------------------------------------------- */
 
-static hgv_status tmp_name(const char *path, char *tmp, size_t size, hgv_error *err)
-{
-    if ((size_t)snprintf(tmp, size, "%s.tmp", path) >= size)
-        return hgv_error_set(err, HGV_ERR_IO, "hgv_report", "path too long: %s", path);
-    return HGV_OK;
-}
-
-/* Close f (written to tmp) and rename tmp over path; on any failure remove
- * tmp and leave path untouched. */
-static hgv_status commit(FILE *f, const char *tmp, const char *path, int write_failed, hgv_error *err)
-{
-    int bad = write_failed | ferror(f);
-    bad |= fclose(f) != 0;
-    if (!bad && rename(tmp, path) == 0) return HGV_OK;
-    int e = errno;
-    remove(tmp);
-    return hgv_error_set(err, HGV_ERR_IO, "hgv_report", "cannot write %s: %s", path, strerror(e));
-}
-
-static FILE *open_tmp(const char *path, char *tmp, size_t size, hgv_error *err)
-{
-    if (tmp_name(path, tmp, size, err) != HGV_OK) return NULL;
-    FILE *f = fopen(tmp, "w");
-    if (!f) hgv_error_set(err, HGV_ERR_IO, "hgv_report", "cannot create %s: %s", tmp, strerror(errno));
-    return f;
-}
-
 hgv_status hgv_report_write_file(const char *path, const char *data, size_t len, hgv_error *err)
 {
-    char tmp[1100];
-    FILE *f = open_tmp(path, tmp, sizeof tmp, err);
-    if (!f) return err ? err->status : HGV_ERR_IO;
-    return commit(f, tmp, path, fwrite(data, 1, len, f) != len, err);
+    return hgv_atomic_write(path, data, len, err);
 }
 
 /* ---- JSON ------------------------------------------------------------------ */
@@ -184,17 +155,11 @@ hgv_status hgv_report_write_simulate_json(const char *path, const hgv_problem *p
     if (root && p->sim_model == HGV_SIM_PAPER)
         json_object_set_new(root, "crossrange_note", json_string(crossrange_note));
     if (root) json_object_set_new(root, "cases", arr);
-    char *text =
-        root ? json_dumps(root, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(12)) : NULL;
     if (!root) json_decref(arr);
+    if (!root) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the summary JSON");
+    hgv_status st = hgv_atomic_write_json(path, root, 12, err);
     json_decref(root);
-    if (!text) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the summary JSON");
-    char tmp[1100];
-    FILE *f = open_tmp(path, tmp, sizeof tmp, err);
-    int bad = !f || fputs(text, f) < 0 || fputc('\n', f) == EOF;
-    free(text);
-    if (!f) return err ? err->status : HGV_ERR_IO;
-    return commit(f, tmp, path, bad, err);
+    return st;
 }
 
 /* ---- CSV ------------------------------------------------------------------- */
@@ -230,14 +195,15 @@ static void csv_row(FILE *f, const hgv_sample *s, const hgv_model *m, hgv_sim_mo
 hgv_status hgv_report_write_csv(const char *path, const hgv_trajectory *tr, const hgv_model *m,
                                 hgv_sim_model mode, hgv_error *err)
 {
-    char tmp[1100];
     if (!tr || !m) return hgv_error_set(err, HGV_ERR_INPUT, __func__, "trajectory and model are required");
-    FILE *f = open_tmp(path, tmp, sizeof tmp, err);
-    if (!f) return err ? err->status : HGV_ERR_IO;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the trajectory CSV");
     csv_header(f, m, mode);
     for (int i = 0; i < tr->n; i++)
         csv_row(f, &tr->s[i], m, mode, tr->s[0].x);
-    return commit(f, tmp, path, 0, err);
+    return hgv_atomic_write_stream(f, &buf, &len, path, err);
 }
 
 /* mkdir of one path component, accepting an existing directory. */

@@ -3,6 +3,7 @@
  * study_record.c, the runner in study_run.c. */
 #include "hgvopt/study.h"
 #include "base/alloc.h"
+#include "base/atomic.h"
 #include "study/study_impl.h"
 
 #include <dirent.h>
@@ -407,12 +408,39 @@ hgv_status hgv_study_read_manifest(const char *dir, hgv_study *s, hgv_error *err
     memset(s, 0, sizeof *s);
     if (hgv_study_path(path, sizeof path, dir, "study.json", err)) return err ? err->status : HGV_ERR_IO;
     json_error_t je;
-    json_t *root = json_load_file(path, 0, &je);
+    json_t *root = hgv_atomic_load_json(path, &je);
     if (!root)
         return hgv_error_set(err, errno == ENOENT ? HGV_ERR_IO : HGV_ERR_INPUT, "hgv_study_load",
                              "cannot read the manifest %s: %s", path, je.text);
     hgv_status st = study_from_json(root, path, s, err);
     json_decref(root);
+    return st;
+}
+
+hgv_status hgv_study_check_dir(const hgv_study *s, const char *out, hgv_error *err)
+{
+    char path[1024];
+    hgv_status st = hgv_study_path(path, sizeof path, out, "study.json", err);
+    if (st || access(path, F_OK) != 0) return st;
+    hgv_study old;
+    hgv_error rerr;
+    char h0[HGV_STUDY_HASH_LEN], h1[HGV_STUDY_HASH_LEN];
+    hgv_study_hash(s, h0);
+    hgv_status rs = hgv_study_read_manifest(out, &old, &rerr);
+    if (rs == HGV_ERR_NOMEM) return hgv_error_set(err, rs, "hgv_study", "no memory for the manifest %s", path);
+    if (rs != HGV_OK) {
+        char why[600];
+        hgv_error_format(&rerr, why, sizeof why);
+        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_study",
+                             "%s holds a manifest that is not this study's (%s): use another --out or remove it",
+                             out, why);
+    }
+    hgv_study_hash(&old, h1);
+    if (strcmp(h0, h1))
+        st = hgv_error_set(err, HGV_ERR_INPUT, "hgv_study",
+                           "%s holds another study (%s %s, hash %s; this one %s): use another --out or remove it",
+                           out, old.kind, old.problem_file, h1, h0);
+    hgv_study_free(&old);
     return st;
 }
 
@@ -496,26 +524,6 @@ void hgv_study_records_free(hgv_study_record **recs)
 
 /* ---- files ------------------------------------------------------------------------------- */
 
-/* Write len bytes to path atomically: to path.PID.tmp, then renamed over
- * path. The tmp name is the process's own (unlike report.h's path.tmp), so
- * shards that share a study directory can write the same manifest or
- * table at the same time: each rename is atomic and the last one wins. */
-static hgv_status write_file(const char *path, const char *data, size_t len, hgv_error *err)
-{
-    char tmp[1200];
-    if ((size_t)snprintf(tmp, sizeof tmp, "%s.%ld.tmp", path, (long)getpid()) >= sizeof tmp)
-        return hgv_error_set(err, HGV_ERR_IO, "hgv_study", "path too long: %s", path);
-    FILE *f = fopen(tmp, "wb");
-    if (!f) return hgv_error_set(err, HGV_ERR_IO, "hgv_study", "cannot create %s: %s", tmp, strerror(errno));
-    int bad = fwrite(data, 1, len, f) != len;
-    bad |= ferror(f);
-    bad |= fclose(f) != 0;
-    if (!bad && rename(tmp, path) == 0) return HGV_OK;
-    int e = errno;
-    remove(tmp);
-    return hgv_error_set(err, HGV_ERR_IO, "hgv_study", "cannot write %s: %s", path, strerror(e));
-}
-
 hgv_status hgv_study_path(char *buf, size_t size, const char *dir, const char *name, hgv_error *err)
 {
     if ((size_t)snprintf(buf, size, "%s/%s", dir, name) >= size)
@@ -525,20 +533,7 @@ hgv_status hgv_study_path(char *buf, size_t size, const char *dir, const char *n
 
 hgv_status hgv_study_write_json(const char *path, json_t *root, hgv_error *err)
 {
-    char *text =
-        root ? json_dumps(root, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17)) : NULL;
-    if (!text) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_study", "cannot build %s", path);
-    size_t n = strlen(text);
-    char *buf = hgv_malloc(n + 2);
-    hgv_status st = buf ? HGV_OK : hgv_error_set(err, HGV_ERR_NOMEM, "hgv_study", "no memory");
-    if (buf) {
-        memcpy(buf, text, n);
-        buf[n] = '\n';
-        st = write_file(path, buf, n + 1, err);
-    }
-    hgv_free(buf);
-    free(text);
-    return st;
+    return hgv_atomic_write_json(path, root, 17, err);
 }
 
 /* ---- text tables ---------------------------------------------------------------------------- */
@@ -565,7 +560,7 @@ hgv_status hgv_study_text_commit(hgv_study_text *t, const char *path, hgv_error 
     bad |= fclose(t->f) != 0;
     t->f = NULL;
     hgv_status st = bad ? hgv_error_set(err, HGV_ERR_NOMEM, "hgv_study", "cannot build %s", path)
-                        : write_file(path, t->buf, t->len, err);
+                        : hgv_atomic_write(path, t->buf, t->len, err);
     hgv_study_text_discard(t);
     return st;
 }

@@ -1,6 +1,7 @@
 /* Study points (study.h): evaluating one point — a solve or a law flight —
  * into a record, and the record as JSON (points/NNNN.json). */
 #include "base/alloc.h"
+#include "base/atomic.h"
 #include "hgvopt/laws.h"
 #include "study/study_impl.h"
 
@@ -424,7 +425,7 @@ static void record_from_json(json_t *o, hgv_study_record *r)
 hgv_status hgv_study_record_read(const char *path, hgv_study_record *rec, hgv_error *err)
 {
     json_error_t je;
-    json_t *o = json_load_file(path, 0, &je);
+    json_t *o = hgv_atomic_load_json(path, &je); /* a FIFO or device at the path is no record */
     if (!json_is_object(o)) {
         json_decref(o);
         return hgv_error_set(err, HGV_ERR_IO, __func__, "cannot read the record %s: %s", path, je.text);

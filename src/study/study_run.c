@@ -1,6 +1,7 @@
 /* The study runner (study.h): resume, warm-started chains, worker
  * processes and the warm-start files of unfinished chains. */
 #include "base/alloc.h"
+#include "base/atomic.h"
 #include "study/study_impl.h"
 
 #include <errno.h>
@@ -109,7 +110,7 @@ static int read_doubles(FILE *f, double **v, size_t n)
 static hgv_status warm_read(const char *path, hgv_colloc_result *r, hgv_error *err)
 {
     memset(r, 0, sizeof *r);
-    FILE *f = fopen(path, "rb");
+    FILE *f = hgv_atomic_open_read(path);
     char magic[sizeof WARM_MAGIC] = "";
     int hdr[9];
     int ok = f && fread(magic, 1, strlen(WARM_MAGIC), f) == strlen(WARM_MAGIC) &&
@@ -381,20 +382,7 @@ static hgv_status prepare_dir(const hgv_study *s, const char *out, hgv_error *er
     hgv_status st = hgv_report_make_dir(out, err);
     if (st == HGV_OK) st = hgv_study_path(path, sizeof path, out, "points", err);
     if (st == HGV_OK) st = hgv_report_make_dir(path, err);
-    if (st == HGV_OK) st = hgv_study_path(path, sizeof path, out, "study.json", err);
-    if (st == HGV_OK && exists(path)) {
-        hgv_study old;
-        char h0[HGV_STUDY_HASH_LEN], h1[HGV_STUDY_HASH_LEN];
-        hgv_study_hash(s, h0);
-        hgv_status rs = hgv_study_read_manifest(out, &old, NULL);
-        if (rs == HGV_OK) hgv_study_hash(&old, h1);
-        hgv_study_free(&old);
-        if (rs == HGV_OK && strcmp(h0, h1))
-            return hgv_error_set(
-                err, HGV_ERR_INPUT, "hgv_study_run",
-                "%s holds another study (%s %s, hash %s; this one %s): use another --out or remove it", out,
-                old.kind, old.problem_file, h1, h0);
-    }
+    if (st == HGV_OK) st = hgv_study_check_dir(s, out, err);
     return st == HGV_OK ? hgv_study_write_manifest(s, out, err) : st;
 }
 
