@@ -21,6 +21,8 @@ QUICK=(--intervals 30 --no-recheck --chain 2)
 
 # want N: run item N's section (FAULT_ITEMS="3 4" runs only those; default all)
 want() { [ -z "${FAULT_ITEMS:-}" ] || [[ " $FAULT_ITEMS " == *" $1 "* ]]; }
+# table.csv without the last two (timing) columns
+untimed() { awk -F, -v OFS=, '{NF -= 2; print}' "$1"; }
 fail() { echo "e2e_faults: FAIL: $*" >&2; exit 1; }
 # run CODE CMD...: run CMD (stdout and stderr to $WORK/out, $WORK/err), expect exit CODE
 run() {
@@ -117,6 +119,150 @@ if want 13; then
     line=$(grep -n '^\[case skip\]' "$WORK/h1m.ini" | cut -d: -f1)
     run 5 "$BIN" simulate "$WORK/h1m.ini"
     said "$WORK/h1m.ini:$line: case skip: the control law failed or the 3-DOF state became non-finite near t = .* (law skip)"
+fi
+
+# ---- item 9: command-line numbers follow the problem-file rules ---------------------
+if want 9; then
+    for bad in "--mesh-tolerance 1e-400" "--mesh-tolerance 1e-320" "--mesh-tolerance 0x1p-20" \
+        "--intervals 0x20" "--intervals  30" "--intervals 1e2" "--coarse 2.0"; do
+        opt=${bad%% *} val=${bad#* }
+        run 2 "$BIN" solve "$P" "$opt" "$val" --json "$WORK/n.json" --quiet
+        said "hgvopt solve: $opt takes .*'$val'"
+        [ ! -e "$WORK/n.json" ] || fail "$bad: wrote the JSON"
+    done
+    # the file form of the same value gives the same verdict: one parser
+    sed 's/^\[solve\]/[solve]\nmesh_tolerance = 1e-400/' "$P" >"$WORK/tol.ini"
+    run 2 "$BIN" check "$WORK/tol.ini"
+    said "outside the range of a double"
+    run 2 "$BIN" sweep "$P" --vary "$VARY" --intervals 0x20 --out "$WORK/n-sweep" --quiet
+    said "--intervals takes an integer in decimal digits"
+    run 2 "$BIN" sweep "$P" --vary "$VARY" -j 0x2 --out "$WORK/n-sweep" --quiet
+    said "-j takes an integer from 1 to 64, not '0x2'"
+    [ ! -e "$WORK/n-sweep" ] || fail "a bad number wrote $WORK/n-sweep"
+fi
+
+# ---- item 10: --vary messages name the option and what is wrong ----------------------
+if want 10; then
+    for v in 'limits.heat_flux=1:4:1e7 MW/m2' 'limits.heat_flux=1:4:2.5 MW/m2'; do
+        run 2 "$BIN" sweep "$P" --vary "$v" --out "$WORK/v" --quiet
+        said "hgvopt sweep: --vary '$v': STEPS must be a whole number"
+    done
+    run 2 "$BIN" sweep "$P" --vary 'limits.heat_flux=1:x:3 MW/m2' --out "$WORK/v" --quiet
+    said "hgvopt sweep: --vary 'limits.heat_flux=1:x:3 MW/m2': TO: expected a heat flux"
+    run 2 "$BIN" sweep "$P" --vary 'limits.heat_flux=1:4:3 km' --out "$WORK/v" --quiet
+    said "--vary 'limits.heat_flux=1:4:3 km': FROM: expected a heat flux .*got 'km', which is a length"
+    run 2 "$BIN" sweep "$P" --vary 'limits.nope=1:4:3' --out "$WORK/v" --quiet
+    said "--vary 'limits.nope=1:4:3': 'limits.nope' is not a numeric problem key"
+    ! grep -q "$(basename "$P")" "$WORK/err" || fail "--vary message blames the problem file"
+    [ ! -e "$WORK/v" ] || fail "a bad --vary wrote $WORK/v"
+fi
+
+# ---- item 6: after a failure no earlier result stays at the paths named --------------
+if want 6; then
+    # an infeasible solve whose --json cannot be written: the old CSV goes anyway
+    echo "stale trajectory" >"$WORK/s6.csv"
+    run 6 "$BIN" solve "$SRC/tests/data/fail/heat-at-entry.ini" --json "$WORK/no-such-dir/s6.json" \
+        --csv "$WORK/s6.csv" --quiet
+    said "cannot .*$WORK/no-such-dir/s6.json"
+    [ ! -e "$WORK/s6.csv" ] || fail "infeasible solve with an unwritable --json left the old CSV"
+    # out of memory (exit 4) after a good run at the same paths: both earlier files go
+    run 0 "$BIN" solve "$P" --intervals 100 --json "$WORK/s6.json" --csv "$WORK/s6.csv" --quiet
+    [ -s "$WORK/s6.json" ] && [ -s "$WORK/s6.csv" ] || fail "the good run wrote no JSON / CSV"
+    code=0
+    (ulimit -v 300000 && exec "$BIN" solve "$P" --intervals 20000 --json "$WORK/s6.json" --csv "$WORK/s6.csv" \
+        --quiet) 2>"$WORK/err" || code=$?
+    [ "$code" -eq 4 ] || { cat "$WORK/err" >&2; fail "out of memory: exit $code, expected 4"; }
+    [ ! -e "$WORK/s6.json" ] || fail "exit 4 left the earlier JSON (status ok)"
+    [ ! -e "$WORK/s6.csv" ] || fail "exit 4 left the earlier CSV"
+    # a CSV that cannot be written after a good solve: no JSON claiming success is left
+    run 0 "$BIN" solve "$P" --intervals 100 --json "$WORK/s6.json" --quiet
+    run 3 "$BIN" solve "$P" --intervals 100 --json "$WORK/s6.json" --csv "$WORK/no-such-dir/s6.csv" --quiet
+    [ ! -e "$WORK/s6.json" ] || fail "a failed CSV write left the JSON"
+    # a device at the paths is written in place and never removed or replaced (root: mknod)
+    if [ "$(id -u)" -eq 0 ] && mknod "$WORK/null" c 1 3 2>/dev/null; then
+        run 0 "$BIN" simulate "$SRC/problems/hgv-a1-heuristics.ini" --json "$WORK/null" --quiet
+        run 6 "$BIN" solve "$SRC/tests/data/fail/heat-at-entry.ini" --json "$WORK/null" --csv "$WORK/null" --quiet
+        [ -c "$WORK/null" ] || fail "an output path that is a device was replaced or removed"
+    fi
+fi
+
+# ---- item 8: two runs of the same points in one directory: the second refuses --------
+if want 8; then
+    V8="limits.heat_flux=2:6:8 MW/m2"
+    "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --out "$WORK/lk" 2>"$WORK/lk1.err" >/dev/null &
+    pid=$!
+    for _ in $(seq 600); do grep -q "\[1/8\]" "$WORK/lk1.err" && break; sleep 0.1; done
+    kill -0 $pid 2>/dev/null || fail "the first run ended before the second started (make it longer)"
+    run 2 "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --out "$WORK/lk" --quiet
+    said "$WORK/lk is in use: another hgvopt run (pid $pid) is working on these points"
+    code=0
+    wait $pid || code=$?
+    [ $code -eq 0 ] || { cat "$WORK/lk1.err" >&2; fail "the first run: exit $code"; }
+    # a run killed with -9 leaves no lock behind
+    rm -rf "$WORK/lk"
+    "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --out "$WORK/lk" 2>"$WORK/lk1.err" >/dev/null &
+    pid=$!
+    for _ in $(seq 600); do grep -q "\[1/8\]" "$WORK/lk1.err" && break; sleep 0.1; done
+    kill -9 $pid
+    wait $pid 2>/dev/null || true
+    run 0 "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --out "$WORK/lk" --quiet
+    # disjoint shards may still share the directory
+    run 0 "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --shard 1/2 --out "$WORK/lk" --quiet
+fi
+
+# ---- item 11: leftovers are cleaned, a record must prove it is whole ----------------
+if want 11; then
+    run 0 "$BIN" sweep "$P" --vary "$VARY" "${QUICK[@]}" --no-plots --out "$WORK/tr" --quiet
+    untimed "$WORK/tr/table.csv" >"$WORK/tr.ref"
+    dead=$(sh -c 'echo $$') # a process that has ended
+    echo partial >"$WORK/tr/points/0001.json.$dead.tmp"
+    echo partial >"$WORK/tr/table.csv.$dead.tmp"
+    echo live >"$WORK/tr/points/0003.json.$$.tmp" # this shell is alive: another process's write in flight
+    python3 - "$WORK/tr/points" <<'PY'
+import json, sys
+d = sys.argv[1]
+r = json.load(open(d + "/0000.json"))
+json.dump({"index": r["index"], "hash": r["hash"]}, open(d + "/0000.json", "w"))  # only index and hash
+r = json.load(open(d + "/0002.json"))
+r["objective_value"] *= 1.01  # an edited objective
+json.dump(r, open(d + "/0002.json", "w"), indent=2)
+PY
+    run 0 "$BIN" sweep "$P" --vary "$VARY" "${QUICK[@]}" --no-plots --out "$WORK/tr"
+    said "solved 2, kept 2"
+    untimed "$WORK/tr/table.csv" | cmp -s - "$WORK/tr.ref" || fail "the redone records differ from the originals"
+    [ ! -e "$WORK/tr/points/0001.json.$dead.tmp" ] && [ ! -e "$WORK/tr/table.csv.$dead.tmp" ] ||
+        fail "a killed run's temporaries survived the rerun"
+    [ -e "$WORK/tr/points/0003.json.$$.tmp" ] || fail "a live process's temporary was removed"
+    rm "$WORK/tr/points/0003.json.$$.tmp"
+fi
+
+# ---- item 1: a repaired chain point starts from its chain predecessor ----------------
+if want 1; then
+    V1='limits.heat_flux=2:5:6 MW/m2'
+    C1=(--intervals 30 --no-recheck --chain 3 --no-plots)
+    run 0 "$BIN" sweep "$P" --vary "$V1" "${C1[@]}" --out "$WORK/ch" --quiet
+    untimed "$WORK/ch/table.csv" >"$WORK/ch.ref"
+    ! ls "$WORK/ch/points/"*.warm >/dev/null 2>&1 || fail "a finished chain kept its warm files"
+    rm "$WORK/ch/points/0001.json"                                 # deleted: 2nd of chain 0
+    head -c 200 "$WORK/ch/points/0005.json" >"$WORK/ch/points/0005.x" # truncated: 3rd of chain 1
+    mv "$WORK/ch/points/0005.x" "$WORK/ch/points/0005.json"
+    run 0 "$BIN" sweep "$P" --vary "$V1" "${C1[@]}" --out "$WORK/ch"
+    said "solved 2, kept 4"
+    untimed "$WORK/ch/table.csv" | cmp -s - "$WORK/ch.ref" ||
+        { diff <(untimed "$WORK/ch/table.csv") "$WORK/ch.ref" >&2; fail "the repaired table differs from the uninterrupted one"; }
+    python3 -c 'import json,sys; r=[json.load(open(sys.argv[1]+"/%04d.json" % i))["warm_from"] for i in (1, 5)]; assert r == [0, 4], r' \
+        "$WORK/ch/points" || fail "repaired points do not start from their predecessors"
+fi
+
+# ---- item 2: a solve under a memory limit ends with exit 4, in bounded time ----------
+if want 2; then
+    for lim in 150000 200000 250000; do # kB of address space: where the BLAS used to spin
+        code=0
+        (ulimit -v $lim && exec timeout 60 "$BIN" solve "$SRC/problems/shuttle-max-crossrange.ini" --intervals 2000 \
+            --json "$WORK/m2.json" --quiet) 2>"$WORK/err" || code=$?
+        [ $code -eq 4 ] || { cat "$WORK/err" >&2; fail "ulimit -v $lim: exit $code, expected 4 (124: it hung)"; }
+        grep -qE "no memory|out of memory|cannot allocate" "$WORK/err" || fail "ulimit -v $lim: no message"
+    done
 fi
 
 echo "e2e_faults: ok"

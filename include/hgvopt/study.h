@@ -177,7 +177,8 @@ hgv_status hgv_study_fly(const hgv_study *s, const hgv_problem *base, int i, hgv
 /* Status token of records and tables ("ok", "recheck-failed", "infeasible", ...). */
 const char *hgv_study_status_token(hgv_status s);
 
-/* Write / read a record as JSON (atomically). */
+/* Write / read a record as JSON (atomically). A record carries a checksum
+ * over its content; reading one that does not match is HGV_ERR_IO. */
 hgv_status hgv_study_record_write(const char *path, const hgv_study *s, const hgv_study_record *rec,
                                   hgv_error *err);
 hgv_status hgv_study_record_read(const char *path, hgv_study_record *rec, hgv_error *err);

@@ -49,6 +49,36 @@ void hgv_atomic_clean_dir(const char *dir)
     closedir(d);
 }
 
+/* 1 when path exists and is neither a regular file nor a directory: a
+ * device (/dev/null, /dev/stdout) or a FIFO is written in place, never
+ * renamed over (which would replace the device with a file). */
+static int special(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0 && !S_ISREG(sb.st_mode) && !S_ISDIR(sb.st_mode);
+}
+
+/* len bytes to the open fd; 0 or an errno. */
+static int write_all(int fd, const void *data, size_t len)
+{
+    const char *p = data;
+    while (len > 0) {
+        ssize_t n = write(fd, p, len);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return n < 0 ? errno : ENOSPC;
+        p += n, len -= (size_t)n;
+    }
+    return 0;
+}
+
+static hgv_status write_in_place(const char *path, const void *data, size_t len, hgv_error *err)
+{
+    int fd = open(path, O_WRONLY | O_CLOEXEC);
+    int e = fd < 0 ? errno : write_all(fd, data, len);
+    if (fd >= 0 && close(fd) != 0 && !e) e = errno;
+    return e ? hgv_error_set(err, HGV_ERR_IO, "hgv_write", "cannot write %s: %s", path, strerror(e)) : HGV_OK;
+}
+
 static hgv_status fail(const char *tmp, const char *path, int e, hgv_error *err)
 {
     remove(tmp);
@@ -57,6 +87,22 @@ static hgv_status fail(const char *tmp, const char *path, int e, hgv_error *err)
 
 hgv_status hgv_atomic_commit_tmp(const char *tmp, const char *path, hgv_error *err)
 {
+    if (special(path)) { /* copy the finished file into the device */
+        FILE *f = hgv_atomic_open_read(tmp);
+        char *buf = NULL;
+        size_t len = 0;
+        FILE *m = f ? open_memstream(&buf, &len) : NULL;
+        int c, bad = !m;
+        while (m && (c = getc(f)) != EOF)
+            bad |= putc(c, m) == EOF;
+        if (f) bad |= ferror(f), fclose(f);
+        if (m) bad |= fclose(m) != 0;
+        remove(tmp);
+        hgv_status st = bad ? hgv_error_set(err, HGV_ERR_IO, "hgv_write", "cannot write %s", path)
+                            : write_in_place(path, buf, len, err);
+        free(buf);
+        return st;
+    }
     int fd = open(tmp, O_RDONLY | O_CLOEXEC);
     if (fd < 0) return fail(tmp, path, errno, err);
     int bad = fsync(fd) != 0 && errno != EINVAL && errno != EROFS; /* some file systems cannot sync */
@@ -69,23 +115,13 @@ hgv_status hgv_atomic_commit_tmp(const char *tmp, const char *path, hgv_error *e
 
 hgv_status hgv_atomic_write(const char *path, const void *data, size_t len, hgv_error *err)
 {
+    if (special(path)) return write_in_place(path, data, len, err);
     char tmp[4200];
     hgv_status st = hgv_atomic_tmp_name(path, tmp, sizeof tmp, err);
     if (st) return st;
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (fd < 0) return hgv_error_set(err, HGV_ERR_IO, "hgv_write", "cannot create %s: %s", tmp, strerror(errno));
-    const char *p = data;
-    size_t left = len;
-    int e = 0;
-    while (left > 0) {
-        ssize_t n = write(fd, p, left);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) {
-            e = n < 0 ? errno : ENOSPC;
-            break;
-        }
-        p += n, left -= (size_t)n;
-    }
+    int e = write_all(fd, data, len);
     if (!e && fsync(fd) != 0 && errno != EINVAL && errno != EROFS) e = errno;
     if (close(fd) != 0 && !e) e = errno;
     if (e) return fail(tmp, path, e, err);

@@ -4,7 +4,8 @@
  * temporary file and leaves PATH as it was; a reader never sees half a
  * file. The temporary name is the process's own, so processes sharing a
  * directory (study shards) can write the same file at once: the last
- * rename wins. */
+ * rename wins. A PATH that is a device or FIFO (/dev/stdout, /dev/null) is
+ * written in place instead: renaming over it would replace it. */
 #ifndef HGV_ATOMIC_H
 #define HGV_ATOMIC_H
 

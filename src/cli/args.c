@@ -1,6 +1,7 @@
 /* Option parsing and error reporting shared by the hgvopt subcommands
  * (args.h). */
 #include "args.h"
+#include "problem/units.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -86,9 +87,8 @@ int hgv_args_int(hgv_args *a, const char *name, const char *alias, long lo, long
     if (!is(a, name, alias)) return 0;
     const char *v = value(a), *opt = a->argv[a->i - 1];
     if (!v) return 1;
-    char *end;
-    long n = strtol(v, &end, 10);
-    if (!*v || *end || n < lo || n > hi)
+    long n;
+    if (hgv_units_integer(v, &n) || n < lo || n > hi) /* decimal digits only, as in a problem file */
         return hgv_args_fail(a, "%s takes an integer from %ld to %ld, not '%s'", opt, lo, hi, v);
     *out = (int)n;
     return 1;
@@ -108,12 +108,23 @@ static void range_text(double lo, double hi, int open, char *buf, size_t size)
         snprintf(buf, size, "a number");
 }
 
-/* A finite number filling the whole of s, in [lo, hi] less the open ends. */
+/* Why a number out of a double's range was refused ("" otherwise). */
+static const char *range_note(const char *s)
+{
+    double v;
+    return hgv_units_number(s, &v) == -2
+               ? " (outside the range of a double: magnitude 0 or 2.2250738585072014e-308 .. "
+                 "1.7976931348623157e308)"
+               : "";
+}
+
+/* A number filling the whole of s, read as the problem file reads one
+ * (hgv_units_number: decimal, 0 or a normal double), in [lo, hi] less the
+ * open ends. */
 static int parse_number(const char *s, double lo, double hi, int open, double *out)
 {
-    char *end;
-    double v = strtod(s, &end);
-    if (!*s || *end || !isfinite(v) || v < lo || v > hi) return 0;
+    double v;
+    if (hgv_units_number(s, &v) || v < lo || v > hi) return 0;
     if ((open & HGV_ARGS_OPEN_LO && v == lo) || (open & HGV_ARGS_OPEN_HI && v == hi)) return 0;
     *out = v;
     return 1;
@@ -126,7 +137,7 @@ int hgv_args_number(hgv_args *a, const char *name, double lo, double hi, int ope
     if (!v || parse_number(v, lo, hi, open, out)) return 1;
     char range[80];
     range_text(lo, hi, open, range, sizeof range);
-    return hgv_args_fail(a, "%s takes %s, not '%s'", name, range, v);
+    return hgv_args_fail(a, "%s takes %s, not '%s'%s", name, range, v, range_note(v));
 }
 
 int hgv_args_positional(hgv_args *a, const char **slot)
@@ -183,11 +194,27 @@ int hgv_args_override(hgv_args *a, const char *name, const char *key, hgv_cli_ov
     double x;
     if (!v) return 1;
     if (!parse_number(v, -INFINITY, INFINITY, HGV_ARGS_CLOSED, &x))
-        return hgv_args_fail(a, "%s takes a number (%s), not '%s'", name, key, v);
+        return hgv_args_fail(a, "%s takes a decimal number (%s), not '%s'%s", name, key, v, range_note(v));
     hgv_cli_override *o = add_override(a, ov, name, v);
     if (o) {
         snprintf(o->key, sizeof o->key, "%s", key);
         o->value = x;
+    }
+    return 1;
+}
+
+int hgv_args_override_int(hgv_args *a, const char *name, const char *key, hgv_cli_overrides *ov)
+{
+    if (!is(a, name, NULL)) return 0;
+    const char *v = value(a);
+    long n;
+    if (!v) return 1;
+    if (hgv_units_integer(v, &n))
+        return hgv_args_fail(a, "%s takes an integer in decimal digits (%s), not '%s'", name, key, v);
+    hgv_cli_override *o = add_override(a, ov, name, v);
+    if (o) {
+        snprintf(o->key, sizeof o->key, "%s", key);
+        o->value = (double)n;
     }
     return 1;
 }
@@ -202,7 +229,7 @@ int hgv_args_set(hgv_args *a, const char *name, hgv_cli_overrides *ov)
     double x;
     if (!eq || n == 0 || n >= sizeof ov->o[0].key ||
         !parse_number(eq + 1, -INFINITY, INFINITY, HGV_ARGS_CLOSED, &x))
-        return hgv_args_fail(a, "%s takes KEY=VALUE (SI), not '%s'", name, v);
+        return hgv_args_fail(a, "%s takes KEY=VALUE (SI), not '%s'%s", name, v, eq ? range_note(eq + 1) : "");
     hgv_cli_override *o = add_override(a, ov, name, v);
     if (o) {
         memcpy(o->key, v, n);

@@ -98,6 +98,8 @@ typedef struct {
 
 /* Option name NUMBER sets problem key key (SI value). */
 int hgv_args_override(hgv_args *a, const char *name, const char *key, hgv_cli_overrides *ov);
+/* The same for an integer key (solve.intervals): decimal digits only. */
+int hgv_args_override_int(hgv_args *a, const char *name, const char *key, hgv_cli_overrides *ov);
 /* Option name KEY=VALUE (SI value) sets any numeric problem key. */
 int hgv_args_set(hgv_args *a, const char *name, hgv_cli_overrides *ov);
 /* Set the overrides in p in command-line order (hgv_problem_set_number);

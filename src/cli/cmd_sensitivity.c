@@ -91,7 +91,7 @@ static void parse_one(hgv_args *g, void *ctx)
            hgv_args_string(g, "--params", NULL, &a->params) || hgv_args_string(g, "--out", NULL, &a->out) ||
            hgv_args_set(g, "--set", &a->overrides) || hgv_args_int(g, "-j", "--jobs", 1, 64, &a->jobs) ||
            hgv_study_cli_shard(g, &a->shard, &a->nshards) ||
-           hgv_args_override(g, "--intervals", "solve.intervals", &a->overrides) ||
+           hgv_args_override_int(g, "--intervals", "solve.intervals", &a->overrides) ||
            hgv_args_number(g, "--fd-step", 0.0, 1.0, HGV_ARGS_OPEN_LO | HGV_ARGS_OPEN_HI, &a->fd_step) ||
            hgv_args_number(g, "--frac", 0.0, 1.0, HGV_ARGS_OPEN_LO | HGV_ARGS_OPEN_HI, &a->frac) ||
            hgv_args_positional(g, &a->problem));

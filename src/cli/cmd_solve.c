@@ -12,7 +12,9 @@
  * last_iterate, where Ipopt stopped (final, peak and objective_value
  * null); the CSV is not written, and a file left at its path by an
  * earlier run is removed, so no stale trajectory stands in for the failed
- * one. The exit code tells the outcome: 0 converged and rechecked, 1 not
+ * one. A failure with no diagnosis (out of memory, internal error) or a
+ * file that cannot be written removes the earlier JSON too: after any
+ * failure no earlier result is left at the paths named. The exit code tells the outcome: 0 converged and rechecked, 1 not
  * converged, mesh tolerance missed or recheck failed, 2 bad input, others
  * per status.h. */
 #include "args.h"
@@ -25,6 +27,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #define DEG (180.0 / M_PI)
@@ -56,7 +59,8 @@ static void usage(FILE *out)
                  "                   the last (overrides solve.coarse_intervals, default 25; 0: none)\n"
                  "  --quiet          print nothing but errors (no progress line, no summary)\n"
                  "On failure the diagnosis goes to stderr, the JSON is written with its status and\n"
-                 "diagnosis, and the CSV is not written (an old file at its path is removed).\n"
+                 "diagnosis, and the CSV is not written (an old file at its path is removed); when\n"
+                 "there is no diagnosis (exit 3, 4, 9) an old JSON at its path is removed too.\n"
                  "exit codes: 0 solved and rechecked, 1 not converged, mesh tolerance missed or recheck\n"
                  "            failed, 2 bad input, 3 file I/O, 4 out of memory, 5 non-finite model value,\n"
                  "            6 infeasible, 7 iteration limit, 8 solver failure, 9 internal error\n");
@@ -70,8 +74,8 @@ static void parse_one(hgv_args *g, void *ctx)
            hgv_args_string(g, "--csv", NULL, &a->csv) || hgv_args_string(g, "--method", NULL, &a->method) ||
            hgv_args_string(g, "--guess", NULL, &a->guess) ||
            hgv_args_override(g, "--mesh-tolerance", "solve.mesh_tolerance", &a->overrides) ||
-           hgv_args_override(g, "--intervals", "solve.intervals", &a->overrides) ||
-           hgv_args_override(g, "--coarse", "solve.coarse_intervals", &a->overrides) ||
+           hgv_args_override_int(g, "--intervals", "solve.intervals", &a->overrides) ||
+           hgv_args_override_int(g, "--coarse", "solve.coarse_intervals", &a->overrides) ||
            hgv_args_positional(g, &a->problem));
 }
 
@@ -256,19 +260,36 @@ static int diagnosed(hgv_status st)
            st == HGV_ERR_ITERATION_LIMIT || st == HGV_ERR_EVAL || st == HGV_ERR_SOLVER;
 }
 
-/* JSON for a solution or a diagnosed failure; CSV for a solution only (on
- * failure an old file at its path is removed). */
+/* Remove what an earlier run left at path (nothing there is fine; a
+ * device or FIFO such as /dev/null is not a result and stays). */
+static hgv_status remove_stale(const char *path, hgv_status st, hgv_error *err)
+{
+    struct stat sb;
+    if (!path || (lstat(path, &sb) == 0 && !S_ISREG(sb.st_mode) && !S_ISLNK(sb.st_mode))) return st;
+    if (unlink(path) == 0 || errno == ENOENT) return st;
+    int e = errno;
+    return st ? st : hgv_error_set(err, HGV_ERR_IO, "hgvopt solve", "cannot remove the old %s: %s", path, strerror(e));
+}
+
+/* JSON for a solution or a diagnosed failure; CSV for a solution only.
+ * After any failure — of the solve or of a write — no earlier result
+ * stays at a path the user named: the CSV is removed, and the JSON too
+ * unless it now holds this run's diagnosis. */
 static hgv_status write_outputs(const solve_args *a, const hgv_problem *p, const hgv_entry_solution *s,
-                                hgv_error *err)
+                                hgv_status solved, hgv_error *err)
 {
     hgv_status st = HGV_OK;
-    if (a->json && (s->status == HGV_OK || diagnosed(s->status)))
+    int ok = solved == HGV_OK, json_now = 0;
+    if (a->json && (ok || diagnosed(solved))) {
         st = hgv_entry_write_json(a->json, p, s, err);
-    if (st != HGV_OK || !a->csv) return st;
-    if (s->status == HGV_OK) return hgv_entry_write_csv(a->csv, p, s, err);
-    if (!diagnosed(s->status) || unlink(a->csv) == 0 || errno == ENOENT) return HGV_OK;
-    return hgv_error_set(err, HGV_ERR_IO, "hgvopt solve", "cannot remove the old trajectory %s: %s", a->csv,
-                         strerror(errno));
+        json_now = st == HGV_OK;
+    }
+    if (st == HGV_OK && ok && a->csv) st = hgv_entry_write_csv(a->csv, p, s, err);
+    if (!ok || st != HGV_OK) {
+        st = remove_stale(a->csv, st, err);
+        if (!json_now || st != HGV_OK) st = remove_stale(a->json, st, err);
+    }
+    return st;
 }
 
 /* The diagnosis of a failed solve, and what was (not) written. */
@@ -301,7 +322,7 @@ static int run(const void *args, const hgv_problem *p)
     hgv_status st = hgv_entry_solve(p, &o, &s, &err);
     if (ps.shown) fputc('\n', stderr);
     hgv_error werr;
-    hgv_status wst = write_outputs(a, p, &s, &werr);
+    hgv_status wst = write_outputs(a, p, &s, st, &werr);
     if (st == HGV_OK && !a->quiet) print_summary(p, &s);
     hgv_entry_solution_free(&s);
     int rc = st == HGV_OK ? 0 : report_failure(a, p, st, &err); /* the diagnosis first */

@@ -7,7 +7,9 @@
  * table. */
 #include "commands.h"
 #include "study_cli.h"
+#include "problem/units.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -50,22 +52,32 @@ static void usage(FILE *out)
 /* A --vary as typed: KEY=FROM:TO:STEPS[ UNIT]; the numbers are converted
  * once the problem is read (the key decides which units it takes). */
 typedef struct {
+    const char *arg; /* as typed, for messages */
     char key[HGV_STUDY_KEY_LEN], from[64], to[64], unit[16];
     int steps;
 } vary_text;
 
-/* STEPS, then an optional unit after blanks or a ':' (or right after the digits). */
-static int parse_steps_unit(const char *s, vary_text *v)
+/* STEPS (decimal digits), then an optional unit after blanks or a ':' (or
+ * right after the digits when it starts with a letter but e: "3MW/m2", not
+ * "1e7"). NULL, or what is wrong, for the message. */
+static const char *parse_steps_unit(const char *s, vary_text *v)
 {
-    char *end;
-    long n = strtol(s, &end, 10);
-    if (end == s || n < 1 || n > 1000000) return -1;
-    v->steps = (int)n;
+    char digits[16];
+    size_t n = strspn(s, "0123456789");
+    long k;
+    const char *end = s + n;
+    int unit_next = isalpha((unsigned char)*end) && *end != 'e' && *end != 'E';
+    if (n == 0 || n >= sizeof digits || (*end && !strchr(" \t:", *end) && !unit_next))
+        return "STEPS must be a whole number of points (decimal digits, then a blank and the unit)";
+    memcpy(digits, s, n);
+    digits[n] = '\0';
+    if (hgv_units_integer(digits, &k) || k < 1 || k > 1000000) return "STEPS must be 1 .. 1000000";
+    v->steps = (int)k;
     while (*end == ' ' || *end == '\t' || *end == ':')
         end++;
-    if (strlen(end) >= sizeof v->unit) return -1;
+    if (strlen(end) >= sizeof v->unit) return "the unit is too long";
     snprintf(v->unit, sizeof v->unit, "%s", end);
-    return 0;
+    return NULL;
 }
 
 static int copy_part(char *dst, size_t size, const char *a, const char *b)
@@ -76,23 +88,31 @@ static int copy_part(char *dst, size_t size, const char *a, const char *b)
     return 0;
 }
 
-static int parse_vary(const char *arg, vary_text *v)
+/* NULL, or what is wrong with arg. */
+static const char *parse_vary(const char *arg, vary_text *v)
 {
     memset(v, 0, sizeof *v);
+    v->arg = arg;
     const char *eq = strchr(arg, '=');
     const char *c1 = eq ? strchr(eq + 1, ':') : NULL, *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
     if (!c2 || copy_part(v->key, sizeof v->key, arg, eq) || copy_part(v->from, sizeof v->from, eq + 1, c1) ||
         copy_part(v->to, sizeof v->to, c1 + 1, c2))
-        return -1;
+        return "the form is KEY=FROM:TO:STEPS[ UNIT]";
     return parse_steps_unit(c2 + 1, v);
 }
 
-/* "NUMBER UNIT" of key k in SI, as the problem file would read it. */
-static hgv_status to_si(const hgv_problem *p, const vary_text *v, const char *num, double *si, hgv_error *err)
+/* "NUMBER UNIT" of key k in SI, as the problem file would read it; an
+ * error names the option and the part (FROM, TO, the unit), not the file. */
+static hgv_status to_si(const hgv_problem *p, const vary_text *v, const char *part, const char *num, double *si,
+                        hgv_error *err)
 {
     char text[96];
     snprintf(text, sizeof text, "%s%s%s", num, v->unit[0] ? " " : "", v->unit);
-    return hgv_problem_parse_number(p, v->key, text, si, err);
+    hgv_status st = hgv_problem_parse_number(p, v->key, text, si, err);
+    if (st == HGV_OK || !err) return st;
+    char msg[sizeof err->message];
+    snprintf(msg, sizeof msg, "%s", err->message);
+    return hgv_error_set(err, st, "hgvopt sweep", "--vary '%s': %s%s%s", v->arg, part, *part ? ": " : "", msg);
 }
 
 static hgv_status make_axis(const hgv_problem *p, const vary_text *v, hgv_sweep_axis *ax, hgv_error *err)
@@ -101,9 +121,13 @@ static hgv_status make_axis(const hgv_problem *p, const vary_text *v, hgv_sweep_
     snprintf(ax->key, sizeof ax->key, "%s", v->key);
     ax->steps = v->steps;
     snprintf(ax->unit, sizeof ax->unit, "%s", v->unit);
-    hgv_status st = to_si(p, v, v->from, &ax->from, err);
-    if (st == HGV_OK) st = to_si(p, v, v->to, &ax->to, err);
-    if (st == HGV_OK) st = to_si(p, v, "1", &ax->unit_scale, err);
+    hgv_status st = hgv_problem_key_unit(p, v->key)
+                        ? HGV_OK
+                        : hgv_error_set(err, HGV_ERR_INPUT, "hgvopt sweep",
+                                        "--vary '%s': '%s' is not a numeric problem key", v->arg, v->key);
+    if (st == HGV_OK) st = to_si(p, v, "FROM", v->from, &ax->from, err);
+    if (st == HGV_OK) st = to_si(p, v, "TO", v->to, &ax->to, err);
+    if (st == HGV_OK) st = to_si(p, v, "", "1", &ax->unit_scale, err);
     const char *si = hgv_problem_key_unit(p, v->key);
     snprintf(ax->si_unit, sizeof ax->si_unit, "%s", si ? si : "");
     return st;
@@ -122,8 +146,8 @@ static int parse_vary_option(hgv_args *g, sweep_args *a)
     if (!hgv_args_string(g, "--vary", NULL, &v)) return 0;
     if (!v) return 1;
     if (a->naxes == HGV_SWEEP_MAX_AXES) return hgv_args_fail(g, "at most %d --vary", HGV_SWEEP_MAX_AXES);
-    if (parse_vary(v, &a->vary[a->naxes++]))
-        return hgv_args_fail(g, "--vary takes KEY=FROM:TO:STEPS[ UNIT], not '%s'", v);
+    const char *why = parse_vary(v, &a->vary[a->naxes++]);
+    if (why) return hgv_args_fail(g, "--vary '%s': %s", v, why);
     return 1;
 }
 

@@ -43,7 +43,7 @@ int hgv_study_cli_option(hgv_study_cli *a, hgv_args *g)
            hgv_args_int(g, "-j", "--jobs", 1, 64, &a->jobs) ||
            hgv_study_cli_shard(g, &a->shard, &a->nshards) ||
            hgv_args_int(g, "--chain", NULL, 0, 1000000, &a->chain) ||
-           hgv_args_override(g, "--intervals", "solve.intervals", &a->overrides);
+           hgv_args_override_int(g, "--intervals", "solve.intervals", &a->overrides);
 }
 
 int hgv_study_cli_check(const hgv_study_cli *a, hgv_args *g)

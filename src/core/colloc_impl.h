@@ -109,4 +109,9 @@ hgv_status hgv_colloc_eval_jets(hgv_colloc *c, const double *z, int level);
  * output is not finite (colloc_diag.c then finds which). */
 int hgv_colloc_eval_group(hgv_colloc *c, const hgv_cgroup *g, const double *z, int level);
 
+/* Claim the BLAS work buffer once per process before Ipopt runs
+ * (blas_reserve.c): HGV_ERR_NOMEM when the address space for it is not
+ * there, instead of a BLAS that retries its mmap forever. */
+hgv_status hgv_blas_reserve(hgv_error *err);
+
 #endif

@@ -473,6 +473,8 @@ hgv_status hgv_colloc_solve(hgv_colloc *c, const hgv_solver_option *opts, int no
     memset(res, 0, sizeof *res);
     res->ipopt_status_name = "Not_Run";
     res->ipopt_status = HGV_NLP_NOT_RUN;
+    hgv_status rs = hgv_blas_reserve(err);
+    if (rs) return res->status = rs;
     IpoptProblem nlp = CreateIpoptProblem(c->n, c->z_lo, c->z_hi, c->m, c->g_lo, c->g_hi,
                                           c->nnz_jac, c->nnz_hess, 0, cb_f, cb_g, cb_grad, cb_jac, cb_h);
     if (!nlp) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_colloc_solve", "cannot create the Ipopt problem");

@@ -131,6 +131,21 @@ int hgv_units_number(const char *text, double *v)
     return parse_decimal(text, strlen(text), v);
 }
 
+int hgv_units_integer(const char *text, long *v)
+{
+    const char *d = text + (*text == '+' || *text == '-');
+    if (!*d) return -1;
+    for (const char *c = d; *c; c++)
+        if (!isdigit((unsigned char)*c)) return -1;
+    char *end;
+    errno = 0;
+    long x = strtol(text, &end, 10);
+    if (*end) return -1;
+    if (errno == ERANGE) return -2;
+    *v = x;
+    return 0;
+}
+
 static int fail(char *msg, size_t size, const char *fmt, ...)
 #ifdef __GNUC__
     __attribute__((format(printf, 3, 4)))

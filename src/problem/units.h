@@ -47,4 +47,10 @@ const char *hgv_units_list(hgv_dim dim);
  * malformed, -2 when outside the range of normal doubles (see above). */
 int hgv_units_number(const char *text, double *v);
 
+/* Parse a decimal integer filling the whole of text: an optional sign and
+ * digits only (no blanks, no hex or octal prefix, no exponent): 0, -1 when
+ * malformed, -2 when outside the range of a long. The command line reads
+ * its numbers with these two functions, as the problem file does. */
+int hgv_units_integer(const char *text, long *v);
+
 #endif

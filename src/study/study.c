@@ -49,6 +49,11 @@ static void hex(uint64_t h, char out[HGV_STUDY_HASH_LEN])
     snprintf(out, HGV_STUDY_HASH_LEN, "%016llx", (unsigned long long)h);
 }
 
+void hgv_study_text_hash(const char *text, char out[HGV_STUDY_HASH_LEN])
+{
+    hex(fnv(FNV_OFFSET, text, strlen(text)), out);
+}
+
 static hgv_status hash_file(const char *path, char out[HGV_STUDY_HASH_LEN], hgv_error *err)
 {
     FILE *f = fopen(path, "rb");

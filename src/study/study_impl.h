@@ -18,6 +18,9 @@ hgv_status hgv_study_path(char *buf, size_t size, const char *dir, const char *n
  * atomically (path.PID.tmp renamed over path: shards may share a directory). */
 hgv_status hgv_study_write_json(const char *path, json_t *root, hgv_error *err);
 
+/* 64-bit FNV-1a of text, as 16 hex digits. */
+void hgv_study_text_hash(const char *text, char out[HGV_STUDY_HASH_LEN]);
+
 hgv_status hgv_study_read_manifest(const char *dir, hgv_study *s, hgv_error *err);
 /* Chains [c0, c1) as the point range [*first, *end). */
 void hgv_study_chains_points(const hgv_study *s, int c0, int c1, int *first, int *end);

@@ -342,10 +342,33 @@ static json_t *record_json(const hgv_study *s, const hgv_study_record *r)
     return o;
 }
 
+/* The checksum a record carries: the hash of its content (every key but
+ * "checksum", in order) as compact JSON with 17 digits, the form that
+ * reads back to the same text. A record cut short, edited or holding
+ * only some keys does not match and is redone. */
+static int record_checksum(json_t *o, char out[HGV_STUDY_HASH_LEN])
+{
+    json_t *c = json_object_get(o, "checksum");
+    json_incref(c);
+    json_object_del(o, "checksum");
+    char *text = json_dumps(o, JSON_COMPACT | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17));
+    if (c) json_object_set_new(o, "checksum", c);
+    if (!text) return -1;
+    hgv_study_text_hash(text, out);
+    free(text);
+    return 0;
+}
+
 hgv_status hgv_study_record_write(const char *path, const hgv_study *s, const hgv_study_record *rec,
                                   hgv_error *err)
 {
     json_t *root = record_json(s, rec);
+    char sum[HGV_STUDY_HASH_LEN];
+    if (!root || record_checksum(root, sum)) {
+        json_decref(root);
+        return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the record %s", path);
+    }
+    json_object_set_new(root, "checksum", json_string(sum));
     hgv_status st = hgv_study_write_json(path, root, err);
     json_decref(root);
     return st;
@@ -429,6 +452,12 @@ hgv_status hgv_study_record_read(const char *path, hgv_study_record *rec, hgv_er
     if (!json_is_object(o)) {
         json_decref(o);
         return hgv_error_set(err, HGV_ERR_IO, __func__, "cannot read the record %s: %s", path, je.text);
+    }
+    char sum[HGV_STUDY_HASH_LEN];
+    const char *had = json_string_value(json_object_get(o, "checksum"));
+    if (!had || record_checksum(o, sum) || strcmp(had, sum)) {
+        json_decref(o);
+        return hgv_error_set(err, HGV_ERR_IO, __func__, "the record %s is damaged (checksum)", path);
     }
     memset(rec, 0, sizeof *rec);
     rec->index = (int)json_integer_value(json_object_get(o, "index"));

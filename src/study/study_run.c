@@ -5,6 +5,7 @@
 #include "study/study_impl.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <poll.h>
 #include <stdlib.h>
 #include <string.h>
@@ -77,6 +78,16 @@ static int exists(const char *path)
     return stat(path, &st) == 0;
 }
 
+/* A FIFO, device or socket where a point file goes is not the study's:
+ * removed, so that the atomic writer renames the new file into place
+ * (it would write into a device or FIFO in place, and block on a FIFO). */
+static void clear_special(const char *path)
+{
+    struct stat st;
+    if (lstat(path, &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode) && !S_ISLNK(st.st_mode))
+        unlink(path);
+}
+
 /* ---- warm-start files: the raw NLP vectors, bit for bit ---------------------------- */
 
 static hgv_status warm_write(const char *path, const hgv_colloc_result *r, hgv_error *err)
@@ -139,6 +150,8 @@ typedef struct {
     hgv_colloc_result r; /* the chain's current starting solution */
     int index;           /* its point, -1: none (the problem's guess) */
     int pending;         /* a kept point whose warm file is the start, not loaded yet; -1 */
+    int lost;            /* a kept converged point that starts the next one but has no warm file
+                            (the chain had finished): replayed before the next solve; -1 */
 } chain_state;
 
 static void warm_drop(worker *w, int i)
@@ -149,16 +162,27 @@ static void warm_drop(worker *w, int i)
     remove(path);
 }
 
-/* A kept point: its warm file, if any, supersedes the chain's start. */
-static void keep_point(worker *w, chain_state *c, int i)
+static int record_converged(const hgv_study_record *rec)
+{
+    return rec->present && (rec->status == HGV_OK || rec->status == HGV_ERR_RECHECK);
+}
+
+/* A kept point: its warm file, if any, supersedes the chain's start; a
+ * converged one without it (a finished chain drops its warm files) is the
+ * start too, to be rebuilt if a later point of the chain is redone. */
+static void keep_point(worker *w, chain_state *c, int i, const hgv_study_record *rec)
 {
     char path[1100];
     point_file(path, sizeof path, w->out, i, "warm");
-    if (!exists(path)) return;
+    if (!exists(path)) {
+        if (record_converged(rec)) c->lost = i;
+        return;
+    }
     warm_drop(w, c->pending >= 0 ? c->pending : c->index);
     hgv_colloc_result_free(&c->r);
     c->index = -1;
     c->pending = i;
+    c->lost = -1;
 }
 
 static hgv_status load_pending(worker *w, chain_state *c, hgv_error *err)
@@ -181,29 +205,65 @@ static hgv_status save_point(worker *w, int i, const hgv_study_record *rec, cons
     hgv_status st = HGV_OK;
     if (converged) {
         point_file(path, sizeof path, w->out, i, "warm");
+        clear_special(path);
         st = warm_write(path, &sol->r, err);
     }
     if (st == HGV_OK && w->o->write_trajectories && sol->r.npoints > 0 && sol->path) {
         hgv_problem *q = hgv_malloc(sizeof *q);
         st = q ? hgv_study_point_problem(w->s, w->base, i, q, err) : HGV_ERR_NOMEM;
         point_file(path, sizeof path, w->out, i, "csv");
+        clear_special(path);
         if (st == HGV_OK) st = hgv_entry_write_csv(path, q, sol, err);
         hgv_free(q);
     }
     point_file(path, sizeof path, w->out, i, "json");
+    clear_special(path);
     if (st == HGV_OK) st = hgv_study_record_write(path, w->s, rec, err);
     return st;
 }
 
-static hgv_status solve_one(worker *w, chain_state *c, int i, hgv_error *err)
+static hgv_status eval_point(worker *w, int i, const hgv_colloc_result *warm, hgv_study_record *rec,
+                             hgv_entry_solution *sol, hgv_error *err)
+{
+    return w->o->eval ? w->o->eval(w->o->eval_ctx, w->s, w->base, i, warm, rec, sol, err)
+                      : hgv_study_eval(w->s, w->base, i, warm, rec, sol, err);
+}
+
+/* Rebuild the start c->lost: solve again, in memory, the chain's points from
+ * the last start at hand (or the chain's first point) up to it, as the run
+ * that wrote their records did (points whose record did not converge did
+ * not move the start, and are skipped). Nothing is written. */
+static hgv_status replay(worker *w, chain_state *c, int first, hgv_error *err)
 {
     hgv_status st = load_pending(w, c, err);
+    for (int k = c->index >= 0 ? c->index + 1 : first; st == HGV_OK && k <= c->lost; k++) {
+        char path[1100];
+        hgv_study_record rec;
+        rec.present = 0;
+        point_file(path, sizeof path, w->out, k, "json");
+        st = hgv_study_record_valid(path, w->s, k, &rec, err);
+        if (st || (rec.present && !record_converged(&rec))) continue;
+        hgv_entry_solution sol;
+        st = eval_point(w, k, c->index >= 0 ? &c->r : NULL, &rec, &sol, err);
+        if (st == HGV_OK && sol.r.npoints > 0 && (rec.status == HGV_OK || rec.status == HGV_ERR_RECHECK)) {
+            hgv_colloc_result_free(&c->r);
+            c->r = sol.r;
+            memset(&sol.r, 0, sizeof sol.r);
+            c->index = k;
+        }
+        hgv_entry_solution_free(&sol);
+    }
+    c->lost = -1;
+    return st;
+}
+
+static hgv_status solve_one(worker *w, chain_state *c, int first, int i, hgv_error *err)
+{
+    hgv_status st = c->lost >= 0 ? replay(w, c, first, err) : load_pending(w, c, err);
     hgv_study_record rec;
     hgv_entry_solution sol;
-    const hgv_colloc_result *warm = c->index >= 0 ? &c->r : NULL;
-    if (st == HGV_OK)
-        st = w->o->eval ? w->o->eval(w->o->eval_ctx, w->s, w->base, i, warm, &rec, &sol, err)
-                        : hgv_study_eval(w->s, w->base, i, warm, &rec, &sol, err);
+    const hgv_colloc_result *warm = c->index >= 0 ? &c->r : NULL; /* after the replay */
+    if (st == HGV_OK) st = eval_point(w, i, warm, &rec, &sol, err);
     if (st) return st;
     rec.warm_from = c->index;
     int converged = sol.r.npoints > 0 && (rec.status == HGV_OK || rec.status == HGV_ERR_RECHECK);
@@ -224,7 +284,7 @@ static hgv_status solve_one(worker *w, chain_state *c, int i, hgv_error *err)
 
 static hgv_status run_chain(worker *w, int first, int end, hgv_error *err)
 {
-    chain_state c = {{0}, -1, -1};
+    chain_state c = {{0}, -1, -1, -1};
     hgv_status st = HGV_OK;
     int i;
     for (i = first; i < end && st == HGV_OK; i++) {
@@ -235,13 +295,13 @@ static hgv_status run_chain(worker *w, int first, int end, hgv_error *err)
         if (exists(path)) st = hgv_study_record_valid(path, w->s, i, &rec, err);
         if (st == HGV_OK && rec.present) {
             w->kept++;
-            keep_point(w, &c, i);
+            keep_point(w, &c, i, &rec);
             emit(w, &rec, 1);
         } else if (st == HGV_OK && w->o->stop_after > 0 && w->evaluated >= w->o->stop_after) {
             w->stopped = 1;
             break;
         } else if (st == HGV_OK) {
-            st = solve_one(w, &c, i, err);
+            st = solve_one(w, &c, first, i, err);
         }
     }
     if (st == HGV_OK && i == end) warm_drop(w, c.pending >= 0 ? c.pending : c.index); /* chain done */
@@ -375,7 +435,7 @@ static hgv_status run_parallel(worker *w, int c0, int c1, int n, hgv_error *err)
 
 /* ---- the run ------------------------------------------------------------------------------- */
 
-/* Create out/ and out/points/, and claim out for this study. */
+/* Create out/ and out/points/, and check that out holds no other study. */
 static hgv_status prepare_dir(const hgv_study *s, const char *out, hgv_error *err)
 {
     char path[1100];
@@ -383,7 +443,35 @@ static hgv_status prepare_dir(const hgv_study *s, const char *out, hgv_error *er
     if (st == HGV_OK) st = hgv_study_path(path, sizeof path, out, "points", err);
     if (st == HGV_OK) st = hgv_report_make_dir(path, err);
     if (st == HGV_OK) st = hgv_study_check_dir(s, out, err);
-    return st == HGV_OK ? hgv_study_write_manifest(s, out, err) : st;
+    return st;
+}
+
+/* Claim chains [c0, c1) of out: a write lock on bytes [c0, c1) of
+ * out/points/.lock (fcntl, so a process killed with -9 holds nothing),
+ * held on *fd until the run ends. Shards of disjoint chains share a
+ * directory; a second run of the same chains is refused. */
+static hgv_status lock_chains(const char *out, int c0, int c1, int *fd, hgv_error *err)
+{
+    char path[1100];
+    *fd = -1;
+    hgv_status st = hgv_study_path(path, sizeof path, out, "points/.lock", err);
+    if (st || c1 <= c0) return st;
+    *fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (*fd < 0)
+        return hgv_error_set(err, HGV_ERR_IO, "hgv_study_run", "cannot create %s: %s", path, strerror(errno));
+    struct flock fl = {.l_type = F_WRLCK, .l_whence = SEEK_SET, .l_start = c0, .l_len = c1 - c0};
+    if (fcntl(*fd, F_SETLK, &fl) == 0) return HGV_OK;
+    int e = errno;
+    struct flock who = {.l_type = F_WRLCK, .l_whence = SEEK_SET, .l_start = c0, .l_len = c1 - c0};
+    long pid = fcntl(*fd, F_GETLK, &who) == 0 && who.l_type != F_UNLCK ? (long)who.l_pid : 0;
+    close(*fd);
+    *fd = -1;
+    if (e != EACCES && e != EAGAIN)
+        return hgv_error_set(err, HGV_ERR_IO, "hgv_study_run", "cannot lock %s: %s", path, strerror(e));
+    return hgv_error_set(err, HGV_ERR_INPUT, "hgv_study_run",
+                         "%s is in use: another hgvopt run (pid %ld) is working on these points; wait for it to "
+                         "end, or use another --out",
+                         out, pid);
 }
 
 static hgv_status check_options(const hgv_study *s, const hgv_study_run_options *o, hgv_error *err)
@@ -414,15 +502,23 @@ hgv_status hgv_study_run(const hgv_study *s, const hgv_problem *base, const char
     hgv_status st = check_options(s, o, err);
     if (st == HGV_OK) st = prepare_dir(s, out, err);
     if (st) return st;
-    int first, end;
+    int first, end, lock = -1;
     hgv_study_shard_range(s, o->shard, o->nshards, &first, &end);
     worker w = {s, base, out, o, 0, -1, 0, end - first, 0, 0, 0, 0};
     int c0 = chain_index(s, first), c1 = first < end ? chain_index(s, end - 1) + 1 : c0;
     int n = o->jobs < c1 - c0 ? o->jobs : c1 - c0;
-    if (n <= 1)
+    st = lock_chains(out, c0, c1, &lock, err);
+    if (st == HGV_OK) st = hgv_study_write_manifest(s, out, err);
+    if (st == HGV_OK) { /* a killed run's temporaries (base/atomic.h) */
+        char path[1100];
+        hgv_atomic_clean_dir(out);
+        if (hgv_study_path(path, sizeof path, out, "points", NULL) == HGV_OK) hgv_atomic_clean_dir(path);
+    }
+    if (st == HGV_OK && n <= 1)
         st = run_range(&w, first, end, err);
-    else
+    else if (st == HGV_OK)
         st = run_parallel(&w, c0, c1, n, err);
+    if (lock >= 0) close(lock);
     stats->total = s->npoints;
     stats->assigned = end - first;
     stats->kept = w.kept, stats->evaluated = w.evaluated, stats->failed = w.failed,
