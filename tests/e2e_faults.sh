@@ -265,4 +265,20 @@ if want 2; then
     done
 fi
 
+# ---- item 7: a shard's warm-started points are the single process's, to the bit -------
+if want 7; then
+    V7='limits.heat_flux=2:5:6 MW/m2' # 2 chains of 3; at 300 intervals later chains used to differ
+    C7=(--intervals 300 --chain 3 --no-recheck --no-plots --quiet)
+    run 0 "$BIN" sweep "$P" --vary "$V7" "${C7[@]}" --out "$WORK/b1"
+    run 0 "$BIN" sweep "$P" --vary "$V7" "${C7[@]}" --shard 2/2 --out "$WORK/b2"
+    python3 - "$WORK/b1/points" "$WORK/b2/points" <<'PY' || fail "shard 2/2 differs from the single process"
+import json, sys
+for i in (3, 4, 5):  # every field but the timing (and the checksum that covers it)
+    a, b = (json.load(open("%s/%04d.json" % (d, i))) for d in sys.argv[1:3])
+    for r in (a, b):
+        del r["timing"], r["checksum"]
+    assert a == b, (i, [k for k in a if a[k] != b[k]])
+PY
+fi
+
 echo "e2e_faults: ok"

@@ -231,9 +231,12 @@ void hgv_study_run_options_default(hgv_study_run_options *o);
 
 /* Run the shard of study s on base into directory out (created as
  * needed): writes the manifest, then every point of the shard that has no
- * valid record yet, chain by chain; jobs > 1 forks that many worker
- * processes, each taking a contiguous run of whole chains (the children
- * end with _exit). HGV_ERR_INPUT when out holds the manifest of another
+ * valid record yet, chain by chain, each chain in a process forked for it
+ * (so that a chain's result does not depend on what the process solved
+ * before: the same bits with -j, shards or neither); jobs > 1 forks that
+ * many worker processes, each taking a contiguous run of whole chains (the
+ * children end with _exit and die with their parent). Chains being run are
+ * locked (fcntl): HGV_ERR_INPUT when another run holds them. HGV_ERR_INPUT when out holds the manifest of another
  * study; HGV_ERR_IO when a file cannot be written; HGV_ERR_INTERNAL when
  * a worker process dies. Point failures are not errors (see records). */
 hgv_status hgv_study_run(const hgv_study *s, const hgv_problem *base, const char *out,

@@ -72,9 +72,11 @@ void hgv_study_cli_help(FILE *out)
         "  --trajectories   also write DIR/points/NNNN.csv, the trajectory of every point\n"
         "  --no-plots       write no figures\n"
         "  --quiet          no progress line, no table\n"
-        "Resume: rerun the same command; points with a valid record are kept, not redone.\n"
+        "Resume: rerun the same command; points with a valid record (checksum) are kept, not redone.\n"
+        "A second run on the same points of DIR at the same time is refused (exit 2).\n"
         "Exit codes: 0 every point of the shard evaluated (failed points are results: see the\n"
-        "status column), 1 stopped early, 2 bad input, 3 file I/O, others per 'hgvopt --help'.\n");
+        "status column), 1 stopped early, 2 bad input or DIR in use, 3 file I/O (a figure\n"
+        "included), others per 'hgvopt --help'.\n");
 }
 
 int hgv_study_cli_apply(const hgv_study_cli *a, hgv_study *s)

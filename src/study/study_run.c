@@ -9,6 +9,8 @@
 #include <poll.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -309,6 +311,67 @@ static hgv_status run_chain(worker *w, int first, int end, hgv_error *err)
     return st;
 }
 
+typedef struct {
+    pid_t pid;
+    int fd, done;
+} job;
+
+static hgv_status collect(worker *w, job *jobs, int n, hgv_error *err);
+
+/* In a forked child: end with the parent, so that a run killed with -9
+ * leaves no process behind that still writes records (and holds no lock). */
+static void die_with_parent(pid_t parent)
+{
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(1); /* it died before the prctl */
+}
+
+/* The summary of a process's share (counters since base) to its parent. */
+static int send_summary(worker *w, const worker *base, hgv_status st, const hgv_error *err)
+{
+    wire m;
+    memset(&m, 0, sizeof m);
+    m.summary = 1;
+    m.kept = w->kept - base->kept, m.evaluated = w->evaluated - base->evaluated;
+    m.failed = w->failed - base->failed, m.stopped = w->stopped;
+    m.status = st;
+    hgv_error_format(err, m.message, sizeof m.message);
+    return write(w->fd, &m, sizeof m) == (ssize_t)sizeof m;
+}
+
+/* Chain [first, end) in a process of its own, forked from this one: every
+ * chain then starts from the same process state whether the study runs
+ * as one process, with -j or in shards (Ipopt / MUMPS / the BLAS leave
+ * state behind that changes the last bits of later warm-started solves).
+ * Without fork or pipe it runs here. */
+static hgv_status run_chain_forked(worker *w, int first, int end, hgv_error *err)
+{
+    int fds[2];
+    fflush(NULL); /* nothing buffered may be written twice */
+    if (pipe(fds) != 0) return run_chain(w, first, end, err);
+    pid_t parent = getpid(), pid = fork();
+    if (pid == 0) {
+        die_with_parent(parent);
+        worker base = *w;
+        close(fds[0]);
+        if (w->fd >= 0) close(w->fd); /* events go to this process, which forwards them */
+        w->fd = fds[1];
+        hgv_error e;
+        hgv_error_clear(&e);
+        hgv_status st = run_chain(w, first, end, &e);
+        int sent = send_summary(w, &base, st, &e);
+        close(w->fd);
+        _exit(sent && st == HGV_OK ? 0 : 1);
+    }
+    close(fds[1]);
+    if (pid < 0) {
+        close(fds[0]);
+        return run_chain(w, first, end, err);
+    }
+    job j = {pid, fds[0], 0};
+    return collect(w, &j, 1, err);
+}
+
 /* Points [first, end), chain by chain. */
 static hgv_status run_range(worker *w, int first, int end, hgv_error *err)
 {
@@ -317,7 +380,7 @@ static hgv_status run_range(worker *w, int first, int end, hgv_error *err)
         int j = i + 1;
         while (j < end && !w->s->points[j].chain_start)
             j++;
-        st = run_chain(w, i, j, err);
+        st = run_chain_forked(w, i, j, err);
         i = j;
     }
     return st;
@@ -329,24 +392,14 @@ static void child(worker *w, int first, int end)
 {
     hgv_error err;
     hgv_error_clear(&err);
+    worker base = *w;
     hgv_status st = run_range(w, first, end, &err);
-    wire m;
-    memset(&m, 0, sizeof m);
-    m.summary = 1;
-    m.kept = w->kept, m.evaluated = w->evaluated, m.failed = w->failed, m.stopped = w->stopped;
-    m.status = st;
-    hgv_error_format(&err, m.message, sizeof m.message);
-    ssize_t n = write(w->fd, &m, sizeof m);
+    int sent = send_summary(w, &base, st, &err);
     close(w->fd);
-    _exit(n == (ssize_t)sizeof m && st == HGV_OK ? 0 : 1);
+    _exit(sent && st == HGV_OK ? 0 : 1);
 }
 
 _Static_assert(sizeof(wire) <= 4096, "a worker message must fit one atomic pipe write");
-
-typedef struct {
-    pid_t pid;
-    int fd, done;
-} job;
 
 /* Read one message from job j; 0 at end of file. */
 static int receive(worker *w, job *j, hgv_status *st, hgv_error *err)
@@ -360,7 +413,11 @@ static int receive(worker *w, job *j, hgv_status *st, hgv_error *err)
     if (!m.summary) {
         m.ev.finished = ++w->finished;
         m.ev.total = w->total;
-        if (w->o->progress) w->o->progress(w->o->progress_ctx, &m.ev);
+        if (w->fd >= 0) { /* a worker: on to its parent */
+            if (write(w->fd, &m, sizeof m) != (ssize_t)sizeof m) return 1; /* the parent is gone */
+        } else if (w->o->progress) {
+            w->o->progress(w->o->progress_ctx, &m.ev);
+        }
         return 1;
     }
     w->kept += m.kept, w->evaluated += m.evaluated, w->failed += m.failed, w->stopped |= m.stopped;
@@ -413,8 +470,9 @@ static hgv_status run_parallel(worker *w, int c0, int c1, int n, hgv_error *err)
             st = hgv_error_set(err, HGV_ERR_IO, "hgv_study_run", "pipe: %s", strerror(errno));
             break;
         }
-        pid_t pid = fork();
+        pid_t parent = getpid(), pid = fork();
         if (pid == 0) {
+            die_with_parent(parent);
             close(fds[0]);
             for (int j = 0; j < started; j++)
                 close(jobs[j].fd);
