@@ -177,7 +177,8 @@ hgv_status hgv_study_fly(const hgv_study *s, const hgv_problem *base, int i, hgv
 /* Status token of records and tables ("ok", "recheck-failed", "infeasible", ...). */
 const char *hgv_study_status_token(hgv_status s);
 
-/* Write / read a record as JSON (atomically). */
+/* Write / read a record as JSON (atomically). A record carries a checksum
+ * over its content; reading one that does not match is HGV_ERR_IO. */
 hgv_status hgv_study_record_write(const char *path, const hgv_study *s, const hgv_study_record *rec,
                                   hgv_error *err);
 hgv_status hgv_study_record_read(const char *path, hgv_study_record *rec, hgv_error *err);
@@ -230,9 +231,12 @@ void hgv_study_run_options_default(hgv_study_run_options *o);
 
 /* Run the shard of study s on base into directory out (created as
  * needed): writes the manifest, then every point of the shard that has no
- * valid record yet, chain by chain; jobs > 1 forks that many worker
- * processes, each taking a contiguous run of whole chains (the children
- * end with _exit). HGV_ERR_INPUT when out holds the manifest of another
+ * valid record yet, chain by chain, each chain in a process forked for it
+ * (so that a chain's result does not depend on what the process solved
+ * before: the same bits with -j, shards or neither); jobs > 1 forks that
+ * many worker processes, each taking a contiguous run of whole chains (the
+ * children end with _exit and die with their parent). Chains being run are
+ * locked (fcntl): HGV_ERR_INPUT when another run holds them. HGV_ERR_INPUT when out holds the manifest of another
  * study; HGV_ERR_IO when a file cannot be written; HGV_ERR_INTERNAL when
  * a worker process dies. Point failures are not errors (see records). */
 hgv_status hgv_study_run(const hgv_study *s, const hgv_problem *base, const char *out,
@@ -248,6 +252,11 @@ hgv_status hgv_study_run(const hgv_study *s, const hgv_problem *base, const char
 hgv_status hgv_study_load(const char *const *dirs, int ndirs, hgv_study *s, hgv_study_record **recs,
                           int *missing, hgv_error *err);
 void hgv_study_records_free(hgv_study_record **recs);
+
+/* HGV_OK when out may hold study s: out/study.json is absent or is s's
+ * manifest; HGV_ERR_INPUT naming the other study (or the damage) when it
+ * is not, so that no run or merge replaces another study's outputs. */
+hgv_status hgv_study_check_dir(const hgv_study *s, const char *out, hgv_error *err);
 
 /* Write the manifest of s to OUT/study.json (atomically). */
 hgv_status hgv_study_write_manifest(const hgv_study *s, const char *out, hgv_error *err);

@@ -7,6 +7,7 @@
 #include "hgvopt/hgvopt.h"
 #include "base/alloc.h"
 
+#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -163,11 +164,15 @@ static const char *scratch_path(const scratch *s, const char *name, char *buf, s
     return buf;
 }
 
-static void scratch_close(scratch *s, const char *const *names, int n)
+/* Remove the scratch directory and whatever the writers left in it
+ * (their outputs and, after a failed write, temporaries). */
+static void scratch_close(scratch *s)
 {
     char path[1024];
-    for (int i = 0; i < n; i++)
-        unlink(scratch_path(s, names[i], path, sizeof path));
+    DIR *d = opendir(s->dir);
+    for (struct dirent *e; d && (e = readdir(d));)
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) unlink(scratch_path(s, e->d_name, path, sizeof path));
+    if (d) closedir(d);
     rmdir(s->dir);
 }
 
@@ -240,19 +245,17 @@ static hgv_status alloc_traj(hgv_api *r, int n)
 
 static hgv_status solve_outputs(hgv_api *r, const hgv_entry_solution *s, hgv_status solved, hgv_error *err)
 {
-    static const char *const files[] = {"summary.json", "summary.json.tmp", "trajectory.csv",
-                                        "trajectory.csv.tmp"};
     scratch sc;
     char path[1024];
     hgv_status st = scratch_open(&sc, err);
     if (st != HGV_OK) return st;
-    st = hgv_entry_write_json(scratch_path(&sc, files[0], path, sizeof path), r->p, s, err);
+    st = hgv_entry_write_json(scratch_path(&sc, "summary.json", path, sizeof path), r->p, s, err);
     if (st == HGV_OK) st = read_text(path, &r->json, err);
     if (st == HGV_OK && solved == HGV_OK)
-        st = hgv_entry_write_csv(scratch_path(&sc, files[2], path, sizeof path), r->p, s, err);
+        st = hgv_entry_write_csv(scratch_path(&sc, "trajectory.csv", path, sizeof path), r->p, s, err);
     if (st == HGV_OK && solved == HGV_OK) st = alloc_traj(r, 1);
     if (st == HGV_OK && solved == HGV_OK) st = read_traj(path, r->p->name, &r->traj[0], err);
-    scratch_close(&sc, files, 4);
+    scratch_close(&sc);
     return st;
 }
 
@@ -310,7 +313,6 @@ static hgv_status simulate_case(hgv_api *r, const scratch *sc, int i, hgv_case_s
 
 hgv_status hgv_api_simulate(hgv_api *r)
 {
-    static const char *const files[] = {"case.csv", "case.csv.tmp", "summary.json", "summary.json.tmp"};
     if (!r) return HGV_ERR_INPUT;
     hgv_error_clear(&r->err);
     drop_results(r);
@@ -327,10 +329,10 @@ hgv_status hgv_api_simulate(hgv_api *r)
         st = simulate_case(r, &sc, i, &s[i]);
     char path[1024];
     if (st == HGV_OK)
-        st = hgv_report_write_simulate_json(scratch_path(&sc, files[2], path, sizeof path), r->p, s, r->p->ncases,
+        st = hgv_report_write_simulate_json(scratch_path(&sc, "summary.json", path, sizeof path), r->p, s, r->p->ncases,
                                             &r->err);
     if (st == HGV_OK) st = read_text(path, &r->json, &r->err);
-    if (sc.dir[0]) scratch_close(&sc, files, 4);
+    if (sc.dir[0]) scratch_close(&sc);
     hgv_free(s);
     if (st != HGV_OK) drop_results(r);
     return finish(r, st);

@@ -1,6 +1,7 @@
 /* The study commands' common options, progress line, run and outputs
  * (study_cli.h). */
 #include "study_cli.h"
+#include "hgvopt/laws.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -42,7 +43,7 @@ int hgv_study_cli_option(hgv_study_cli *a, hgv_args *g)
            hgv_args_int(g, "-j", "--jobs", 1, 64, &a->jobs) ||
            hgv_study_cli_shard(g, &a->shard, &a->nshards) ||
            hgv_args_int(g, "--chain", NULL, 0, 1000000, &a->chain) ||
-           hgv_args_override(g, "--intervals", "solve.intervals", &a->overrides);
+           hgv_args_override_int(g, "--intervals", "solve.intervals", &a->overrides);
 }
 
 int hgv_study_cli_check(const hgv_study_cli *a, hgv_args *g)
@@ -71,13 +72,21 @@ void hgv_study_cli_help(FILE *out)
         "  --trajectories   also write DIR/points/NNNN.csv, the trajectory of every point\n"
         "  --no-plots       write no figures\n"
         "  --quiet          no progress line, no table\n"
-        "Resume: rerun the same command; points with a valid record are kept, not redone.\n"
+        "Resume: rerun the same command; points with a valid record (checksum) are kept, not redone.\n"
+        "A second run on the same points of DIR at the same time is refused (exit 2).\n"
         "Exit codes: 0 every point of the shard evaluated (failed points are results: see the\n"
-        "status column), 1 stopped early, 2 bad input, 3 file I/O, others per 'hgvopt --help'.\n");
+        "status column), 1 stopped early, 2 bad input or DIR in use, 3 file I/O (a figure\n"
+        "included), others per 'hgvopt --help'.\n");
 }
 
 int hgv_study_cli_apply(const hgv_study_cli *a, hgv_study *s)
 {
+    if (a->guess && strcmp(a->guess, "straight-line") && !hgv_law_find(a->guess)) /* as solve: before any output */
+        return fprintf(stderr,
+                       "hgvopt %s: --guess takes straight-line or a law (hgvopt simulate --list-laws), not "
+                       "'%s' (see hgvopt %s --help)\n",
+                       a->cmd, a->guess, a->cmd),
+               2;
     if (a->guess) snprintf(s->guess, sizeof s->guess, "%s", a->guess);
     s->recheck = !a->no_recheck;
     s->warm_multipliers = a->warm_multipliers;
@@ -231,8 +240,10 @@ int hgv_study_cli_outputs(const char *cmd, const hgv_study *s, const hgv_study_r
     if (!quiet && k->print) k->print(s, recs);
     if (!quiet) fprintf(stderr, "hgvopt %s: wrote %s/table.csv and %s/summary.json\n", cmd, out, out);
     if (no_plots) return 0;
-    if (hgv_study_plot(s, recs, out, "png", &err)) { /* the tables stand without the figures */
-        char buf[1200];
+    if (hgv_study_plot(s, recs, out, "png", &err)) {
+        if (err.status == HGV_ERR_IO || err.status == HGV_ERR_NOMEM) /* a figure that cannot be written */
+            return hgv_cli_fail(cmd, &err);
+        char buf[1200]; /* nothing to draw: the tables stand without the figures */
         hgv_error_format(&err, buf, sizeof buf);
         fprintf(stderr, "hgvopt %s: warning: no figures: %s\n", cmd, buf);
     } else if (!quiet) {

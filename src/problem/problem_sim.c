@@ -70,5 +70,12 @@ hgv_status hgv_problem_fly_case(const hgv_problem *p, int icase, hgv_model *m, h
     }
     hgv_sim_options o = hgv_problem_sim_options(p);
     hgv_law_context lc = hgv_problem_law_context(p);
-    return hgv_sim_run(m, &o, p->x0, law->fn, &lc, tr, res, err);
+    st = hgv_sim_run(m, &o, p->x0, law->fn, &lc, tr, res, err);
+    if (st != HGV_OK && err && st != HGV_ERR_NOMEM) { /* name the case: which of the file's flights failed */
+        char msg[sizeof err->message], key[96];
+        snprintf(msg, sizeof msg, "%s", err->message);
+        snprintf(key, sizeof key, "case %s", c->name);
+        return hgv_error_set_at(err, st, err->func, p->file, c->line, key, "%s (law %s)", msg, c->law);
+    }
+    return st;
 }
