@@ -27,6 +27,9 @@ static inline hgv_model hgv_a1(void)
     m.vehicle.heating.kind = HGV_HEATING_SUTTON_GRAVES;
     m.vehicle.heating.k = 1.83e-4;
     m.vehicle.heating.nose_radius = 0.5;
+    m.vehicle.heating.density_exponent = 0.5;
+    m.vehicle.heating.velocity_exponent = 3.0;
+    m.vehicle.heating.nose_radius_exponent = 0.5;
     return m;
 }
 

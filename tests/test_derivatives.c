@@ -188,7 +188,7 @@ static void f_heat(const void *ctx, const J *x, J *o) { o[0] = hgv_heating_flux(
 static void test_heating(void **state)
 {
     (void)state;
-    hgv_heating sg = {HGV_HEATING_SUTTON_GRAVES, 1.83e-4, 0.5}, sh = {HGV_HEATING_SHUTTLE, 0.0, 1.0};
+    hgv_heating sg = {HGV_HEATING_SUTTON_GRAVES, 1.83e-4, 0.5, HGV_HEATING_SG_EXPONENTS}, sh = {HGV_HEATING_SHUTTLE, 0.0, 1.0, HGV_HEATING_SG_EXPONENTS};
     double s[3] = {1e-4, 1000.0, 0.1}; /* rho [kg/m^3], V [m/s], alpha [rad] */
     for (int t = 0; t < 10; t++) {
         double x[3] = {urand(1e-5, 1e-3), urand(2000, 7500), urand(0.1, 0.7)};
@@ -227,14 +227,14 @@ static void test_dynamics(void **state)
         m[k].vehicle.mass = 1500.0;
         m[k].vehicle.area = 4.0;
         m[k].atmosphere = (hgv_atmosphere){HGV_ATMOSPHERE_EXPONENTIAL, 1.225, 7500.0};
-        m[k].vehicle.heating = (hgv_heating){HGV_HEATING_SUTTON_GRAVES, 1.83e-4, 0.5};
+        m[k].vehicle.heating = (hgv_heating){HGV_HEATING_SUTTON_GRAVES, 1.83e-4, 0.5, HGV_HEATING_SG_EXPONENTS};
         m[k].vehicle.aero = (hgv_aero){HGV_AERO_POLAR, 0, 0.05, 0.8};
     }
     m[1].planet.gravity = HGV_GRAVITY_CONSTANT;
     m[1].vehicle.aero = (hgv_aero){HGV_AERO_CONSTANT_LD, 2.5, 0, 0};
     m[2].atmosphere.kind = HGV_ATMOSPHERE_USSA76;
     m[2].vehicle.aero = (hgv_aero){HGV_AERO_SHUTTLE, 0, 0, 0};
-    m[2].vehicle.heating = (hgv_heating){HGV_HEATING_SHUTTLE, 0, 1.0};
+    m[2].vehicle.heating = (hgv_heating){HGV_HEATING_SHUTTLE, 0, 1.0, HGV_HEATING_SG_EXPONENTS};
     m[2].vehicle.mass = 92079.0;
     m[2].vehicle.area = 249.9;
     /* h, theta, phi, V, gamma, psi, lift, bank */

@@ -65,7 +65,7 @@ static void test_exponential(void **state)
 static void test_sutton_graves(void **state)
 {
     (void)state;
-    hgv_heating h = {HGV_HEATING_SUTTON_GRAVES, 1.83e-4, 0.5};
+    hgv_heating h = {HGV_HEATING_SUTTON_GRAVES, 1.83e-4, 0.5, HGV_HEATING_SG_EXPONENTS};
     hgv_jet q = hgv_heating_flux(&h, hgv_jet_const(5.914238742e-3), hgv_jet_const(6000.0), hgv_jet_const(0.0));
     assert_true(REL(q.v, 4.299018e6) < 1e-6); /* hand value printed to 7 digits */
 }
@@ -77,7 +77,7 @@ static void test_sutton_graves(void **state)
 static void test_shuttle_heating(void **state)
 {
     (void)state;
-    hgv_heating h = {HGV_HEATING_SHUTTLE, 0.0, 1.0};
+    hgv_heating h = {HGV_HEATING_SHUTTLE, 0.0, 1.0, HGV_HEATING_SG_EXPONENTS};
     double rho = 5.329400875e-7 * 515.3788183931961, v = 20000.0 * 0.3048, alpha = 40.0 * M_PI / 180.0;
     hgv_jet q = hgv_heating_flux(&h, hgv_jet_const(rho), hgv_jet_const(v), hgv_jet_const(alpha));
     assert_true(REL(q.v / 11356.526682226, 62.33940) < 1e-6);

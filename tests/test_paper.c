@@ -39,6 +39,9 @@ static void paper_problem(hgv_problem *p)
     m->vehicle.heating.kind = HGV_HEATING_SUTTON_GRAVES;
     m->vehicle.heating.k = 1.83e-4;
     m->vehicle.heating.nose_radius = 0.5;
+    m->vehicle.heating.density_exponent = 0.5;
+    m->vehicle.heating.velocity_exponent = 3.0;
+    m->vehicle.heating.nose_radius_exponent = 0.5;
     p->lift_min = 0.0;
     p->lift_max = 0.5;
     p->bank_min = -90.0 * DEG;

@@ -194,6 +194,8 @@ typedef struct {
     double downrange, crossrange; /* of the final state [m] */
     double *path;                 /* [npoints * HGV_NP] all three path quantities */
     double peak[HGV_NP];          /* their maxima over the collocation points */
+    double heat_load;             /* integral of q dt [J/m^2]: Simpson's rule on each interval
+                                     with a midpoint (Hermite-Simpson), else trapezoidal */
     double limit[HGV_NP];         /* the problem's limits, INFINITY where none */
     int npath;
     int path_quantity[HGV_NP]; /* r.path column j is quantity path_quantity[j] */

@@ -66,7 +66,7 @@ int hgv_aero_control_is_alpha(const hgv_aero *a);
 
 /* ---- heating ------------------------------------------------------------- */
 typedef enum {
-    HGV_HEATING_SUTTON_GRAVES, /* q = k sqrt(rho / R_n) V^3 */
+    HGV_HEATING_SUTTON_GRAVES, /* q = k rho^a V^b / R_n^c; Sutton-Graves at (a, b, c) = (0.5, 3, 0.5) */
     HGV_HEATING_SHUTTLE        /* Betts' q_a(alpha) q_r(rho, V), converted to SI */
 } hgv_heating_kind;
 
@@ -74,7 +74,11 @@ typedef struct {
     hgv_heating_kind kind;
     double k;           /* Sutton-Graves constant [kg^0.5 / m] (SI), e.g. 1.83e-4 */
     double nose_radius; /* R_n [m] */
+    /* Exponents a, b, c of q = k rho^a V^b / R_n^c (sutton-graves kind);
+     * set all three (HGV_HEATING_SG_EXPONENTS gives Sutton-Graves' 0.5, 3, 0.5). */
+    double density_exponent, velocity_exponent, nose_radius_exponent;
 } hgv_heating;
+#define HGV_HEATING_SG_EXPONENTS 0.5, 3.0, 0.5
 
 /* Stagnation heat flux [W/m^2] from density rho [kg/m^3], speed V [m/s] and
  * angle of attack alpha [rad] (alpha is used by the Shuttle formula only). */

@@ -47,6 +47,7 @@ typedef struct {
     double position_rel, altitude_rel, velocity_rel; /* normalised as above */
     double relative_error;                           /* max of the three */
     double peak[HGV_NP];                             /* peaks along the re-flown path */
+    double heat_load;                                /* integral of q dt along it [J/m^2] */
     double path_violation[HGV_NP];                   /* relative excess over each finite limit, 0 if none */
     double max_path_violation;                       /* largest of path_violation */
     double peak_time[HGV_NP];                        /* when each peak happens [s]: found (by a second

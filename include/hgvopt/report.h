@@ -29,6 +29,7 @@ typedef struct {
     double downrange;     /* [m] (hgv_sim_range) */
     double crossrange;    /* [m]; in paper mode R phi with phi from Eq. 5, not physical */
     double peak[HGV_NP];  /* peak heat flux [W/m^2], dynamic pressure [Pa], load factor [g0] */
+    double heat_load;     /* integral of q dt [J/m^2] (hgv_sim_result) */
     double limit[HGV_NP]; /* the problem's [limits], INFINITY where none */
     char csv[1024];       /* the case's trajectory CSV, relative to the summary JSON's directory
                              (or absolute), written into the JSON as "csv"; "" = none */
@@ -48,7 +49,7 @@ const char *hgv_report_crossrange_note(void);
 /* Summary JSON of `hgvopt simulate` for n cases (schema in README):
  * {"problem", "file", "model", ["crossrange_note",] "cases": [{"name",
  * "law", "model", "parameters", "stop_reason", "steps", "final", "peak",
- * "limits", ["csv"]}]}; "csv" when the case's csv is set. */
+ * "limits", "heat_load_J_m2", ["csv"]}]}; "csv" when the case's csv is set. */
 hgv_status hgv_report_write_simulate_json(const char *path, const hgv_problem *p,
                                           const hgv_case_summary *cases, int n, hgv_error *err);
 

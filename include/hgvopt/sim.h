@@ -41,6 +41,8 @@ typedef struct {
     hgv_stop_reason reason;
     int steps;
     double peak[HGV_NP]; /* maxima over every step (not only recorded samples) */
+    double heat_load;    /* integral of the heat flux over the flight [J/m^2], trapezoidal rule
+                            over every step (error O(step^2)) */
     hgv_sample final;    /* the last sample (on the stop event in 3-DOF mode) */
 } hgv_sim_result;
 

@@ -242,6 +242,9 @@ static void print_summary(const hgv_problem *p, const hgv_entry_solution *s)
     printf("             latitude %.4f deg  longitude %.4f deg  downrange %.3f km  cross-range %.3f km\n",
            x[HGV_X_PHI] * DEG, x[HGV_X_THETA] * DEG, s->downrange / 1e3, s->crossrange / 1e3);
     print_peaks("peak", s->peak, s->limit);
+    printf("  heat load  %.6g MJ/m2", s->heat_load / 1e6);
+    if (s->has_recheck) printf(" (re-flown: %.6g MJ/m2)", s->recheck.heat_load / 1e6);
+    printf("\n");
     print_mesh(s);
     print_recheck(p, s);
 }

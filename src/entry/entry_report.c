@@ -96,6 +96,7 @@ static json_t *recheck_json(const hgv_problem *p, const hgv_recheck *rc)
     json_object_set_new(o, "path_tolerance", num(p->recheck_path_tolerance));
     json_object_set_new(o, "path_violation", path_json(rc->path_violation, "relative"));
     json_object_set_new(o, "peak", path_json(rc->peak, NULL));
+    json_object_set_new(o, "heat_load_J_m2", num(rc->heat_load));
     return o;
 }
 
@@ -160,6 +161,7 @@ static json_t *last_iterate_json(const hgv_entry_solution *s)
     json_object_set_new(o, "objective_value", num(s->objective_value));
     json_object_set_new(o, "final", final_json(s));
     json_object_set_new(o, "peak", path_json(s->peak, NULL));
+    json_object_set_new(o, "heat_load_J_m2", num(s->heat_load));
     return o;
 }
 
@@ -188,6 +190,7 @@ static json_t *summary_json(const hgv_problem *p, const hgv_entry_solution *s)
     json_object_set_new(o, "iterations_total", json_integer(s->mesh.iterations_total));
     json_object_set_new(o, "final", ok ? final_json(s) : json_null());
     json_object_set_new(o, "peak", ok ? path_json(s->peak, NULL) : json_null());
+    json_object_set_new(o, "heat_load_J_m2", ok ? num(s->heat_load) : json_null());
     if (!ok) json_object_set_new(o, "last_iterate", last_iterate_json(s));
     double lim[HGV_NP];
     for (int q = 0; q < HGV_NP; q++)

@@ -56,6 +56,18 @@ static hgv_status derive(const hgv_problem *p, const hgv_entry *e, hgv_entry_sol
         for (int j = 0; j < HGV_NP; j++)
             s->peak[j] = fmax(s->peak[j], q[j]);
     }
+    s->heat_load = 0.0;
+    for (int k = 0; k + 1 < r->npoints;) {
+        const double *q = s->path + HGV_P_HEAT;
+        if (!r->is_node[k + 1] && k + 2 < r->npoints) { /* node, midpoint, node: Simpson */
+            s->heat_load += (r->t[k + 2] - r->t[k]) / 6.0 *
+                            (q[(size_t)k * HGV_NP] + 4.0 * q[(size_t)(k + 1) * HGV_NP] + q[(size_t)(k + 2) * HGV_NP]);
+            k += 2;
+        } else {
+            s->heat_load += 0.5 * (r->t[k + 1] - r->t[k]) * (q[(size_t)k * HGV_NP] + q[(size_t)(k + 1) * HGV_NP]);
+            k += 1;
+        }
+    }
     const double *xf = r->x + (size_t)(r->npoints - 1) * HGV_NX;
     hgv_sim_range(&p->model, HGV_SIM_3DOF, e->x0, xf, &s->downrange, &s->crossrange);
     int maximise = p->objective != HGV_OBJ_MIN_HEAT_LOAD && p->objective != HGV_OBJ_MIN_TIME;

@@ -44,6 +44,7 @@ static void compare_final(const hgv_problem *p, const hgv_colloc_result *r, hgv_
 static void compare_path(const hgv_problem *p, const hgv_sim_result *res, hgv_recheck *rc)
 {
     rc->max_path_violation = 0.0;
+    rc->heat_load = res->heat_load;
     for (int q = 0; q < HGV_NP; q++) {
         double lim = p->limit[q];
         rc->peak[q] = res->peak[q];

@@ -49,6 +49,7 @@ void hgv_report_summarize(const hgv_problem *p, const hgv_case *c, const hgv_mod
     hgv_sim_range(m, p->sim_model, p->x0, res->final.x, &s->downrange, &s->crossrange);
     for (int i = 0; i < HGV_NP; i++)
         s->peak[i] = res->peak[i];
+    s->heat_load = res->heat_load;
     memcpy(s->limit, p->limit, sizeof s->limit);
 }
 
@@ -167,6 +168,7 @@ static json_t *case_json(const hgv_case_summary *s)
                           "model", model_name(s->model), "parameters", parameters_json(s), "stop_reason",
                           hgv_stop_reason_str(s->reason), "steps", s->steps, "final", final_json(s), "peak",
                           peak_json(s), "limits", limits_json(s));
+    if (o) json_object_set_new(o, "heat_load_J_m2", num(s->heat_load));
     if (o && s->csv[0]) json_object_set_new(o, "csv", json_string(s->csv));
     return o;
 }

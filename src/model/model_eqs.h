@@ -181,9 +181,12 @@ static inline J FN(shuttle_flux)(J rho, J v, J alpha)
 static inline J FN(heating_flux)(const hgv_heating *h, J rho, J v, J alpha)
 {
     if (h->kind == HGV_HEATING_SHUTTLE) return FN(shuttle_flux)(rho, v, alpha);
-    /* Sutton-Graves: q = k sqrt(rho / R_n) V^3 */
-    J s = SQRT(SCALE(rho, 1.0 / h->nose_radius));
-    return SCALE(MUL(s, POWC(v, 3.0)), h->k);
+    /* q = k rho^a V^b / R_n^c; at a = c = 1/2 written k sqrt(rho / R_n) V^b
+     * (Sutton-Graves, a = c = 1/2, b = 3) */
+    double a = h->density_exponent, c = h->nose_radius_exponent;
+    J s = (a == 0.5 && c == 0.5) ? SQRT(SCALE(rho, 1.0 / h->nose_radius))
+                                 : SCALE(POWC(rho, a), pow(h->nose_radius, -c));
+    return SCALE(MUL(s, POWC(v, h->velocity_exponent)), h->k);
 }
 
 /* ---- 3-DOF point-mass dynamics and path quantities (design.md) ---------- */

@@ -164,6 +164,9 @@ static const key_def keys[] = {
 
     ENUM(SEC_HEATING, "model", model.vehicle.heating.kind, heating_words, 0),
     NUM(SEC_HEATING, "k", HGV_DIM_NONE, C_POS, model.vehicle.heating.k, 1.83e-4),
+    NUM(SEC_HEATING, "density_exponent", HGV_DIM_NONE, C_POS, model.vehicle.heating.density_exponent, 0.5),
+    NUM(SEC_HEATING, "velocity_exponent", HGV_DIM_NONE, C_POS, model.vehicle.heating.velocity_exponent, 3.0),
+    NUM(SEC_HEATING, "nose_radius_exponent", HGV_DIM_NONE, C_NONNEG, model.vehicle.heating.nose_radius_exponent, 0.5),
 
     NUM(SEC_PLANET, "radius", HGV_DIM_LENGTH, C_POS, model.planet.radius, 6371e3),
     ENUM(SEC_PLANET, "gravity", model.planet.gravity, gravity_words, 0),
@@ -945,7 +948,7 @@ static hgv_status check_models(interp *s)
     hgv_problem *p = s->p;
     hgv_aero_kind aero = p->model.vehicle.aero.kind;
     int cd0 = find_key(SEC_VEHICLE, "cd0"), k = find_key(SEC_VEHICLE, "k");
-    int ld = find_key(SEC_VEHICLE, "lift_to_drag"), hk = find_key(SEC_HEATING, "k");
+    int ld = find_key(SEC_VEHICLE, "lift_to_drag");
     if (aero == HGV_AERO_POLAR) {
         if (!s->key_line[cd0]) return missing(s, cd0, " (aero = polar)");
         if (!s->key_line[k]) return missing(s, k, " (aero = polar)");
@@ -961,8 +964,13 @@ static hgv_status check_models(interp *s)
             return cross_at(
                 p, s->err, s->key_line, find_key(SEC_HEATING, "model"),
                 "model = shuttle needs vehicle.aero = shuttle (the formula takes the angle of attack)");
-        if (s->key_line[hk])
-            return cross_at(p, s->err, s->key_line, hk, "applies only to model = sutton-graves");
+        static const char *const sg_only[] = {"k", "density_exponent", "velocity_exponent",
+                                              "nose_radius_exponent"};
+        for (int j = 0; j < 4; j++) {
+            int kj = find_key(SEC_HEATING, sg_only[j]);
+            if (s->key_line[kj])
+                return cross_at(p, s->err, s->key_line, kj, "applies only to model = sutton-graves");
+        }
     }
     return HGV_OK;
 }

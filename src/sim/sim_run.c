@@ -42,6 +42,8 @@ hgv_status hgv_sim_run(const hgv_model *m, const hgv_sim_options *o, const doubl
     res->steps = 0;
     for (int i = 0; i < HGV_NP; i++)
         res->peak[i] = -INFINITY;
+    res->heat_load = 0.0;
+    res->final.t = NAN; /* no sample yet (hgv_sim_record_sample) */
     if (traj) hgv_trajectory_clear(traj);
     if (o->model == HGV_SIM_PAPER) return hgv_paper_run(m, o, x0, law, law_ctx, traj, res, err);
     return hgv_sim_run_3dof(m, o, x0, law, law_ctx, traj, res, err);
