@@ -223,7 +223,7 @@ static void test_dynamics(void **state)
     hgv_model m[3];
     memset(m, 0, sizeof m);
     for (int k = 0; k < 3; k++) {
-        m[k].planet = (hgv_planet){6371e3, HGV_GRAVITY_INVERSE_SQUARE, 3.986004418e14, 9.80665};
+        m[k].planet = (hgv_planet){6371e3, HGV_GRAVITY_INVERSE_SQUARE, 3.986004418e14, 9.80665, 0.0};
         m[k].vehicle.mass = 1500.0;
         m[k].vehicle.area = 4.0;
         m[k].atmosphere = (hgv_atmosphere){HGV_ATMOSPHERE_EXPONENTIAL, 1.225, 7500.0};

@@ -113,7 +113,7 @@ static void test_shuttle_aero(void **state)
 static void test_gravity(void **state)
 {
     (void)state;
-    hgv_planet p = {6371000.0, HGV_GRAVITY_INVERSE_SQUARE, 3.986004418e14, 0.0};
+    hgv_planet p = {6371000.0, HGV_GRAVITY_INVERSE_SQUARE, 3.986004418e14, 0.0, 0.0};
     assert_true(REL(hgv_gravity_accel(&p, hgv_jet_const(6371000.0)).v, 3.986004418e14 / (6371000.0 * 6371000.0)) <
                 1e-15);
     p.gravity = HGV_GRAVITY_CONSTANT;

@@ -18,10 +18,12 @@ extern "C" {
 typedef enum { HGV_GRAVITY_INVERSE_SQUARE, HGV_GRAVITY_CONSTANT } hgv_gravity_kind;
 
 typedef struct {
-    double radius;         /* R [m], spherical, non-rotating */
+    double radius;         /* R [m], spherical */
     hgv_gravity_kind gravity;
     double mu;             /* gravitational parameter [m^3/s^2] (inverse-square) */
     double g_const;        /* constant gravity [m/s^2] (constant model) */
+    double rotation_rate;  /* omega [rad/s] about the polar axis; 0 = non-rotating. States are then
+                              Earth-fixed and V, gamma, psi Earth-relative (design.md) */
 } hgv_planet;
 
 /* g at radius r [m]: mu / r^2 or g_const [m/s^2]. */

@@ -218,6 +218,21 @@ static inline void FN(dynamics_eval)(const hgv_model *m, const J x[HGV_NX], cons
     xdot[HGV_X_GAMMA] = DIV(SUB(MUL(lm, cs), MUL(SUB(g, v2r), cg)), v); /* [L cos s/m - (g - V^2/r) cos g]/V */
     xdot[HGV_X_PSI] = DIV(SUB(DIV(MUL(lm, ss), cg), MUL(MUL(v2r, cg), MUL(cp, tphi))),
                           v); /* [L sin s/(m cos g) - V^2/r cos g cos psi tan phi]/V */
+    double w = m->planet.rotation_rate;
+    if (w != 0.0) { /* Coriolis and centripetal terms (Vinh, Busemann & Culp 1980; design.md) */
+        J sphi = SIN(x[HGV_X_PHI]);
+        J wr = SCALE(MUL(r, cphi), w * w); /* w^2 r cos phi */
+        J cor = SCALE(v, 2.0 * w);         /* 2 w V */
+        /* dV += w^2 r cos phi (sin g cos phi - cos g sin phi sin psi) */
+        xdot[HGV_X_V] = ADD(xdot[HGV_X_V], MUL(wr, SUB(MUL(sg, cphi), MUL(MUL(cg, sphi), sp))));
+        /* dg += [2 w V cos phi cos psi + w^2 r cos phi (cos g cos phi + sin g sin phi sin psi)] / V */
+        xdot[HGV_X_GAMMA] =
+            ADD(xdot[HGV_X_GAMMA], DIV(ADD(MUL(cor, MUL(cphi, cp)), MUL(wr, ADD(MUL(cg, cphi), MUL(MUL(sg, sphi), sp)))), v));
+        /* dpsi += [2 w V (tan g cos phi sin psi - sin phi) - w^2 r cos phi sin phi cos psi / cos g] / V */
+        J tg = DIV(sg, cg);
+        xdot[HGV_X_PSI] = ADD(xdot[HGV_X_PSI],
+                              DIV(SUB(MUL(cor, SUB(MUL(MUL(tg, cphi), sp), sphi)), DIV(MUL(wr, MUL(sphi, cp)), cg)), v));
+    }
 
     if (!path) return;
     J alpha = hgv_aero_control_is_alpha(&veh->aero) ? u[HGV_U_LIFT] : CONST(0.0);

@@ -172,6 +172,7 @@ static const key_def keys[] = {
     ENUM(SEC_PLANET, "gravity", model.planet.gravity, gravity_words, 0),
     NUM(SEC_PLANET, "mu", HGV_DIM_MU, C_POS, model.planet.mu, 3.986004418e14),
     NUM(SEC_PLANET, "g", HGV_DIM_ACCEL, C_POS, model.planet.g_const, HGV_G0),
+    NUM(SEC_PLANET, "rotation_rate", HGV_DIM_RATE, C_ANY, model.planet.rotation_rate, 0.0),
 
     ENUM(SEC_ATMOSPHERE, "model", model.atmosphere.kind, atmosphere_words, 0),
     NUM(SEC_ATMOSPHERE, "density", HGV_DIM_DENSITY, C_POS, model.atmosphere.rho0, 1.225),
@@ -957,6 +958,10 @@ static hgv_status check_models(interp *s)
         if (extra >= 0) return cross_at(p, s->err, s->key_line, extra, "applies only to aero = polar");
     }
     if (aero == HGV_AERO_CONSTANT_LD && !s->key_line[ld]) return missing(s, ld, " (aero = constant-ld)");
+    int rot = find_key(SEC_PLANET, "rotation_rate");
+    if (p->sim_model == HGV_SIM_PAPER && p->model.planet.rotation_rate != 0.0)
+        return cross_at(p, s->err, s->key_line, rot,
+                        "the paper's simulator (simulate.model = paper) has no rotating Earth; set 0");
     if (p->sim_model == HGV_SIM_PAPER && !s->key_line[ld])
         return missing(s, ld, " (the paper's simulator, simulate.model = paper, uses it)");
     if (p->model.vehicle.heating.kind == HGV_HEATING_SHUTTLE) {

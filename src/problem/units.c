@@ -54,23 +54,25 @@ static const unit_def units[] = {
     {"ft3/s2", HGV_DIM_MU, FT * FT * FT},
     {"m/s2", HGV_DIM_ACCEL, 1.0},
     {"ft/s2", HGV_DIM_ACCEL, FT},
+    {"rad/s", HGV_DIM_RATE, 1.0},
+    {"deg/s", HGV_DIM_RATE, M_PI / 180.0},
 };
 #define NUNITS (sizeof units / sizeof units[0])
 
 static const char *const dim_names[HGV_DIM_COUNT] = {
     "a dimensionless number", "a length", "an angle", "a speed", "a mass",
     "an area", "a density", "a heat flux", "a pressure", "a load factor",
-    "a time", "a gravitational parameter", "an acceleration",
+    "a time", "a gravitational parameter", "an acceleration", "an angular rate",
 };
 
 static const char *const dim_lists[HGV_DIM_COUNT] = {
     "no unit", "m, km, ft", "rad, deg", "m/s, km/s, ft/s", "kg, lb",
     "m2, ft2", "kg/m3, slug/ft3", "W/m2, kW/m2, MW/m2, BTU/ft2/s", "Pa, kPa, MPa, psf",
-    "g or no unit", "s, min", "m3/s2, ft3/s2", "m/s2, ft/s2",
+    "g or no unit", "s, min", "m3/s2, ft3/s2", "m/s2, ft/s2", "rad/s, deg/s",
 };
 
 static const char *const dim_si[HGV_DIM_COUNT] = {
-    "", "m", "rad", "m/s", "kg", "m2", "kg/m3", "W/m2", "Pa", "g", "s", "m3/s2", "m/s2",
+    "", "m", "rad", "m/s", "kg", "m2", "kg/m3", "W/m2", "Pa", "g", "s", "m3/s2", "m/s2", "rad/s",
 };
 
 // clang-format on

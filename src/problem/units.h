@@ -22,6 +22,7 @@ typedef enum {
     HGV_DIM_TIME,
     HGV_DIM_MU,
     HGV_DIM_ACCEL,
+    HGV_DIM_RATE, /* angular rate */
     HGV_DIM_COUNT
 } hgv_dim;
 
