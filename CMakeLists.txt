@@ -62,6 +62,7 @@ install(TARGETS hgvopt hgvopt_cli
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/hgvopt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY problems/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hgvopt/problems)
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hgvopt/data)
 
 # ---- tests: every tests/test_*.c is a cmocka program; every tests/e2e_*.sh
 # a shell test given the hgvopt binary and the source tree ----

@@ -197,13 +197,13 @@ static void test_heating(void **state)
     }
 }
 
-static void f_aero(const void *ctx, const J *x, J *o) { hgv_aero_coefficients(ctx, x[0], &o[0], &o[1]); }
+static void f_aero(const void *ctx, const J *x, J *o) { hgv_aero_coefficients(ctx, x[0], hgv_jet_const(0.0), &o[0], &o[1]); }
 
 static void test_aero(void **state)
 {
     (void)state;
-    hgv_aero a[3] = {{HGV_AERO_CONSTANT_LD, 2.5, 0, 0}, {HGV_AERO_POLAR, 0, 0.05, 0.8},
-                     {HGV_AERO_SHUTTLE, 0, 0, 0}};
+    hgv_aero a[3] = {{HGV_AERO_CONSTANT_LD, 2.5, 0, 0, {0}}, {HGV_AERO_POLAR, 0, 0.05, 0.8, {0}},
+                     {HGV_AERO_SHUTTLE, 0, 0, 0, {0}}};
     double s = 0.1;
     for (int t = 0; t < 10; t++) {
         double u = urand(0.05, 0.6);
@@ -228,12 +228,12 @@ static void test_dynamics(void **state)
         m[k].vehicle.area = 4.0;
         m[k].atmosphere = (hgv_atmosphere){HGV_ATMOSPHERE_EXPONENTIAL, 1.225, 7500.0};
         m[k].vehicle.heating = (hgv_heating){HGV_HEATING_SUTTON_GRAVES, 1.83e-4, 0.5, HGV_HEATING_SG_EXPONENTS};
-        m[k].vehicle.aero = (hgv_aero){HGV_AERO_POLAR, 0, 0.05, 0.8};
+        m[k].vehicle.aero = (hgv_aero){HGV_AERO_POLAR, 0, 0.05, 0.8, {0}};
     }
     m[1].planet.gravity = HGV_GRAVITY_CONSTANT;
-    m[1].vehicle.aero = (hgv_aero){HGV_AERO_CONSTANT_LD, 2.5, 0, 0};
+    m[1].vehicle.aero = (hgv_aero){HGV_AERO_CONSTANT_LD, 2.5, 0, 0, {0}};
     m[2].atmosphere.kind = HGV_ATMOSPHERE_USSA76;
-    m[2].vehicle.aero = (hgv_aero){HGV_AERO_SHUTTLE, 0, 0, 0};
+    m[2].vehicle.aero = (hgv_aero){HGV_AERO_SHUTTLE, 0, 0, 0, {0}};
     m[2].vehicle.heating = (hgv_heating){HGV_HEATING_SHUTTLE, 0, 1.0, HGV_HEATING_SG_EXPONENTS};
     m[2].vehicle.mass = 92079.0;
     m[2].vehicle.area = 249.9;

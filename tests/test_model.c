@@ -88,9 +88,9 @@ static void test_shuttle_heating(void **state)
 static void test_polar_max_ld(void **state)
 {
     (void)state;
-    hgv_aero a = {HGV_AERO_POLAR, 0.0, 0.05, 0.8};
+    hgv_aero a = {HGV_AERO_POLAR, 0.0, 0.05, 0.8, {0}};
     hgv_jet cl, cd;
-    hgv_aero_coefficients(&a, hgv_jet_var(0.25, 0, 1), &cl, &cd);
+    hgv_aero_coefficients(&a, hgv_jet_var(0.25, 0, 1), hgv_jet_const(0.0), &cl, &cd);
     assert_true(fabs(cd.v - 0.10) < 1e-15);
     assert_true(fabs(cl.v / cd.v - 2.5) < 1e-14);
     /* d(C_L/C_D)/dC_L = (C_D - C_L C_D') / C_D^2 = 0 at the maximum */
@@ -102,9 +102,9 @@ static void test_polar_max_ld(void **state)
 static void test_shuttle_aero(void **state)
 {
     (void)state;
-    hgv_aero a = {HGV_AERO_SHUTTLE, 0.0, 0.0, 0.0};
+    hgv_aero a = {HGV_AERO_SHUTTLE, 0.0, 0.0, 0.0, {0}};
     hgv_jet cl, cd;
-    hgv_aero_coefficients(&a, hgv_jet_const(40.0 * M_PI / 180.0), &cl, &cd);
+    hgv_aero_coefficients(&a, hgv_jet_const(40.0 * M_PI / 180.0), hgv_jet_const(0.0), &cl, &cd);
     assert_true(fabs(cl.v - 0.96272) < 1e-12);
     assert_true(fabs(cd.v - 0.8264248) < 1e-12);
 }

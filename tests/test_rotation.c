@@ -56,7 +56,7 @@ static void inertial_rhs(const hgv_model *m, double t, const double y[6], double
     double rho = hgv_atmosphere_density(&m->atmosphere, hgv_jet_const(h)).v;
     double g = hgv_gravity_accel(&m->planet, hgv_jet_const(r)).v;
     hgv_jet cl, cd;
-    hgv_aero_coefficients(&m->vehicle.aero, hgv_jet_const(CL), &cl, &cd);
+    hgv_aero_coefficients(&m->vehicle.aero, hgv_jet_const(CL), hgv_jet_const(0.0), &cl, &cd);
     double q = 0.5 * rho * v * v * m->vehicle.area / m->vehicle.mass, s = sin(BANK(t)), co = cos(BANK(t));
     for (int i = 0; i < 3; i++) {
         f[i] = y[3 + i];

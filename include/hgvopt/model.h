@@ -51,18 +51,40 @@ void hgv_atmosphere_state(const hgv_atmosphere *a, double h, double *temperature
 typedef enum {
     HGV_AERO_CONSTANT_LD, /* C_D = C_L / (L/D); control is C_L */
     HGV_AERO_POLAR,       /* C_D = C_D0 + K C_L^2; control is C_L */
-    HGV_AERO_SHUTTLE      /* Betts' Shuttle polynomials in alpha [deg]; control is alpha */
+    HGV_AERO_SHUTTLE,     /* Betts' Shuttle polynomials in alpha [deg]; control is alpha */
+    HGV_AERO_TABLE        /* C_L, C_D tabulated in Mach and alpha; control is alpha */
 } hgv_aero_kind;
+
+#define HGV_AERO_TABLE_MAX 32 /* largest number of Mach or alpha values of a table */
+
+/* A full grid of C_L and C_D over Mach x alpha and its tensor-product natural
+ * cubic spline (C^2 in both variables), continued linearly (hence C^2, the
+ * natural end conditions making the second derivatives vanish there)
+ * beyond each axis's ends. Built once by hgv_aero_table_build. */
+typedef struct {
+    int nm, na;                       /* Mach and alpha values, each 4 .. HGV_AERO_TABLE_MAX */
+    double mach[HGV_AERO_TABLE_MAX];  /* strictly increasing */
+    double alpha[HGV_AERO_TABLE_MAX]; /* [rad], strictly increasing */
+    /* [0 = C_L, 1 = C_D][f, d2f/dM2, d2f/da2, d4f/dM2da2][i * na + j] at the knots */
+    double c[2][4][HGV_AERO_TABLE_MAX * HGV_AERO_TABLE_MAX];
+} hgv_aero_table;
 
 typedef struct {
     hgv_aero_kind kind;
     double lift_to_drag; /* constant-L/D model */
     double cd0, k;       /* parabolic polar */
+    hgv_aero_table table; /* table model */
 } hgv_aero;
 
 /* Lift and drag coefficients for the lift control u (C_L, or alpha [rad] for
- * the Shuttle model). */
-void hgv_aero_coefficients(const hgv_aero *a, hgv_jet u, hgv_jet *cl, hgv_jet *cd);
+ * the Shuttle and table models) at Mach number mach (used by the table
+ * model only; hgv_model_mach gives it from the state). */
+void hgv_aero_coefficients(const hgv_aero *a, hgv_jet u, hgv_jet mach, hgv_jet *cl, hgv_jet *cd);
+/* Fill t from nm x na values: mach[nm], alpha[na] [rad], cl and cd
+ * [i * na + j] for mach[i], alpha[j]. HGV_ERR_INPUT when a size is outside
+ * 4 .. HGV_AERO_TABLE_MAX or an axis is not strictly increasing. */
+hgv_status hgv_aero_table_build(hgv_aero_table *t, int nm, int na, const double *mach, const double *alpha,
+                                const double *cl, const double *cd, hgv_error *err);
 /* 1 when the lift control is the angle of attack, 0 when it is C_L. */
 int hgv_aero_control_is_alpha(const hgv_aero *a);
 
@@ -99,6 +121,9 @@ typedef struct {
     hgv_atmosphere atmosphere;
     hgv_vehicle vehicle;
 } hgv_model;
+
+/* Mach number V / a(h) (hgv_atmosphere_sound_speed). */
+double hgv_model_mach(const hgv_model *m, double h, double v);
 
 #ifdef __cplusplus
 }

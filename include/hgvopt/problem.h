@@ -55,6 +55,8 @@ typedef struct {
     char description[256];
 
     hgv_model model;              /* [vehicle] [aero] [heating] [planet] [atmosphere] */
+    char aero_table[256];         /* [vehicle] table: the table file as written ("" = none) */
+    char aero_table_path[512];    /* the path it was read from (relative to the problem file) */
     double lift_min, lift_max;    /* bounds on the lift control (C_L, or alpha [rad]) */
     double bank_min, bank_max;    /* [rad] */
 

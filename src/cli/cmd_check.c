@@ -66,7 +66,7 @@ static void fold(FILE *out, const char *s, size_t width)
 
 static const char *aero_name(hgv_aero_kind k)
 {
-    return k == HGV_AERO_POLAR ? "polar" : k == HGV_AERO_CONSTANT_LD ? "constant-L/D" : "Shuttle";
+    return k == HGV_AERO_POLAR ? "polar" : k == HGV_AERO_CONSTANT_LD ? "constant-L/D" : k == HGV_AERO_TABLE ? "tabulated" : "Shuttle";
 }
 
 static void describe_vehicle(para *b, const hgv_problem *p)
@@ -75,6 +75,9 @@ static void describe_vehicle(para *b, const hgv_problem *p)
     add(b, " Vehicle: %g kg, S = %g m2, R_n = %g m, %s aerodynamics", v->mass, v->area,
         v->heating.nose_radius, aero_name(v->aero.kind));
     if (v->aero.kind == HGV_AERO_POLAR) add(b, " (C_D0 = %g, K = %g)", v->aero.cd0, v->aero.k);
+    if (v->aero.kind == HGV_AERO_TABLE)
+        add(b, " (%s: Mach %g .. %g, %d x %d points)", p->aero_table_path, v->aero.table.mach[0],
+            v->aero.table.mach[v->aero.table.nm - 1], v->aero.table.nm, v->aero.table.na);
     if (!isnan(v->aero.lift_to_drag)) add(b, ", L/D = %g", v->aero.lift_to_drag);
     if (hgv_aero_control_is_alpha(&v->aero))
         add(b, ", alpha %g .. %g deg", p->lift_min / DEG, p->lift_max / DEG);

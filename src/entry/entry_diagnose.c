@@ -230,12 +230,15 @@ static hgv_status final_limits(const hgv_problem *p, const hgv_ocp *o, hgv_entry
  * only removes energy: dE/dt = -D V / m <= 0 for E = V^2/2 + potential. */
 static int drag_dissipates(const hgv_problem *p)
 {
-    for (int k = 0; k <= GRID; k++) {
-        hgv_jet cl, cd;
-        hgv_aero_coefficients(&p->model.vehicle.aero,
-                              hgv_jet_const(p->lift_min + (p->lift_max - p->lift_min) * k / GRID), &cl, &cd);
-        if (!(cd.v >= 0.0)) return 0;
-    }
+    const hgv_aero *a = &p->model.vehicle.aero;
+    int nm = a->kind == HGV_AERO_TABLE ? a->table.nm : 1; /* a table: at each of its Mach values */
+    for (int i = 0; i < nm; i++)
+        for (int k = 0; k <= GRID; k++) {
+            hgv_jet cl, cd;
+            hgv_aero_coefficients(a, hgv_jet_const(p->lift_min + (p->lift_max - p->lift_min) * k / GRID),
+                                  hgv_jet_const(a->kind == HGV_AERO_TABLE ? a->table.mach[i] : 0.0), &cl, &cd);
+            if (!(cd.v >= 0.0)) return 0;
+        }
     return 1;
 }
 

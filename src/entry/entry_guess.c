@@ -17,17 +17,19 @@ static double clip(double v, double lo, double hi)
 }
 
 /* The lift control of largest L/D in [lift_min, lift_max], found by a scan
- * of the aero model (any model, including the Shuttle's alpha polynomials).
+ * of the aero model (any model, including the Shuttle's alpha polynomials;
+ * a table at the start's Mach number).
  * Constant L/D has no best C_L: take the middle of the bounds. */
 static double best_lift_control(const hgv_problem *p)
 {
     const hgv_aero *a = &p->model.vehicle.aero;
     double lo = p->lift_min, hi = p->lift_max, best = 0.5 * (lo + hi), best_ld = -INFINITY;
     if (a->kind == HGV_AERO_CONSTANT_LD) return best;
+    hgv_jet mach = hgv_jet_const(hgv_model_mach(&p->model, p->x0[HGV_X_H], p->x0[HGV_X_V])); /* at the start */
     for (int i = 0; i < LD_SCAN; i++) {
         double u = lo + (hi - lo) * i / (LD_SCAN - 1);
         hgv_jet cl, cd;
-        hgv_aero_coefficients(a, hgv_jet_const(u), &cl, &cd);
+        hgv_aero_coefficients(a, hgv_jet_const(u), mach, &cl, &cd);
         if (cl.v > 0.0 && cd.v > 0.0 && cl.v / cd.v > best_ld) {
             best_ld = cl.v / cd.v;
             best = u;

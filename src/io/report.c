@@ -110,7 +110,7 @@ static const char *model_name(hgv_sim_model m)
 
 static const char *aero_name(hgv_aero_kind a)
 {
-    return a == HGV_AERO_CONSTANT_LD ? "constant-ld" : a == HGV_AERO_POLAR ? "polar" : "shuttle";
+    return a == HGV_AERO_CONSTANT_LD ? "constant-ld" : a == HGV_AERO_POLAR ? "polar" : a == HGV_AERO_TABLE ? "table" : "shuttle";
 }
 
 static json_t *parameters_json(const hgv_case_summary *s)

@@ -20,13 +20,8 @@ hgv_jet hgv_atmosphere_density(const hgv_atmosphere *a, hgv_jet h)
 
 hgv_jet hgv_atmosphere_sound_speed(const hgv_atmosphere *a, hgv_jet h)
 {
-    if (a->kind == HGV_ATMOSPHERE_USSA76) {
-        hgv_jet t, p, rho;
-        hgv_ussa76_eval(h, &t, &p, &rho);
-        return hgv_jet_sqrt(hgv_jet_scale(t, GAMMA_AIR * R_AIR)); /* a = sqrt(gamma R T) */
-    }
-    (void)h;
-    return hgv_jet_const(sqrt(GAMMA_AIR * HGV_G0 * a->scale_height)); /* isothermal: R T = g0 H */
+    if (h.n == 0) return hgv_jet_const(sound_speed_v(a, h.v));
+    return sound_speed_j(a, h);
 }
 
 void hgv_atmosphere_state(const hgv_atmosphere *a, double h, double *temperature,

@@ -66,6 +66,11 @@ void hgv_range_eval(double radius, double theta0, double phi0, double psi0, J th
     *crossrange = hgv_jet_scale(hgv_jet_asin(normal), radius);
 }
 
+double hgv_model_mach(const hgv_model *m, double h, double v)
+{
+    return v / sound_speed_v(&m->atmosphere, h);
+}
+
 double hgv_specific_energy(const hgv_model *m, const double x[HGV_NX])
 {
     double v = x[HGV_X_V], r = m->planet.radius + x[HGV_X_H];

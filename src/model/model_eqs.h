@@ -145,10 +145,83 @@ static inline J FN(atmosphere_density)(const hgv_atmosphere *a, J h)
     return SCALE(EXP(SCALE(h, -1.0 / a->scale_height)), a->rho0); /* rho0 e^(-h/H) */
 }
 
+/* ---- speed of sound ----------------------------------------------------- */
+static inline J FN(sound_speed)(const hgv_atmosphere *a, J h)
+{
+    if (a->kind == HGV_ATMOSPHERE_USSA76) {
+        J t, p, rho;
+        FN(ussa76_eval)(h, &t, &p, &rho);
+        return SQRT(SCALE(t, HGV_GAMMA_AIR * HGV_R_AIR)); /* a = sqrt(gamma R T) */
+    }
+    return CONST(sqrt(HGV_GAMMA_AIR * HGV_G0 * a->scale_height)); /* isothermal: R T = g0 H */
+}
+
+/* ---- tabulated aerodynamics: tensor-product natural cubic spline -------- */
+/* Weights of f(v) = w0 f_k + w1 f_k+1 + w2 f''_k + w3 f''_k+1 on knots x[n]
+ * (the cubic spline in its second-derivative form: A = (x_k+1 - v)/h,
+ * B = 1 - A, w2 = (A^3 - A) h^2/6, w3 = (B^3 - B) h^2/6); beyond an end the
+ * tangent line there, f(x_end) + d f'(x_end). Returns k. */
+static inline int FN(spline_weights)(const double *x, int n, J v, J w[4])
+{
+    double vv = VAL(v);
+    int lo = 0, hi = n - 1; /* x[lo] <= vv < x[hi] for the cell */
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (vv >= x[mid]) lo = mid; else hi = mid;
+    }
+    int k = lo;
+    double h = x[k + 1] - x[k];
+    if (vv < x[0]) { /* d = v - x0 < 0: f0 + d [(f1 - f0)/h - h/3 f''0 - h/6 f''1] */
+        J d = ADDC(v, -x[0]);
+        w[0] = ADDC(SCALE(d, -1.0 / h), 1.0);
+        w[1] = SCALE(d, 1.0 / h);
+        w[2] = SCALE(d, -h / 3.0);
+        w[3] = SCALE(d, -h / 6.0);
+    } else if (vv > x[n - 1]) { /* d = v - xn > 0: fn + d [(fn - fn-1)/h + h/6 f''n-1 + h/3 f''n] */
+        J d = ADDC(v, -x[n - 1]);
+        w[0] = SCALE(d, -1.0 / h);
+        w[1] = ADDC(SCALE(d, 1.0 / h), 1.0);
+        w[2] = SCALE(d, h / 6.0);
+        w[3] = SCALE(d, h / 3.0);
+    } else {
+        J b = SCALE(ADDC(v, -x[k]), 1.0 / h), a = ADDC(NEG(b), 1.0);
+        w[0] = a;
+        w[1] = b;
+        w[2] = SCALE(MUL(a, ADDC(SQ(a), -1.0)), h * h / 6.0);
+        w[3] = SCALE(MUL(b, ADDC(SQ(b), -1.0)), h * h / 6.0);
+    }
+    return k;
+}
+
+/* f(M, alpha) = sum_ab wM_a(M) wA_b(alpha) G_ab, G from the knot values and
+ * second derivatives of hgv_aero_table (kind = (a >= 2) + 2 (b >= 2)). */
+static inline void FN(aero_table)(const hgv_aero_table *t, J mach, J alpha, J *cl, J *cd)
+{
+    J wm[4], wa[4];
+    int i = FN(spline_weights)(t->mach, t->nm, mach, wm);
+    int j = FN(spline_weights)(t->alpha, t->na, alpha, wa);
+    for (int c = 0; c < 2; c++) {
+        J f = CONST(0.0);
+        for (int a = 0; a < 4; a++) {
+            int ii = i + (a & 1), km = a >= 2;
+            J inner = CONST(0.0);
+            for (int b = 0; b < 4; b++) {
+                int jj = j + (b & 1), kind = km + 2 * (b >= 2);
+                inner = ADD(inner, SCALE(wa[b], t->c[c][kind][ii * t->na + jj]));
+            }
+            f = ADD(f, MUL(wm[a], inner));
+        }
+        *(c ? cd : cl) = f;
+    }
+}
+
 /* ---- aerodynamics ------------------------------------------------------- */
-static inline void FN(aero_coefficients)(const hgv_aero *a, J u, J *cl, J *cd)
+static inline void FN(aero_coefficients)(const hgv_aero *a, J u, J mach, J *cl, J *cd)
 {
     switch (a->kind) {
+    case HGV_AERO_TABLE:
+        FN(aero_table)(&a->table, mach, u, cl, cd);
+        break;
     case HGV_AERO_CONSTANT_LD:
         *cl = u;
         *cd = SCALE(u, 1.0 / a->lift_to_drag); /* C_D = C_L / (L/D) */
@@ -204,8 +277,9 @@ static inline void FN(dynamics_eval)(const hgv_model *m, const J x[HGV_NX], cons
     J g = FN(gravity_accel)(&m->planet, r);
     J rho = FN(atmosphere_density)(&m->atmosphere, x[HGV_X_H]);
     J qbar = SCALE(MUL(rho, SQ(v)), 0.5); /* q = rho V^2 / 2 */
-    J cl, cd;
-    FN(aero_coefficients)(&veh->aero, u[HGV_U_LIFT], &cl, &cd);
+    J cl, cd, mach = CONST(0.0);
+    if (veh->aero.kind == HGV_AERO_TABLE) mach = DIV(v, FN(sound_speed)(&m->atmosphere, x[HGV_X_H]));
+    FN(aero_coefficients)(&veh->aero, u[HGV_U_LIFT], mach, &cl, &cd);
     J lm = SCALE(MUL(qbar, cl), veh->area / veh->mass); /* L/m = q S C_L / m */
     J dm = SCALE(MUL(qbar, cd), veh->area / veh->mass); /* D/m */
     J vcg = MUL(v, cg);
@@ -235,7 +309,8 @@ static inline void FN(dynamics_eval)(const hgv_model *m, const J x[HGV_NX], cons
     }
 
     if (!path) return;
-    J alpha = hgv_aero_control_is_alpha(&veh->aero) ? u[HGV_U_LIFT] : CONST(0.0);
+    J alpha = (veh->aero.kind == HGV_AERO_SHUTTLE || veh->aero.kind == HGV_AERO_TABLE) ? u[HGV_U_LIFT]
+                                                                                      : CONST(0.0);
     path[HGV_P_HEAT] = FN(heating_flux)(&veh->heating, rho, v, alpha);
     path[HGV_P_QBAR] = qbar;
     /* n = sqrt(L^2 + D^2) / (m g0) */

@@ -11,6 +11,7 @@
 #include "hgvopt/problem.h"
 #include "hgvopt/laws.h"
 #include "base/alloc.h"
+#include "problem/aero_table_file.h"
 #include "problem/units.h"
 
 #include <ctype.h>
@@ -63,7 +64,8 @@ typedef struct {
 } enum_word;
 
 static const enum_word aero_words[] = {
-    {"polar", HGV_AERO_POLAR}, {"constant-ld", HGV_AERO_CONSTANT_LD}, {"shuttle", HGV_AERO_SHUTTLE}, {0, 0}};
+    {"polar", HGV_AERO_POLAR}, {"constant-ld", HGV_AERO_CONSTANT_LD}, {"shuttle", HGV_AERO_SHUTTLE},
+    {"table", HGV_AERO_TABLE}, {0, 0}};
 static const enum_word heating_words[] = {
     {"sutton-graves", HGV_HEATING_SUTTON_GRAVES}, {"shuttle", HGV_HEATING_SHUTTLE}, {0, 0}};
 static const enum_word gravity_words[] = {
@@ -154,6 +156,7 @@ static const key_def keys[] = {
     REQ(SEC_VEHICLE, "area", HGV_DIM_AREA, C_POS, model.vehicle.area),
     REQ(SEC_VEHICLE, "nose_radius", HGV_DIM_LENGTH, C_POS, model.vehicle.heating.nose_radius),
     ENUM(SEC_VEHICLE, "aero", model.vehicle.aero.kind, aero_words, 1),
+    STR(SEC_VEHICLE, "table", aero_table, 0),
     NUM(SEC_VEHICLE, "cd0", HGV_DIM_NONE, C_NONNEG, model.vehicle.aero.cd0, NAN),
     NUM(SEC_VEHICLE, "k", HGV_DIM_NONE, C_POS, model.vehicle.aero.k, NAN),
     NUM(SEC_VEHICLE, "lift_to_drag", HGV_DIM_NONE, C_POS, model.vehicle.aero.lift_to_drag, NAN),
@@ -957,6 +960,15 @@ static hgv_status check_models(interp *s)
         int extra = s->key_line[cd0] ? cd0 : s->key_line[k] ? k : -1;
         if (extra >= 0) return cross_at(p, s->err, s->key_line, extra, "applies only to aero = polar");
     }
+    int tab = find_key(SEC_VEHICLE, "table");
+    if (aero == HGV_AERO_TABLE) {
+        if (!s->key_line[tab]) return missing(s, tab, " (aero = table: the CSV file of C_L and C_D)");
+        hgv_status st = hgv_aero_table_read(p->file, p->aero_table, p->aero_table_path, sizeof p->aero_table_path,
+                                            &p->model.vehicle.aero.table, s->err);
+        if (st != HGV_OK) return st;
+    } else if (s->key_line[tab]) {
+        return cross_at(p, s->err, s->key_line, tab, "applies only to aero = table");
+    }
     if (aero == HGV_AERO_CONSTANT_LD && !s->key_line[ld]) return missing(s, ld, " (aero = constant-ld)");
     int rot = find_key(SEC_PLANET, "rotation_rate");
     if (p->sim_model == HGV_SIM_PAPER && p->model.planet.rotation_rate != 0.0)
@@ -987,12 +999,21 @@ static hgv_status apply_lift(interp *s)
 {
     int lo = find_key(SEC_VEHICLE, "lift_min"), hi = find_key(SEC_VEHICLE, "lift_max");
     int alpha = lift_dim(s->p) == HGV_DIM_ANGLE;
-    s->p->lift_min = alpha ? -90.0 * DEG : 0.0;
-    s->p->lift_max = alpha ? 90.0 * DEG : NAN;
+    const hgv_aero_table *t = &s->p->model.vehicle.aero.table;
+    int table = s->p->model.vehicle.aero.kind == HGV_AERO_TABLE;
+    s->p->lift_min = table ? t->alpha[0] : alpha ? -90.0 * DEG : 0.0;
+    s->p->lift_max = table ? t->alpha[t->na - 1] : alpha ? 90.0 * DEG : NAN;
     if (!alpha && !s->deferred[hi]) return missing(s, hi, " (the largest C_L; the lift control is C_L)");
     hgv_status st = HGV_OK;
     if (s->deferred[lo]) st = apply_key(s, lo, &s->e[s->deferred[lo] - 1]);
     if (!st && s->deferred[hi]) st = apply_key(s, hi, &s->e[s->deferred[hi] - 1]);
+    for (int k = 0; k < 2 && !st && table; k++) { /* alpha bounds within the table's alpha range */
+        double v = k ? s->p->lift_max : s->p->lift_min;
+        if (v < t->alpha[0] - 1e-12 || v > t->alpha[t->na - 1] + 1e-12)
+            st = cross_at(s->p, s->err, s->key_line, k ? hi : lo,
+                          "%g deg lies outside the table's angles of attack, %g .. %g deg", v / DEG, t->alpha[0] / DEG,
+                          t->alpha[t->na - 1] / DEG);
+    }
     return st;
 }
 

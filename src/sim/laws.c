@@ -30,16 +30,17 @@ static double law_density(const hgv_law_context *p, const hgv_model *m, double h
 }
 
 /* Lift control giving lift coefficient cl, clipped to [lift_min, lift_max].
- * C_L-controlled aero: u = C_L. Angle-of-attack aero (Shuttle): Newton on
- * C_L(alpha) = cl with the model's own derivative. */
-static double lift_control(const hgv_law_context *p, const hgv_model *m, double cl)
+ * C_L-controlled aero: u = C_L. Angle-of-attack aero (Shuttle, table): Newton
+ * on C_L(alpha) = cl at the state's Mach number with the model's own derivative. */
+static double lift_control(const hgv_law_context *p, const hgv_model *m, const double x[HGV_NX], double cl)
 {
     const hgv_aero *a = &m->vehicle.aero;
     if (!hgv_aero_control_is_alpha(a) || !isfinite(cl)) return clip(cl, p->lift_min, p->lift_max);
     double u = clip(0.0, p->lift_min, p->lift_max);
+    hgv_jet mach = hgv_jet_const(hgv_model_mach(m, x[HGV_X_H], x[HGV_X_V]));
     for (int it = 0; it < 20; it++) {
         hgv_jet c, d;
-        hgv_aero_coefficients(a, hgv_jet_var(u, 0, 1), &c, &d);
+        hgv_aero_coefficients(a, hgv_jet_var(u, 0, 1), mach, &c, &d);
         if (!(fabs(c.g[0]) > 0.0)) break;
         double du = (cl - c.v) / c.g[0]; /* Newton: alpha += (cl - C_L) / C_L' */
         u = clip(u + du, p->lift_min, p->lift_max);
@@ -76,7 +77,7 @@ static int law_ballistic(void *ctx, const hgv_model *m, double t, const double x
     const hgv_law_context *p = ctx;
     (void)t, (void)x;
     if (!p) return 1;
-    return set(u, p, lift_control(p, m, 0.0), 0.0);
+    return set(u, p, lift_control(p, m, x, 0.0), 0.0);
 }
 
 /* glide: the paper's equilibrium glide, C_L = clip(C_L,eq, lift_min,
@@ -87,7 +88,7 @@ static int law_glide(void *ctx, const hgv_model *m, double t, const double x[HGV
     double qbar;
     (void)t;
     if (!p) return 1;
-    return set(u, p, lift_control(p, m, glide_cl(p, m, x, &qbar)), 0.0);
+    return set(u, p, lift_control(p, m, x, glide_cl(p, m, x, &qbar)), 0.0);
 }
 
 /* skip: C_L = clip(0.35 sin(2 pi t / 400 s), lift_min, lift_max), sigma = 0. */
@@ -96,7 +97,7 @@ static int law_skip(void *ctx, const hgv_model *m, double t, const double x[HGV_
     const hgv_law_context *p = ctx;
     (void)x;
     if (!p) return 1;
-    return set(u, p, lift_control(p, m, 0.35 * sin(2.0 * M_PI * t / 400.0)), 0.0);
+    return set(u, p, lift_control(p, m, x, 0.35 * sin(2.0 * M_PI * t / 400.0)), 0.0);
 }
 
 /* The glide law's lift with bank sigma [rad] (the paper does not divide C_L
@@ -106,7 +107,7 @@ static int glide_banked(void *ctx, const hgv_model *m, const double x[HGV_NX], d
     const hgv_law_context *p = ctx;
     double qbar;
     if (!p) return 1;
-    return set(u, p, lift_control(p, m, glide_cl(p, m, x, &qbar)), sigma);
+    return set(u, p, lift_control(p, m, x, glide_cl(p, m, x, &qbar)), sigma);
 }
 
 /* bank-constant: glide lift, sigma = 30 deg. */
@@ -140,7 +141,8 @@ static double glide_gamma_ref(const hgv_model *m, const double x[HGV_NX], double
 {
     hgv_jet rho = hgv_atmosphere_density(&m->atmosphere, hgv_jet_var(x[HGV_X_H], 0, 1));
     hgv_jet cl, cd;
-    hgv_aero_coefficients(&m->vehicle.aero, hgv_jet_const(ulift), &cl, &cd);
+    hgv_aero_coefficients(&m->vehicle.aero, hgv_jet_const(ulift),
+                          hgv_jet_const(hgv_model_mach(m, x[HGV_X_H], x[HGV_X_V])), &cl, &cd);
     double r = m->planet.radius + x[HGV_X_H], v = x[HGV_X_V];
     double g = hgv_gravity_accel(&m->planet, hgv_jet_const(r)).v;
     if (!(rho.g[0] < 0.0) || !(cl.v > 0.0) || !(cd.v > 0.0)) return 0.0; /* no QEG sink defined: fly level */
@@ -162,11 +164,11 @@ static int law_glide_damped(void *ctx, const hgv_model *m, double t, const doubl
     (void)t;
     if (!p) return 1;
     double cl_eq = glide_cl(p, m, x, &qbar);
-    double gamma_ref = glide_gamma_ref(m, x, lift_control(p, m, cl_eq));
+    double gamma_ref = glide_gamma_ref(m, x, lift_control(p, m, x, cl_eq));
     double k_gamma = DAMPED_LAMBDA * m->vehicle.mass * x[HGV_X_V] / (qbar * m->vehicle.area);
     double cl = isfinite(cl_eq) ? cl_eq - k_gamma * (x[HGV_X_GAMMA] - gamma_ref) : cl_eq;
     if (isnan(cl)) cl = cl_eq; /* q = 0: no feedback authority */
-    return set(u, p, lift_control(p, m, cl), 0.0);
+    return set(u, p, lift_control(p, m, x, cl), 0.0);
 }
 
 static const hgv_law laws[] = {
