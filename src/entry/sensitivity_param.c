@@ -70,7 +70,7 @@ static const char *not_applicable(const hgv_problem *p, need_kind n)
     case NEED_POLAR:
         return a == HGV_AERO_POLAR ? NULL : "applies only to aero = polar";
     case NEED_LD:
-        return a != HGV_AERO_SHUTTLE ? NULL : "applies only to aero = constant-ld or polar";
+        return a == HGV_AERO_CONSTANT_LD || a == HGV_AERO_POLAR ? NULL : "applies only to aero = constant-ld or polar";
     case NEED_EXPONENTIAL:
         return p->model.atmosphere.kind == HGV_ATMOSPHERE_EXPONENTIAL
                    ? NULL
