@@ -78,6 +78,7 @@ target_link_libraries(hgvopt_cli PRIVATE hgvopt_static)
 install(TARGETS hgvopt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/hgvopt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY problems/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hgvopt/problems)
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hgvopt/data)
 
 # ---- packaging: shared + static library, hgvopt.pc, CMake package config,
 # Python package (cmake/, python/) ----

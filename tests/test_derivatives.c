@@ -188,7 +188,7 @@ static void f_heat(const void *ctx, const J *x, J *o) { o[0] = hgv_heating_flux(
 static void test_heating(void **state)
 {
     (void)state;
-    hgv_heating sg = {HGV_HEATING_SUTTON_GRAVES, 1.83e-4, 0.5}, sh = {HGV_HEATING_SHUTTLE, 0.0, 1.0};
+    hgv_heating sg = {HGV_HEATING_SUTTON_GRAVES, 1.83e-4, 0.5, HGV_HEATING_SG_EXPONENTS}, sh = {HGV_HEATING_SHUTTLE, 0.0, 1.0, HGV_HEATING_SG_EXPONENTS};
     double s[3] = {1e-4, 1000.0, 0.1}; /* rho [kg/m^3], V [m/s], alpha [rad] */
     for (int t = 0; t < 10; t++) {
         double x[3] = {urand(1e-5, 1e-3), urand(2000, 7500), urand(0.1, 0.7)};
@@ -197,13 +197,13 @@ static void test_heating(void **state)
     }
 }
 
-static void f_aero(const void *ctx, const J *x, J *o) { hgv_aero_coefficients(ctx, x[0], &o[0], &o[1]); }
+static void f_aero(const void *ctx, const J *x, J *o) { hgv_aero_coefficients(ctx, x[0], hgv_jet_const(0.0), &o[0], &o[1]); }
 
 static void test_aero(void **state)
 {
     (void)state;
-    hgv_aero a[3] = {{HGV_AERO_CONSTANT_LD, 2.5, 0, 0}, {HGV_AERO_POLAR, 0, 0.05, 0.8},
-                     {HGV_AERO_SHUTTLE, 0, 0, 0}};
+    hgv_aero a[3] = {{HGV_AERO_CONSTANT_LD, 2.5, 0, 0, {0}}, {HGV_AERO_POLAR, 0, 0.05, 0.8, {0}},
+                     {HGV_AERO_SHUTTLE, 0, 0, 0, {0}}};
     double s = 0.1;
     for (int t = 0; t < 10; t++) {
         double u = urand(0.05, 0.6);
@@ -223,18 +223,18 @@ static void test_dynamics(void **state)
     hgv_model m[3];
     memset(m, 0, sizeof m);
     for (int k = 0; k < 3; k++) {
-        m[k].planet = (hgv_planet){6371e3, HGV_GRAVITY_INVERSE_SQUARE, 3.986004418e14, 9.80665};
+        m[k].planet = (hgv_planet){6371e3, HGV_GRAVITY_INVERSE_SQUARE, 3.986004418e14, 9.80665, 0.0};
         m[k].vehicle.mass = 1500.0;
         m[k].vehicle.area = 4.0;
         m[k].atmosphere = (hgv_atmosphere){HGV_ATMOSPHERE_EXPONENTIAL, 1.225, 7500.0};
-        m[k].vehicle.heating = (hgv_heating){HGV_HEATING_SUTTON_GRAVES, 1.83e-4, 0.5};
-        m[k].vehicle.aero = (hgv_aero){HGV_AERO_POLAR, 0, 0.05, 0.8};
+        m[k].vehicle.heating = (hgv_heating){HGV_HEATING_SUTTON_GRAVES, 1.83e-4, 0.5, HGV_HEATING_SG_EXPONENTS};
+        m[k].vehicle.aero = (hgv_aero){HGV_AERO_POLAR, 0, 0.05, 0.8, {0}};
     }
     m[1].planet.gravity = HGV_GRAVITY_CONSTANT;
-    m[1].vehicle.aero = (hgv_aero){HGV_AERO_CONSTANT_LD, 2.5, 0, 0};
+    m[1].vehicle.aero = (hgv_aero){HGV_AERO_CONSTANT_LD, 2.5, 0, 0, {0}};
     m[2].atmosphere.kind = HGV_ATMOSPHERE_USSA76;
-    m[2].vehicle.aero = (hgv_aero){HGV_AERO_SHUTTLE, 0, 0, 0};
-    m[2].vehicle.heating = (hgv_heating){HGV_HEATING_SHUTTLE, 0, 1.0};
+    m[2].vehicle.aero = (hgv_aero){HGV_AERO_SHUTTLE, 0, 0, 0, {0}};
+    m[2].vehicle.heating = (hgv_heating){HGV_HEATING_SHUTTLE, 0, 1.0, HGV_HEATING_SG_EXPONENTS};
     m[2].vehicle.mass = 92079.0;
     m[2].vehicle.area = 249.9;
     /* h, theta, phi, V, gamma, psi, lift, bank */

@@ -65,7 +65,7 @@ static void test_exponential(void **state)
 static void test_sutton_graves(void **state)
 {
     (void)state;
-    hgv_heating h = {HGV_HEATING_SUTTON_GRAVES, 1.83e-4, 0.5};
+    hgv_heating h = {HGV_HEATING_SUTTON_GRAVES, 1.83e-4, 0.5, HGV_HEATING_SG_EXPONENTS};
     hgv_jet q = hgv_heating_flux(&h, hgv_jet_const(5.914238742e-3), hgv_jet_const(6000.0), hgv_jet_const(0.0));
     assert_true(REL(q.v, 4.299018e6) < 1e-6); /* hand value printed to 7 digits */
 }
@@ -77,7 +77,7 @@ static void test_sutton_graves(void **state)
 static void test_shuttle_heating(void **state)
 {
     (void)state;
-    hgv_heating h = {HGV_HEATING_SHUTTLE, 0.0, 1.0};
+    hgv_heating h = {HGV_HEATING_SHUTTLE, 0.0, 1.0, HGV_HEATING_SG_EXPONENTS};
     double rho = 5.329400875e-7 * 515.3788183931961, v = 20000.0 * 0.3048, alpha = 40.0 * M_PI / 180.0;
     hgv_jet q = hgv_heating_flux(&h, hgv_jet_const(rho), hgv_jet_const(v), hgv_jet_const(alpha));
     assert_true(REL(q.v / 11356.526682226, 62.33940) < 1e-6);
@@ -88,9 +88,9 @@ static void test_shuttle_heating(void **state)
 static void test_polar_max_ld(void **state)
 {
     (void)state;
-    hgv_aero a = {HGV_AERO_POLAR, 0.0, 0.05, 0.8};
+    hgv_aero a = {HGV_AERO_POLAR, 0.0, 0.05, 0.8, {0}};
     hgv_jet cl, cd;
-    hgv_aero_coefficients(&a, hgv_jet_var(0.25, 0, 1), &cl, &cd);
+    hgv_aero_coefficients(&a, hgv_jet_var(0.25, 0, 1), hgv_jet_const(0.0), &cl, &cd);
     assert_true(fabs(cd.v - 0.10) < 1e-15);
     assert_true(fabs(cl.v / cd.v - 2.5) < 1e-14);
     /* d(C_L/C_D)/dC_L = (C_D - C_L C_D') / C_D^2 = 0 at the maximum */
@@ -102,9 +102,9 @@ static void test_polar_max_ld(void **state)
 static void test_shuttle_aero(void **state)
 {
     (void)state;
-    hgv_aero a = {HGV_AERO_SHUTTLE, 0.0, 0.0, 0.0};
+    hgv_aero a = {HGV_AERO_SHUTTLE, 0.0, 0.0, 0.0, {0}};
     hgv_jet cl, cd;
-    hgv_aero_coefficients(&a, hgv_jet_const(40.0 * M_PI / 180.0), &cl, &cd);
+    hgv_aero_coefficients(&a, hgv_jet_const(40.0 * M_PI / 180.0), hgv_jet_const(0.0), &cl, &cd);
     assert_true(fabs(cl.v - 0.96272) < 1e-12);
     assert_true(fabs(cd.v - 0.8264248) < 1e-12);
 }
@@ -113,7 +113,7 @@ static void test_shuttle_aero(void **state)
 static void test_gravity(void **state)
 {
     (void)state;
-    hgv_planet p = {6371000.0, HGV_GRAVITY_INVERSE_SQUARE, 3.986004418e14, 0.0};
+    hgv_planet p = {6371000.0, HGV_GRAVITY_INVERSE_SQUARE, 3.986004418e14, 0.0, 0.0};
     assert_true(REL(hgv_gravity_accel(&p, hgv_jet_const(6371000.0)).v, 3.986004418e14 / (6371000.0 * 6371000.0)) <
                 1e-15);
     p.gravity = HGV_GRAVITY_CONSTANT;

@@ -20,7 +20,8 @@ int hgv_problem_sec_required(int sec)
 
 /* ---- enumerated words ---------------------------------------------------- */
 static const enum_word aero_words[] = {
-    {"polar", HGV_AERO_POLAR}, {"constant-ld", HGV_AERO_CONSTANT_LD}, {"shuttle", HGV_AERO_SHUTTLE}, {0, 0}};
+    {"polar", HGV_AERO_POLAR}, {"constant-ld", HGV_AERO_CONSTANT_LD}, {"shuttle", HGV_AERO_SHUTTLE},
+    {"table", HGV_AERO_TABLE}, {0, 0}};
 static const enum_word heating_words[] = {
     {"sutton-graves", HGV_HEATING_SUTTON_GRAVES}, {"shuttle", HGV_HEATING_SHUTTLE}, {0, 0}};
 static const enum_word gravity_words[] = {
@@ -75,6 +76,7 @@ const key_def hgv_problem_keys[] = {
     REQ(SEC_VEHICLE, "area", HGV_DIM_AREA, C_POS, model.vehicle.area),
     REQ(SEC_VEHICLE, "nose_radius", HGV_DIM_LENGTH, C_POS, model.vehicle.heating.nose_radius),
     ENUM(SEC_VEHICLE, "aero", model.vehicle.aero.kind, aero_words, 1),
+    STR(SEC_VEHICLE, "table", aero_table, 0),
     NUM(SEC_VEHICLE, "cd0", HGV_DIM_NONE, C_NONNEG, model.vehicle.aero.cd0, NAN),
     NUM(SEC_VEHICLE, "k", HGV_DIM_NONE, C_POS, model.vehicle.aero.k, NAN),
     NUM(SEC_VEHICLE, "lift_to_drag", HGV_DIM_NONE, C_POS, model.vehicle.aero.lift_to_drag, NAN),
@@ -85,11 +87,15 @@ const key_def hgv_problem_keys[] = {
 
     ENUM(SEC_HEATING, "model", model.vehicle.heating.kind, heating_words, 0),
     NUM(SEC_HEATING, "k", HGV_DIM_NONE, C_POS, model.vehicle.heating.k, 1.83e-4),
+    NUM(SEC_HEATING, "density_exponent", HGV_DIM_NONE, C_POS, model.vehicle.heating.density_exponent, 0.5),
+    NUM(SEC_HEATING, "velocity_exponent", HGV_DIM_NONE, C_POS, model.vehicle.heating.velocity_exponent, 3.0),
+    NUM(SEC_HEATING, "nose_radius_exponent", HGV_DIM_NONE, C_NONNEG, model.vehicle.heating.nose_radius_exponent, 0.5),
 
     NUM(SEC_PLANET, "radius", HGV_DIM_LENGTH, C_POS, model.planet.radius, 6371e3),
     ENUM(SEC_PLANET, "gravity", model.planet.gravity, gravity_words, 0),
     NUM(SEC_PLANET, "mu", HGV_DIM_MU, C_POS, model.planet.mu, 3.986004418e14),
     NUM(SEC_PLANET, "g", HGV_DIM_ACCEL, C_POS, model.planet.g_const, HGV_G0),
+    NUM(SEC_PLANET, "rotation_rate", HGV_DIM_RATE, C_ANY, model.planet.rotation_rate, 0.0),
 
     ENUM(SEC_ATMOSPHERE, "model", model.atmosphere.kind, atmosphere_words, 0),
     NUM(SEC_ATMOSPHERE, "density", HGV_DIM_DENSITY, C_POS, model.atmosphere.rho0, 1.225),

@@ -10,6 +10,7 @@
 #include "problem/problem_impl.h"
 #include "hgvopt/laws.h"
 #include "base/alloc.h"
+#include "problem/aero_table_file.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -478,7 +479,7 @@ static hgv_status check_models(interp *s)
     hgv_problem *p = s->p;
     hgv_aero_kind aero = p->model.vehicle.aero.kind;
     int cd0 = hgv_problem_key_find(SEC_VEHICLE, "cd0"), k = hgv_problem_key_find(SEC_VEHICLE, "k");
-    int ld = hgv_problem_key_find(SEC_VEHICLE, "lift_to_drag"), hk = hgv_problem_key_find(SEC_HEATING, "k");
+    int ld = hgv_problem_key_find(SEC_VEHICLE, "lift_to_drag");
     if (aero == HGV_AERO_POLAR) {
         if (!s->key_line[cd0]) return missing(s, cd0, " (aero = polar)");
         if (!s->key_line[k]) return missing(s, k, " (aero = polar)");
@@ -486,7 +487,20 @@ static hgv_status check_models(interp *s)
         int extra = s->key_line[cd0] ? cd0 : s->key_line[k] ? k : -1;
         if (extra >= 0) return hgv_problem_cross_at(p, s->err, s->key_line, extra, "applies only to aero = polar");
     }
+    int tab = hgv_problem_key_find(SEC_VEHICLE, "table");
+    if (aero == HGV_AERO_TABLE) {
+        if (!s->key_line[tab]) return missing(s, tab, " (aero = table: the CSV file of C_L and C_D)");
+        hgv_status st = hgv_aero_table_read(p->file, p->aero_table, p->aero_table_path, sizeof p->aero_table_path,
+                                            &p->model.vehicle.aero.table, s->err);
+        if (st != HGV_OK) return st;
+    } else if (s->key_line[tab]) {
+        return hgv_problem_cross_at(p, s->err, s->key_line, tab, "applies only to aero = table");
+    }
     if (aero == HGV_AERO_CONSTANT_LD && !s->key_line[ld]) return missing(s, ld, " (aero = constant-ld)");
+    int rot = hgv_problem_key_find(SEC_PLANET, "rotation_rate");
+    if (p->sim_model == HGV_SIM_PAPER && p->model.planet.rotation_rate != 0.0)
+        return hgv_problem_cross_at(p, s->err, s->key_line, rot,
+                                    "the paper's simulator (simulate.model = paper) has no rotating Earth; set 0");
     if (p->sim_model == HGV_SIM_PAPER && !s->key_line[ld])
         return missing(s, ld, " (the paper's simulator, simulate.model = paper, uses it)");
     if (p->model.vehicle.heating.kind == HGV_HEATING_SHUTTLE) {
@@ -494,8 +508,13 @@ static hgv_status check_models(interp *s)
             return hgv_problem_cross_at(
                 p, s->err, s->key_line, hgv_problem_key_find(SEC_HEATING, "model"),
                 "model = shuttle needs vehicle.aero = shuttle (the formula takes the angle of attack)");
-        if (s->key_line[hk])
-            return hgv_problem_cross_at(p, s->err, s->key_line, hk, "applies only to model = sutton-graves");
+        static const char *const sg_only[] = {"k", "density_exponent", "velocity_exponent",
+                                              "nose_radius_exponent"};
+        for (int j = 0; j < 4; j++) {
+            int kj = hgv_problem_key_find(SEC_HEATING, sg_only[j]);
+            if (s->key_line[kj])
+                return hgv_problem_cross_at(p, s->err, s->key_line, kj, "applies only to model = sutton-graves");
+        }
     }
     return HGV_OK;
 }
@@ -507,12 +526,21 @@ static hgv_status apply_lift(interp *s)
 {
     int lo = hgv_problem_key_find(SEC_VEHICLE, "lift_min"), hi = hgv_problem_key_find(SEC_VEHICLE, "lift_max");
     int alpha = hgv_problem_lift_dim(s->p) == HGV_DIM_ANGLE;
-    s->p->lift_min = alpha ? -90.0 * DEG : 0.0;
-    s->p->lift_max = alpha ? 90.0 * DEG : NAN;
+    const hgv_aero_table *t = &s->p->model.vehicle.aero.table;
+    int table = s->p->model.vehicle.aero.kind == HGV_AERO_TABLE;
+    s->p->lift_min = table ? t->alpha[0] : alpha ? -90.0 * DEG : 0.0;
+    s->p->lift_max = table ? t->alpha[t->na - 1] : alpha ? 90.0 * DEG : NAN;
     if (!alpha && !s->deferred[hi]) return missing(s, hi, " (the largest C_L; the lift control is C_L)");
     hgv_status st = HGV_OK;
     if (s->deferred[lo]) st = apply_key(s, lo, &s->e[s->deferred[lo] - 1]);
     if (!st && s->deferred[hi]) st = apply_key(s, hi, &s->e[s->deferred[hi] - 1]);
+    for (int k = 0; k < 2 && !st && table; k++) { /* alpha bounds within the table's alpha range */
+        double v = k ? s->p->lift_max : s->p->lift_min;
+        if (v < t->alpha[0] - 1e-12 || v > t->alpha[t->na - 1] + 1e-12)
+            st = hgv_problem_cross_at(s->p, s->err, s->key_line, k ? hi : lo,
+                                      "%g deg lies outside the table's angles of attack, %g .. %g deg", v / DEG,
+                                      t->alpha[0] / DEG, t->alpha[t->na - 1] / DEG);
+    }
     return st;
 }
 
