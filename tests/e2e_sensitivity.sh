@@ -7,7 +7,8 @@
 #    (1e-6 relative: test_sensitivity.c measures 1e-9 for the same
 #    identity) and to the extrapolated finite difference (1e-6 relative:
 #    measured 1e-9 to 1e-11 for HGV-A1);
-#  - an unknown parameter and a malformed --set exit 2 naming what is
+#  - an unknown parameter, a malformed --set and a --set value without the
+#    unit of its dimensional key exit 2 naming what is
 #    wrong; a missing problem file exits 3.
 # Exits non-zero on any mismatch.
 set -u
@@ -42,7 +43,7 @@ close_to() {
     awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; m = b < 0 ? -b : b; exit !(d <= t * m && m > 0) }'
 }
 
-run "$problem" --intervals 20 --set limits.heat_flux=1.5e6 --params limits.heat_flux,vehicle.cd0 --check-fd \
+run "$problem" --intervals 20 --set "limits.heat_flux=1.5 MW/m2" --params limits.heat_flux,vehicle.cd0 --check-fd \
     --out "$tmp/s"
 [[ $rc == 0 ]] || fail "sensitivity exit code $rc, want 0 (stderr: $err)"
 for f in sensitivity.csv sensitivity.json sensitivity-trajectory.csv; do
@@ -71,6 +72,11 @@ run "$problem" --intervals 10 --params vehicle.wings
 run "$problem" --set limits.heat_flux
 [[ $rc == 2 ]] || fail "malformed --set: exit code $rc, want 2"
 [[ $err == *KEY=VALUE* ]] || fail "malformed --set: message: $err"
+
+run "$problem" --intervals 10 --set limits.heat_flux=1.5e6
+[[ $rc == 2 ]] || fail "bare --set value of a dimensional key: exit code $rc, want 2"
+[[ $err == *limits.heat_flux* && $err == *"needs a unit"* && $err == *MW/m2* ]] ||
+    fail "bare --set value: message: $err"
 
 run "$tmp/no-such-file.ini"
 [[ $rc == 3 ]] || fail "missing file: exit code $rc, want 3"

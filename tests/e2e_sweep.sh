@@ -119,7 +119,9 @@ print(f"e2e_sweep: slope from multipliers {mult:.6g} m per W/m2, re-solve {resol
 EOF
 
 # ---- 4. bad input --------------------------------------------------------------------------
-for bad in 'limits.nonsense=1:2:3' 'limits.heat_flux=1:2' 'limits.heat_flux=0:2:3 MW/m2' 'limits.heat_flux=1:2:3 km'; do
+# a bare value for a dimensional key is bad input, as in a problem file
+for bad in 'limits.nonsense=1:2:3' 'limits.heat_flux=1:2' 'limits.heat_flux=0:2:3 MW/m2' 'limits.heat_flux=1:2:3 km' \
+    'limits.heat_flux=1e6:2e6:3'; do
     rc=0
     "$BIN" sweep "$P" --vary "$bad" --out "$WORK/bad" --quiet 2>/dev/null || rc=$?
     [ "$rc" = 2 ] || fail "--vary '$bad' exited $rc, not 2"

@@ -766,6 +766,20 @@ static void test_units(void **state)
             fail();
         }
     }
+    /* a bare number is refused for every dimension but pure numbers and load
+     * factors; the message lists that dimension's units */
+    for (int d = HGV_DIM_LENGTH; d < HGV_DIM_COUNT; d++) {
+        int rc = hgv_units_parse("-1", (hgv_dim)d, &v, msg, sizeof msg);
+        if (d == HGV_DIM_LOAD) {
+            assert_int_equal(rc, 0);
+            continue;
+        }
+        assert_int_equal(rc, -1);
+        if (!strstr(msg, "needs a unit") || !strstr(msg, hgv_units_list((hgv_dim)d))) {
+            print_error("bare -1 as %s: message '%s'\n", hgv_units_dim_name((hgv_dim)d), msg);
+            fail();
+        }
+    }
     /* each dimension's SI unit parses to itself */
     for (int d = HGV_DIM_LENGTH; d < HGV_DIM_COUNT; d++) {
         char text[32];

@@ -199,15 +199,13 @@ int hgv_args_set(hgv_args *a, const char *name, hgv_cli_overrides *ov)
     if (!v) return 1;
     const char *eq = strchr(v, '=');
     size_t n = eq ? (size_t)(eq - v) : 0;
-    double x;
-    if (!eq || n == 0 || n >= sizeof ov->o[0].key ||
-        !parse_number(eq + 1, -INFINITY, INFINITY, HGV_ARGS_CLOSED, &x))
-        return hgv_args_fail(a, "%s takes KEY=VALUE (SI), not '%s'", name, v);
+    if (!eq || n == 0 || n >= sizeof ov->o[0].key || !eq[1])
+        return hgv_args_fail(a, "%s takes KEY=VALUE (a value as the problem file writes it), not '%s'", name, v);
     hgv_cli_override *o = add_override(a, ov, name, v);
     if (o) {
         memcpy(o->key, v, n);
         o->key[n] = '\0';
-        o->value = x;
+        o->value_text = eq + 1; /* read with the key's unit once the problem is known */
     }
     return 1;
 }
@@ -216,7 +214,9 @@ hgv_status hgv_cli_overrides_apply(const hgv_cli_overrides *ov, hgv_problem *p, 
 {
     for (int k = 0; k < ov->n; k++) {
         const hgv_cli_override *o = &ov->o[k];
-        hgv_status st = hgv_problem_set_number(p, o->key, o->value, err);
+        double v = o->value;
+        hgv_status st = o->value_text ? hgv_problem_parse_number(p, o->key, o->value_text, &v, err) : HGV_OK;
+        if (st == HGV_OK) st = hgv_problem_set_number(p, o->key, v, err);
         if (st == HGV_OK) continue;
         size_t len = strlen(err->message); /* name the option too: the user typed that, not the key */
         snprintf(err->message + len, sizeof err->message - len, " (%s %s)", o->option, o->text);

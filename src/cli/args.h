@@ -89,6 +89,7 @@ typedef struct {
     const char *text;   /* the argument as given, for messages */
     char key[96];       /* "section.key" */
     double value;       /* SI */
+    const char *value_text; /* --set: VALUE as a problem file writes it ("1.5 MW/m2"), or NULL */
 } hgv_cli_override;
 
 typedef struct {
@@ -98,7 +99,8 @@ typedef struct {
 
 /* Option name NUMBER sets problem key key (SI value). */
 int hgv_args_override(hgv_args *a, const char *name, const char *key, hgv_cli_overrides *ov);
-/* Option name KEY=VALUE (SI value) sets any numeric problem key. */
+/* Option name KEY=VALUE sets any numeric problem key; VALUE is read as the
+ * problem file reads it (a unit for dimensional keys). */
 int hgv_args_set(hgv_args *a, const char *name, hgv_cli_overrides *ov);
 /* Set the overrides in p in command-line order (hgv_problem_set_number);
  * on a bad one, err names the key and, in its message, the option. */

@@ -64,8 +64,8 @@ static void usage(FILE *out)
                  "  --resolve      re-solve at p(1 -+ F) beside the first-order prediction\n"
                  "  --frac F       relative change of the predictions (default 0.2, the paper's +-20 %%)\n"
                  "  --intervals N  mesh intervals (overrides solve.intervals)\n"
-                 "  --set KEY=VALUE  change a numeric problem key first (SI value, e.g.\n"
-                 "                 --set limits.heat_flux=1.5e6); repeatable\n"
+                 "  --set KEY=VALUE  change a numeric problem key first, VALUE with its unit as in\n"
+                 "                 the problem file (e.g. --set 'limits.heat_flux=1.5 MW/m2'); repeatable\n"
                  "  --quiet        print nothing but errors\n"
                  "  (with --out, exit code 1 also means re-solve points are still missing: rerun)\n"
                  "  -j N           run the re-solves of --check-fd / --resolve in N worker processes\n"
@@ -272,7 +272,9 @@ static void sets_text(const hgv_cli_overrides *ov, char *buf, size_t size)
     size_t n = 0;
     buf[0] = 0;
     for (int i = 0; i < ov->n && n < size; i++)
-        n += (size_t)snprintf(buf + n, size - n, "%s%s=%.17g", i ? "," : "", ov->o[i].key, ov->o[i].value);
+        n += ov->o[i].value_text
+                 ? (size_t)snprintf(buf + n, size - n, "%s%s=%s", i ? "," : "", ov->o[i].key, ov->o[i].value_text)
+                 : (size_t)snprintf(buf + n, size - n, "%s%s=%.17g", i ? "," : "", ov->o[i].key, ov->o[i].value);
 }
 
 static void report_failures(const hgv_study *s, const hgv_study_record *recs)

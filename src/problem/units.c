@@ -73,6 +73,11 @@ static const char *const dim_si[HGV_DIM_COUNT] = {
     "", "m", "rad", "m/s", "kg", "m2", "kg/m3", "W/m2", "Pa", "g", "s", "m3/s2", "m/s2",
 };
 
+/* The unit shown in the example of a "needs a unit" message: SI, but degrees for angles. */
+static const char *const example_unit[HGV_DIM_COUNT] = {
+    "", "m", "deg", "m/s", "kg", "m2", "kg/m3", "W/m2", "Pa", "g", "s", "m3/s2", "m/s2",
+};
+
 // clang-format on
 const char *hgv_units_dim_name(hgv_dim dim)
 {
@@ -167,7 +172,10 @@ int hgv_units_parse(const char *text, hgv_dim dim, double *si, char *msg, size_t
     const char *unit = text + n;
     while (isspace((unsigned char)*unit))
         unit++;
-    if (!*unit) { /* a bare number is SI already */
+    if (!*unit) { /* bare: only for pure numbers and load factors (multiples of g0) */
+        if (dim != HGV_DIM_NONE && dim != HGV_DIM_LOAD)
+            return fail(msg, size, "'%.*s' needs a unit: expected %s, a blank and one of %s (e.g. '%.*s %s')",
+                        (int)n, text, want, list, (int)n, text, example_unit[dim]);
         *si = v;
         return 0;
     }

@@ -27,7 +27,8 @@ typedef enum {
 
 /* Parse "NUMBER" or "NUMBER UNIT" (one or more blanks between) expecting
  * dimension dim; on success *si holds the value in SI units (radians for
- * angles) and 0 is returned. A bare number is taken as already SI. On
+ * angles) and 0 is returned. A bare number (no unit) is accepted only for
+ * HGV_DIM_NONE and HGV_DIM_LOAD; any other dimension needs its unit. On
  * failure returns -1 and writes a sentence saying what was expected into
  * msg[size] (e.g. "expected a length (m, km, ft), got the angle unit 'deg'").
  * NUMBER is a decimal floating-point literal (digits, sign, '.', exponent;
