@@ -129,7 +129,26 @@ typedef struct {
     /* Coarse start (mesh.h "Coarse start"): p->coarse_intervals; 0 = none.
      * Not used with a warm start. */
     int coarse_intervals;
+    /* 1: when Ipopt finds the problem infeasible or stalls, find the
+     * constraints to relax (below, "Relaxations"); 0 (default): do not
+     * (each takes a few solves). */
+    int relax;
+    /* 1: when the RK4 recheck fails, try again by the default rules
+     * (below, "Recovery"); 0 (default): report the failure. */
+    int recover;
 } hgv_entry_options;
+
+/* Recovery (hgv_entry_options.recover): after a failed recheck, a
+ * Hermite-Simpson solution whose free midpoint controls chatter (the
+ * midpoint minus the mean of its nodes alternates in sign, by more than
+ * 2 % of the control's range, on HGV_ENTRY_CHATTER_RUN intervals in a row)
+ * is solved again with hermite-simpson-mean, warm-started; then, while the
+ * recheck still fails, the mesh is doubled (warm-started) at most
+ * HGV_ENTRY_RECOVER_DOUBLINGS times, never beyond mesh_max_intervals. The
+ * solution's `recovery` says what was done. A solve that passes its
+ * recheck at once is never touched. */
+#define HGV_ENTRY_CHATTER_RUN 3
+#define HGV_ENTRY_RECOVER_DOUBLINGS 3
 
 /* Defaults from p. */
 void hgv_entry_options_default(const hgv_problem *p, hgv_entry_options *o);
@@ -155,7 +174,20 @@ void hgv_entry_options_default(const hgv_problem *p, hgv_entry_options *o);
  *   mesh      refinement ran out of passes or intervals: the worst
  *             interval's error against the tolerance;
  *   recheck   the RK4 re-flight missed a tolerance: which quantity, when,
- *             by how much. */
+ *             by how much.
+ *
+ * Relaxations (hgv_entry_options.relax): when Ipopt reports the problem
+ * infeasible, stops at its iteration limit or fails in restoration, each
+ * path limit, final condition and [bounds] bound of the problem is relaxed
+ * in turn, the others kept, and the least relaxation that makes the
+ * problem feasible is found by a solve of its own: a path limit or state
+ * bound gets a constant non-negative slack s (an extra state, ds/dt = 0)
+ * and the solve minimises s; a final condition is freed and the solve
+ * brings the final state as close to it as it can ((xf - target)^2). Each
+ * key whose relaxation works is reported in the file's own terms
+ * ("limits.heat_flux must be at least 4.6 MW/m2 (binding near t = 120 s)",
+ * "final.velocity cannot be below 2340 m/s"), the smallest relative change
+ * first, and appended to the message. */
 typedef enum {
     HGV_DIAG_NONE,
     HGV_DIAG_PRECHECK,
@@ -163,6 +195,19 @@ typedef enum {
     HGV_DIAG_MESH,
     HGV_DIAG_RECHECK
 } hgv_diag_stage;
+
+#define HGV_ENTRY_MAX_RELAX 8
+
+/* One way to make an infeasible problem feasible: a problem-file key and
+ * the value it needs. */
+typedef struct {
+    char key[64];    /* "limits.heat_flux", "final.velocity_max", "bounds.altitude_min" */
+    double value;    /* the least (or largest) value that is feasible, SI (rad for angles) */
+    double current;  /* the problem's value, SI */
+    double time;     /* [s] where the relaxed constraint binds; NAN for final conditions */
+    char unit[16];   /* of value and current: "W/m2", "Pa", "g", "m", "m/s", "rad" */
+    char text[160];  /* "limits.heat_flux must be at least 4.6 MW/m2 (binding near t = 120 s)" */
+} hgv_entry_relaxation;
 
 typedef struct {
     hgv_diag_stage stage;
@@ -173,6 +218,8 @@ typedef struct {
     double excess;       /* by how much, SI, >= 0; NAN when not a number */
     char unit[16];     /* of value, limit and excess: "W/m2", "Pa", "g", "m", "m/s", "rad", "J/kg", "s", "" */
     char message[512]; /* the sentence (the same as err.message) */
+    int nrelax;        /* relaxations found (above); 0 when none was sought or none works */
+    hgv_entry_relaxation relax[HGV_ENTRY_MAX_RELAX];
 } hgv_entry_diagnosis;
 
 /* Checks of p that need no solve (above, "precheck"). HGV_OK, or
@@ -204,6 +251,7 @@ typedef struct {
     hgv_mesh_history mesh; /* every solve: coarse-start stages, then one pass per mesh (mesh.h); its
                              totals are the solution's iterations and times */
     hgv_entry_diagnosis diagnosis; /* stage HGV_DIAG_NONE when status is HGV_OK */
+    char recovery[256]; /* what recovery did (above), "" when nothing */
 } hgv_entry_solution;
 
 /* Set up, precheck, guess, solve (refining the mesh when

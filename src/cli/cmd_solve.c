@@ -95,6 +95,11 @@ static int bad_choice(const char *what, const char *s)
 static int apply_overrides(const solve_args *a, const hgv_problem *p, hgv_entry_options *o)
 {
     hgv_entry_options_default(p, o);
+    o->relax = 1; /* an infeasible problem names the constraint to relax */
+    int mesh_set = 0;
+    for (int k = 0; k < a->overrides.n; k++)
+        mesh_set |= !strcmp(a->overrides.o[k].key, "solve.intervals") || !strcmp(a->overrides.o[k].key, "solve.mesh_tolerance");
+    o->recover = !mesh_set && !a->method; /* the default solve recovers from a failed recheck (entry.h) */
     if (a->guess) {
         if (strcmp(a->guess, "straight-line") && !hgv_law_find(a->guess))
             return bad_choice("--guess takes straight-line or a law (hgvopt simulate --list-laws), not",
@@ -236,6 +241,7 @@ static void print_summary(const hgv_problem *p, const hgv_entry_solution *s)
                h->iterations_total);
     printf(", %.3f s (evaluations %.3f s)\n", h->solve_time_s, h->eval_time_s);
     print_coarse(s);
+    if (s->recovery[0]) printf("  defaults   %s\n", s->recovery);
     print_objective(s);
     printf("  final      t %.3f s  h %.3f km  V %.2f m/s  gamma %.3f deg  heading %.3f deg\n", r->tf,
            x[HGV_X_H] / 1e3, x[HGV_X_V], x[HGV_X_GAMMA] * DEG, x[HGV_X_PSI] * DEG);

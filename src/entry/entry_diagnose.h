@@ -25,6 +25,12 @@ hgv_status hgv_entry_diagnose_solve(const hgv_problem *p, const hgv_entry *e, hg
 void hgv_entry_diagnose_mesh(const hgv_mesh_history *hist, const hgv_colloc_result *r, hgv_status st,
                              hgv_entry_diagnosis *d, hgv_error *err);
 
+/* Ipopt found the problem infeasible or stalled at result f: relax each
+ * constraint alone (entry.h, "Relaxations"), fill d->relax and lead d's
+ * message and err's with what was found. HGV_OK, or HGV_ERR_NOMEM. */
+hgv_status hgv_entry_relax(const hgv_problem *p, const hgv_entry_options *o, const hgv_colloc_result *f,
+                           hgv_entry_diagnosis *d, hgv_error *err);
+
 /* The recheck rc failed (err already holds hgv_recheck_explain's sentence). */
 void hgv_entry_diagnose_recheck(const hgv_problem *p, const hgv_recheck *rc, hgv_entry_diagnosis *d,
                                 hgv_error *err);

@@ -147,9 +147,17 @@ static json_t *coarse_json(const hgv_entry_solution *s)
 static json_t *diagnosis_json(const hgv_entry_diagnosis *d)
 {
     if (d->stage == HGV_DIAG_NONE) return json_null();
-    return json_pack("{s:s, s:s, s:o, s:o, s:o, s:o, s:s, s:s}", "stage", hgv_entry_diag_stage_name(d->stage),
+    json_t *relax = json_array();
+    for (int k = 0; k < d->nrelax; k++) {
+        const hgv_entry_relaxation *x = &d->relax[k];
+        json_array_append_new(relax, json_pack("{s:s, s:o, s:o, s:s, s:o, s:s}", "key", x->key, "value",
+                                               num(x->value), "current", num(x->current), "unit", x->unit,
+                                               "time_s", num(x->time), "text", x->text));
+    }
+    return json_pack("{s:s, s:s, s:o, s:o, s:o, s:o, s:s, s:s, s:o}", "stage", hgv_entry_diag_stage_name(d->stage),
                      "constraint", d->constraint, "time_s", num(d->time), "value", num(d->value), "limit",
-                     num(d->limit), "excess", num(d->excess), "unit", d->unit, "message", d->message);
+                     num(d->limit), "excess", num(d->excess), "unit", d->unit, "message", d->message,
+                     "relaxations", relax);
 }
 
 /* Where Ipopt stopped when it found no solution: not a trajectory to use. */
@@ -185,6 +193,7 @@ static json_t *summary_json(const hgv_problem *p, const hgv_entry_solution *s)
     json_object_set_new(o, "mesh_tolerance", s->mesh.tolerance > 0.0 ? num(s->mesh.tolerance) : json_null());
     json_object_set_new(o, "mesh", mesh_json(&s->mesh));
     json_object_set_new(o, "coarse_start", coarse_json(s));
+    json_object_set_new(o, "recovery", s->recovery[0] ? json_string(s->recovery) : json_null());
     json_object_set_new(o, "iterations_total", json_integer(s->mesh.iterations_total));
     json_object_set_new(o, "final", ok ? final_json(s) : json_null());
     json_object_set_new(o, "peak", ok ? path_json(s->peak, NULL) : json_null());

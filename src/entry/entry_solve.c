@@ -6,6 +6,7 @@
 #include "entry/entry_diagnose.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -131,13 +132,103 @@ static hgv_status solve_nlp(const hgv_problem *p, const hgv_entry_options *o, co
     const hgv_mesh_pass *last = s->mesh.npasses > 0 ? &s->mesh.pass[s->mesh.npasses - 1] : NULL;
     s->solve_status = last ? last->status : st;
     if (st == HGV_OK || st == HGV_ERR_NOMEM || st == HGV_ERR_INPUT || !last) return st;
-    if (last->status != HGV_OK) return hgv_entry_diagnose_solve(p, e, *c, &s->r, st, &s->diagnosis, err);
+    if (last->status != HGV_OK) {
+        hgv_status dst = hgv_entry_diagnose_solve(p, e, *c, &s->r, st, &s->diagnosis, err);
+        int stalled = st == HGV_ERR_INFEASIBLE || st == HGV_ERR_ITERATION_LIMIT || st == HGV_ERR_NOT_CONVERGED ||
+                      st == HGV_ERR_SOLVER;
+        if (s->r.ipopt_status_name && !strcmp(s->r.ipopt_status_name, "User_Requested_Stop")) stalled = 0;
+        if (dst == st && stalled && o->relax && hgv_entry_relax(p, o, &s->r, &s->diagnosis, err) == HGV_ERR_NOMEM)
+            return HGV_ERR_NOMEM;
+        return dst;
+    }
     hgv_entry_diagnose_mesh(&s->mesh, &s->r, st, &s->diagnosis, err);
+    return st;
+}
+
+/* 1 when the free midpoint controls of Hermite-Simpson result r chatter
+ * (entry.h, "Recovery"). */
+static int chatters(const hgv_problem *p, const hgv_colloc_result *r)
+{
+    if (r->method != HGV_METHOD_HERMITE_SIMPSON || r->npoints < 3) return 0;
+    const double range[HGV_NU] = {p->lift_max - p->lift_min, p->bank_max - p->bank_min};
+    for (int j = 0; j < HGV_NU; j++) {
+        if (!(range[j] > 0.0)) continue;
+        int run = 0;
+        double prev = 0.0;
+        for (int k = 0; k + 2 < r->npoints; k += 2) {
+            const double *u = r->u + (size_t)k * HGV_NU;
+            double dev = (u[HGV_NU + j] - 0.5 * (u[j] + u[2 * HGV_NU + j])) / range[j];
+            run = fabs(dev) > 0.02 && dev * prev < 0.0 ? run + 1 : fabs(dev) > 0.02;
+            prev = dev;
+            if (run >= HGV_ENTRY_CHATTER_RUN) return 1;
+        }
+    }
+    return 0;
+}
+
+static hgv_status solve_once(const hgv_problem *p, const hgv_entry_options *o, hgv_entry_solution *s,
+                             hgv_error *err);
+
+/* The recheck of s failed: the default rules of entry.h "Recovery". s is
+ * replaced by each new attempt; the last one's status is returned. */
+static hgv_status recover(const hgv_problem *p, const hgv_entry_options *o, hgv_entry_solution *s,
+                          hgv_status st, hgv_error *err)
+{
+    hgv_entry_options o2 = *o;
+    o2.recover = o2.relax = 0;
+    o2.warm_multipliers = 0;
+    o2.coarse_intervals = 0;
+    char note[256];
+    size_t n = (size_t)snprintf(note, sizeof note, "recheck failed on N = %d", s->r.intervals);
+    int max_n = o->mesh_max_intervals > s->r.intervals ? o->mesh_max_intervals : s->r.intervals;
+    for (int step = 0; st == HGV_ERR_RECHECK && step <= HGV_ENTRY_RECOVER_DOUBLINGS; step++) {
+        int chatter = step == 0 && chatters(p, &s->r);
+        if (!chatter && (step == 0 || 2 * s->r.intervals > max_n)) {
+            if (step == 0) continue; /* no chatter: go on to refine */
+            break;
+        }
+        o2.method = chatter ? HGV_METHOD_HERMITE_SIMPSON_MEAN : s->r.method;
+        o2.intervals = chatter ? s->r.intervals : 2 * s->r.intervals;
+        hgv_entry_solution next;
+        o2.warm = &s->r;
+        hgv_status nst = solve_once(p, &o2, &next, err);
+        if (nst == HGV_ERR_NOMEM) {
+            hgv_entry_solution_free(&next);
+            return nst;
+        }
+        if (n < sizeof note)
+            n += (size_t)snprintf(note + n, sizeof note - n, chatter ? "; its midpoint controls chattered: "
+                                                                       "switched to hermite-simpson-mean"
+                                                                     : "; refined to N = %d", o2.intervals);
+        if (nst != HGV_OK && nst != HGV_ERR_RECHECK) { /* keep the better, failed-recheck solution */
+            hgv_entry_solution_free(&next);
+            if (n < sizeof note) n += (size_t)snprintf(note + n, sizeof note - n, " (failed)");
+            continue;
+        }
+        hgv_entry_solution_free(s);
+        *s = next;
+        st = nst;
+    }
+    if (n < sizeof note) snprintf(note + n, sizeof note - n, st == HGV_OK ? "; recheck passed" : "; recheck still fails");
+    snprintf(s->recovery, sizeof s->recovery, "%s", note);
+    if (st == HGV_ERR_RECHECK) {
+        size_t len = strlen(err->message);
+        snprintf(err->message + len, sizeof err->message - len, " (%s)", note);
+    }
     return st;
 }
 
 hgv_status hgv_entry_solve(const hgv_problem *p, const hgv_entry_options *o, hgv_entry_solution *s,
                            hgv_error *err)
+{
+    hgv_status st = solve_once(p, o, s, err);
+    if (st == HGV_ERR_RECHECK && o && o->recover && s->r.npoints > 0) st = recover(p, o, s, st, err);
+    if (s) s->status = st;
+    return st;
+}
+
+static hgv_status solve_once(const hgv_problem *p, const hgv_entry_options *o, hgv_entry_solution *s,
+                             hgv_error *err)
 {
     if (!p || !o || !s) return hgv_error_set(err, HGV_ERR_INPUT, __func__, "p, o and s are required");
     memset(s, 0, sizeof *s);
