@@ -89,6 +89,7 @@ typedef struct {
     const char *text;   /* the argument as given, for messages */
     char key[96];       /* "section.key" */
     double value;       /* SI */
+    const char *value_text; /* --set: VALUE as a problem file writes it ("1.5 MW/m2"), or NULL */
 } hgv_cli_override;
 
 typedef struct {
@@ -100,7 +101,8 @@ typedef struct {
 int hgv_args_override(hgv_args *a, const char *name, const char *key, hgv_cli_overrides *ov);
 /* The same for an integer key (solve.intervals): decimal digits only. */
 int hgv_args_override_int(hgv_args *a, const char *name, const char *key, hgv_cli_overrides *ov);
-/* Option name KEY=VALUE (SI value) sets any numeric problem key. */
+/* Option name KEY=VALUE sets any numeric problem key; VALUE is read as the
+ * problem file reads it (a unit for dimensional keys). */
 int hgv_args_set(hgv_args *a, const char *name, hgv_cli_overrides *ov);
 /* Set the overrides in p in command-line order (hgv_problem_set_number);
  * on a bad one, err names the key and, in its message, the option. */
