@@ -308,7 +308,7 @@ def rotation(r, quick):
     base = open("problems/hgv-a1-max-crossrange.ini").read()
     base = base.replace("latitude = 0 deg", "latitude = 45 deg")
     files, texts = {}, {}
-    for tag, extra in (("still", ""), ("rotating", f"{ROT_KEY} = {OMEGA}\n")):
+    for tag, extra in (("still", ""), ("rotating", f"{ROT_KEY} = {OMEGA} rad/s\n")):
         text = base.replace("[planet]\n", "[planet]\n" + extra, 1).replace(
             "name = hgv-a1-max-crossrange", f"name = claims-crossrange-45n-{tag}")
         files[tag] = f"{o}/crossrange-45n-{tag}.ini"
@@ -331,6 +331,18 @@ def rotation(r, quick):
         fin = js.get("final") or {}  # null when the solve failed: the report shows nan
         r.fact(f"rot.{tag}.crossrange_km", fin.get("crossrange_m", float("nan")) / 1e3, c, "opt")
         r.fact(f"rot.{tag}.downrange_km", fin.get("downrange_m", float("nan")) / 1e3, c, "opt")
+    # the paper's glide law (which knows nothing of rotation) launched east at 45 deg: its lateral drift
+    laws = open("problems/hgv-a1-heuristics.ini").read().replace("latitude = 0 deg", "latitude = 45 deg")
+    cross = {}
+    for tag, extra in (("still", ""), ("rotating", f"{ROT_KEY} = {OMEGA} rad/s\n")):
+        path = f"{o}/heuristics-45n-{tag}.ini"
+        with open(path, "w") as f:
+            f.write(laws.replace("[planet]\n", "[planet]\n" + extra, 1))
+        _, _, c = r.cmd("simulate", rel(path), "--json", rel(f"{o}/heuristics-45n-{tag}.json"))
+        js = json.load(open(f"{o}/heuristics-45n-{tag}.json"))
+        cross[tag] = ({k["name"]: k for k in js["cases"]}["glide"]["final"]["crossrange_m"], c)
+    r.fact("rot.glide_drift_km", abs(cross["rotating"][0] - cross["still"][0]) / 1e3,
+           cross["still"][1] + "  +  " + cross["rotating"][1], "sim")
 
 
 def figures(o, facts):
@@ -431,7 +443,14 @@ def render(data):
             f"{emin:+.1f} … {emax:+.1f} %); even the best single exponential over 20–80 km "
             f"(H = {val('gas.fit_scale_height_m'):.0f} m) errs by {val('gas.fit_err_max_pct'):.0f} %")
     # claim 3
-    V[3] = ("does not hold",
+    rot_ok = f.get("rot.available", {}).get("value")
+    drift, dx = (val("rot.glide_drift_km"), val("rot.rotating.crossrange_km") / val("rot.still.crossrange_km") - 1) \
+        if rot_ok else (float("nan"), float("nan"))
+    v3 = "holds" if rot_ok and abs(drift - 65) < 0.2 * 65 and abs(dx) < 0.08 else "does not hold"
+    V[3] = (v3,
+            (f"in the rotating 3-DOF model the paper's glide law launched east at 45° drifts {drift:.1f} km "
+             f"sideways (its ≈ 65 km) and the optimal cross-range moves by {100 * dx:+.1f} % (within its 6–8 %; "
+             f"−6.4 … +5.9 % over other launches, results/rotation) — but not by its arithmetic: " if rot_ok else "") +
             f"2ΩV sin 45° = {val('cor.a_lateral'):.3f} m/s² laterally (0.73 m/s² is 2ΩV, the whole Coriolis "
             f"vector of an eastbound flight); 65 km needs {val('cor.a_for_65km'):.3f} m/s² over 1800 s, while "
             f"½at² with the paper's own 0.73 m/s² is {val('cor.y_bound_paper_a_km'):.0f} km; the paper's "
@@ -439,10 +458,8 @@ def render(data):
             f"{max(val(f'paper.{n}.time_s') for n in laws_all(False)):.0f} s, not 1800 s; the flat-Earth drift estimate along the max-cross-range optimum is "
             f"{val('cor.drift.opt.max-crossrange_km'):.0f} km "
             f"({100 * val('cor.drift.opt.max-crossrange_km') / opt_x:.0f} % of it, not 6–8 %)" +
-            (f"; the rotating-Earth optimum from 45° N moves the maximum cross-range by "
-             f"{val('rot.rotating.crossrange_km') - val('rot.still.crossrange_km'):+.0f} km "
-             f"({100 * (val('rot.rotating.crossrange_km') / val('rot.still.crossrange_km') - 1):+.1f} %)"
-             if f.get("rot.available", {}).get("value") else "; the rotating-Earth optimum is pending"))
+            ("; A4 is silent on downrange, which rotation moves by −12 … +19 % with the launch direction "
+             "(results/rotation)" if rot_ok else "; the rotating-Earth optimum is pending"))
     # claim 4
     kn = val("gas.kn_80km")
     V[4] = ("holds" if kn < 0.01 else "does not hold",
