@@ -35,6 +35,12 @@ void hgv_dynamics_eval_d(const hgv_model *m, const double x[HGV_NX], const doubl
 void hgv_range_eval(double radius, double theta0, double phi0, double psi0, hgv_jet theta,
                     hgv_jet phi, hgv_jet *downrange, hgv_jet *crossrange);
 
+/* Dynamic pressure rho V^2 / 2 [Pa], and the load factor sqrt(L^2 + D^2) /
+ * (m g0) from the lift and drag accelerations L/m, D/m [m/s^2]: the 3-DOF
+ * model's own formulas, for the laws and the paper's simulator. */
+double hgv_dynamic_pressure(double rho, double v);
+double hgv_load_factor(double lift_accel, double drag_accel);
+
 /* Specific mechanical energy V^2/2 - mu/r [J/kg] (inverse-square gravity)
  * or V^2/2 + g h (constant gravity). */
 double hgv_specific_energy(const hgv_model *m, const double x[HGV_NX]);

@@ -24,6 +24,9 @@
 #include "hgvopt/kkt.h"
 #include "hgvopt/sensitivity.h"
 #include "hgvopt/study.h"
+#include "hgvopt/sweep.h"
+#include "hgvopt/footprint.h"
+#include "hgvopt/compare.h"
 #include "hgvopt/api.h"
 
 #endif

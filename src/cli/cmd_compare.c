@@ -5,6 +5,7 @@
  * one table (study.h, compare.c): downrange, cross-range, peak heat flux,
  * dynamic pressure and load factor, time, and which limits each violates
  * and by how much. Writes DIR/table.csv, DIR/summary.json and the figures. */
+#include "hgvopt/compare.h"
 #include "commands.h"
 #include "study_cli.h"
 

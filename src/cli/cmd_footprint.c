@@ -6,6 +6,7 @@
  * solve per direction a, maximising cos(a) downrange + sin(a) crossrange,
  * as warm-started chains; writes DIR/footprint.csv (the closed polygon),
  * DIR/table.csv, DIR/summary.json and the figure. */
+#include "hgvopt/footprint.h"
 #include "commands.h"
 #include "study_cli.h"
 

@@ -5,6 +5,7 @@
  * solved as warm-started chains along the last --vary; writes DIR/table.csv,
  * DIR/summary.json, the per-point records and the figures, and prints the
  * table. */
+#include "hgvopt/sweep.h"
 #include "commands.h"
 #include "study_cli.h"
 #include "problem/units.h"

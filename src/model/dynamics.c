@@ -77,3 +77,13 @@ double hgv_specific_energy(const hgv_model *m, const double x[HGV_NX])
     if (m->planet.gravity == HGV_GRAVITY_CONSTANT) return 0.5 * v * v + m->planet.g_const * x[HGV_X_H];
     return 0.5 * v * v - m->planet.mu / r;
 }
+
+double hgv_dynamic_pressure(double rho, double v)
+{
+    return dynamic_pressure_v(rho, v);
+}
+
+double hgv_load_factor(double lift_accel, double drag_accel)
+{
+    return load_factor_v(lift_accel, drag_accel);
+}

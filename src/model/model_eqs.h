@@ -263,6 +263,18 @@ static inline J FN(heating_flux)(const hgv_heating *h, J rho, J v, J alpha)
 }
 
 /* ---- 3-DOF point-mass dynamics and path quantities (design.md) ---------- */
+/* ---- dynamic pressure and load factor ------------------------------------ */
+static inline J FN(dynamic_pressure)(J rho, J v)
+{
+    return SCALE(MUL(rho, SQ(v)), 0.5); /* q = rho V^2 / 2 */
+}
+
+/* n = sqrt(L^2 + D^2) / (m g0) from the accelerations L/m, D/m [m/s^2] */
+static inline J FN(load_factor)(J lm, J dm)
+{
+    return SCALE(SQRT(ADD(SQ(lm), SQ(dm))), 1.0 / HGV_G0);
+}
+
 static inline void FN(dynamics_eval)(const hgv_model *m, const J x[HGV_NX], const J u[HGV_NU],
                                      J xdot[HGV_NX], J path[HGV_NP])
 {
@@ -276,7 +288,7 @@ static inline void FN(dynamics_eval)(const hgv_model *m, const J x[HGV_NX], cons
 
     J g = FN(gravity_accel)(&m->planet, r);
     J rho = FN(atmosphere_density)(&m->atmosphere, x[HGV_X_H]);
-    J qbar = SCALE(MUL(rho, SQ(v)), 0.5); /* q = rho V^2 / 2 */
+    J qbar = FN(dynamic_pressure)(rho, v);
     J cl, cd, mach = CONST(0.0);
     if (veh->aero.kind == HGV_AERO_TABLE) mach = DIV(v, FN(sound_speed)(&m->atmosphere, x[HGV_X_H]));
     FN(aero_coefficients)(&veh->aero, u[HGV_U_LIFT], mach, &cl, &cd);
@@ -314,7 +326,7 @@ static inline void FN(dynamics_eval)(const hgv_model *m, const J x[HGV_NX], cons
     path[HGV_P_HEAT] = FN(heating_flux)(&veh->heating, rho, v, alpha);
     path[HGV_P_QBAR] = qbar;
     /* n = sqrt(L^2 + D^2) / (m g0) */
-    path[HGV_P_LOAD] = SCALE(SQRT(ADD(SQ(lm), SQ(dm))), 1.0 / HGV_G0);
+    path[HGV_P_LOAD] = FN(load_factor)(lm, dm);
 }
 
 #undef J

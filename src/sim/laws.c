@@ -57,7 +57,7 @@ static double glide_cl(const hgv_law_context *p, const hgv_model *m, const doubl
     double v = x[HGV_X_V], r = m->planet.radius + x[HGV_X_H];
     double g = hgv_gravity_accel(&m->planet, hgv_jet_const(r)).v;
     double need = m->vehicle.mass * (g - v * v / r) * cos(x[HGV_X_GAMMA]); /* m (g - V^2/r) cos gamma [N] */
-    *qbar = 0.5 * law_density(p, m, x[HGV_X_H]) * v * v;
+    *qbar = hgv_dynamic_pressure(law_density(p, m, x[HGV_X_H]), v);
     if (!(*qbar > 0.0)) return need >= 0.0 ? INFINITY : -INFINITY;
     return need / (*qbar * m->vehicle.area);
 }

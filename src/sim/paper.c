@@ -65,7 +65,7 @@ static int forces(const paper_sys *s, double t, const double y[P_N], paper_force
     double cl = f->u[HGV_U_LIFT];
     double cd = cl > 0 ? cl / veh->aero.lift_to_drag : PAPER_CD_NO_LIFT; /* the drag quirk */
     f->rho = hgv_paper_density(&s->m->atmosphere, x[HGV_X_H]);
-    f->qbar = 0.5 * f->rho * y[P_V] * y[P_V]; /* q = rho V^2 / 2 */
+    f->qbar = hgv_dynamic_pressure(f->rho, y[P_V]);
     f->lift = f->qbar * veh->area * cl;       /* L = q S C_L */
     f->drag = f->qbar * veh->area * cd;       /* D = q S C_D */
     return 0;
@@ -107,7 +107,7 @@ static int sample(const paper_sys *s, double t, const double y[P_N], hgv_sample 
     smp->path[HGV_P_HEAT] =
         hgv_heating_flux(&veh->heating, hgv_jet_const(f.rho), hgv_jet_const(y[P_V]), hgv_jet_const(0.0)).v;
     smp->path[HGV_P_QBAR] = f.qbar;
-    smp->path[HGV_P_LOAD] = sqrt(f.lift * f.lift + f.drag * f.drag) / (veh->mass * HGV_G0);
+    smp->path[HGV_P_LOAD] = hgv_load_factor(f.lift / veh->mass, f.drag / veh->mass);
     return 0;
 }
 
