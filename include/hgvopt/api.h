@@ -29,11 +29,14 @@ void hgv_api_free(hgv_api *r);
 hgv_status hgv_api_load(hgv_api *r, const char *path);
 
 /* Set key "section.key" of the loaded problem from text as a problem file
- * would write it ("5 MW/m2", "80 km"; a bare number is SI): what
+ * would write it ("5 MW/m2", "80 km"; a dimensional key needs its unit): what
  * `hgvopt sweep --vary` and `--set` set. "solve.method" and "solve.guess"
  * take a method name or straight-line / a law name, as --method and
  * --guess. HGV_ERR_INPUT naming the key for an unknown key or a bad value. */
 hgv_status hgv_api_set(hgv_api *r, const char *key, const char *text);
+/* Set numeric key "section.key" to si, in SI units and radians
+ * (hgv_problem_set_number). */
+hgv_status hgv_api_set_number(hgv_api *r, const char *key, double si);
 
 /* Solve the [solve] section (hgv_entry_solve with the problem's options)
  * and keep its summary JSON and trajectory. The status of the solve; on a

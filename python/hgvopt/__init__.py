@@ -9,8 +9,9 @@
 
 Overrides set problem keys as `hgvopt sweep --vary` does, with units:
 ``hgvopt.solve(path, **{"limits.heat_flux": "5 MW/m2"})`` or, as keyword
-names, ``limits__heat_flux="5 MW/m2"`` (``__`` stands for the dot). A bare
-number is SI. Library errors raise hgvopt.Error.
+names, ``limits__heat_flux="5 MW/m2"`` (``__`` stands for the dot). Text
+follows the problem file's rule (a dimensional key needs its unit); a Python
+number (int or float) is the SI value. Library errors raise hgvopt.Error.
 
 The shared library is found at $HGVOPT_LIBRARY, else next to an installed
 package (lib/python3/dist-packages/hgvopt -> lib/libhgvopt.so.0), else by
@@ -78,6 +79,7 @@ def _load_library():
         ("hgv_api_free", None, [P]),
         ("hgv_api_load", I, [P, S]),
         ("hgv_api_set", I, [P, S, S]),
+        ("hgv_api_set_number", I, [P, S, ctypes.c_double]),
         ("hgv_api_solve", I, [P]),
         ("hgv_api_simulate", I, [P]),
         ("hgv_api_message", S, [P]),
@@ -103,14 +105,10 @@ def status_name(status):
     return _lib.hgv_api_status_name(status).decode()
 
 
-def _text(value):
-    if isinstance(value, str):
-        return value
-    if isinstance(value, bool):
-        raise TypeError("problem keys take numbers or text, not bool")
-    if isinstance(value, int):
-        return str(value)
-    return repr(float(value))  # shortest round-tripping form: the SI value exactly
+def _number(value):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise TypeError("problem keys take a number (SI) or text with a unit, not %s" % type(value).__name__)
+    return float(value)
 
 
 class _Session:
@@ -151,7 +149,11 @@ def _run(action, path, overrides):
     with _Session() as s:
         s.check(_lib.hgv_api_load(s.h, os.fsencode(path)))
         for key, value in overrides.items():
-            s.check(_lib.hgv_api_set(s.h, key.replace("__", ".").encode(), _text(value).encode()))
+            k = key.replace("__", ".").encode()
+            if isinstance(value, str):  # as a problem file writes it: "5 MW/m2"
+                s.check(_lib.hgv_api_set(s.h, k, value.encode()))
+            else:  # a Python number is the SI value
+                s.check(_lib.hgv_api_set_number(s.h, k, _number(value)))
         s.check(action(s.h), with_summary=True)
         return Result(s.summary(), s.trajectories())
 

@@ -143,6 +143,15 @@ hgv_status hgv_api_set(hgv_api *r, const char *key, const char *text)
     return finish(r, st);
 }
 
+hgv_status hgv_api_set_number(hgv_api *r, const char *key, double si)
+{
+    if (!r) return HGV_ERR_INPUT;
+    hgv_error_clear(&r->err);
+    if (!r->p || !key)
+        return finish(r, hgv_error_set(&r->err, HGV_ERR_INPUT, __func__, "no problem loaded, or no key"));
+    return finish(r, hgv_problem_set_number(r->p, key, si, &r->err));
+}
+
 /* ---- outputs, through the library's writers ---------------------------- */
 
 typedef struct {

@@ -93,7 +93,7 @@ class Simulate(unittest.TestCase):
 class Overrides(unittest.TestCase):
     def test_units_and_si(self):
         a = hgvopt.solve(HGV_RANGE, **{"limits.heat_flux": "1.8 MW/m2"})
-        b = hgvopt.solve(HGV_RANGE, limits__heat_flux=1.8e6)  # a bare number is SI
+        b = hgvopt.solve(HGV_RANGE, limits__heat_flux=1.8e6)  # a Python number is SI
         self.assertEqual(strip_timing(a.summary), strip_timing(b.summary))
         self.assertEqual(a.summary["limits"]["heat_flux_W_m2"], 1.8e6)
         # the limit binds (unlimited peak ~2 MW/m2); Ipopt's constraint tolerance 1e-8 of the scaled limit
