@@ -15,6 +15,7 @@
 #include "base/alloc.h"
 #include "hgvopt/laws.h"
 #include "study/study_impl.h"
+#include "hgvopt/compare.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -18,6 +18,7 @@
  * (crossrange -> -crossrange). Otherwise a runs over [0, 2 pi). */
 #include "base/alloc.h"
 #include "study/study_impl.h"
+#include "hgvopt/footprint.h"
 
 #include <math.h>
 #include <stdlib.h>

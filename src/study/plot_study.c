@@ -6,6 +6,8 @@
 #include "hgvopt/csvread.h"
 #include "io/plot_impl.h"
 #include "study/study_impl.h"
+#include "hgvopt/footprint.h"
+#include "hgvopt/sweep.h"
 
 #include <math.h>
 #include <plplot.h>

@@ -502,17 +502,3 @@ json_t *hgv_study_meta(const hgv_study *s)
     json_t *m = s->meta ? json_loads(s->meta, 0, NULL) : NULL;
     return m ? m : json_object();
 }
-
-/* ---- writers by kind ----------------------------------------------------------------------- */
-
-hgv_study_writer hgv_study_writer_find(const char *kind)
-{
-    static const struct {
-        const char *kind;
-        hgv_study_writer fn;
-    } table[] = {
-        {"sweep", hgv_sweep_write}, {"footprint", hgv_footprint_write}, {"compare", hgv_compare_write}};
-    for (size_t i = 0; kind && i < sizeof table / sizeof table[0]; i++)
-        if (!strcmp(kind, table[i].kind)) return table[i].fn;
-    return NULL;
-}

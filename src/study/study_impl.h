@@ -4,10 +4,7 @@
 #define HGV_STUDY_IMPL_H
 
 #include "hgvopt/report.h"
-#include "hgvopt/compare.h"
-#include "hgvopt/footprint.h"
 #include "hgvopt/study.h"
-#include "hgvopt/sweep.h"
 
 #include <jansson.h>
 #include <stdio.h>

@@ -29,6 +29,7 @@
  * 1e-5 of itself for a 100 % change of K both slopes are 0. */
 #include "base/alloc.h"
 #include "study/study_impl.h"
+#include "hgvopt/sweep.h"
 
 #include <math.h>
 #include <stdlib.h>
