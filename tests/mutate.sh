@@ -202,7 +202,7 @@ mkdir -p "$tree" "$build"
 # Files a mutant touches: newer than any object a previous run left.
 table | cut -f2 | sort -u | while read -r f; do touch "$tree/$f"; done
 
-build() { # $1: the tests to build for (their programs; the command for e2e_*), default all
+build() { # $1: the tests to build for (their programs; the command for e2e_*)
     local targets=""
     for t in ${1:-}; do
         case $t in e2e_*) targets="$targets hgvopt_cli" ;; *) targets="$targets $t" ;; esac
@@ -217,7 +217,7 @@ run_tests() { # $1: blank-separated test names
 
 start=$(date +%s)
 all_tests=$(table | awk -F'\t' -v s="$select" '$1 ~ s {print $3}' | tr ' ' '\n' | sort -u | tr '\n' ' ')
-if ! build; then
+if ! build "$all_tests"; then
     echo "the unmutated tree does not build:"; tail -20 "$log"; exit 2
 fi
 if ! run_tests "${all_tests% }"; then
@@ -252,6 +252,6 @@ while IFS=$'\t' read -r id file tests from to <&3; do
     cat "$work/orig" >"$tree/$file" # new mtime: rebuilt by the next build
     printf '%-9s %-32s %-28s %4d s  %s\n' "$result" "$id" "$file" $(($(date +%s) - t0)) "$detail"
 done 3< <(table)
-build >/dev/null # leave the scratch build unmutated
+build "$all_tests" >/dev/null # leave the scratch build unmutated
 echo "mutants $total: killed $killed, survived $survived, stale $stale, unbuilt $unbuilt; $(($(date +%s) - start)) s"
 [ $killed = $total ] && [ $stale = 0 ]
