@@ -120,6 +120,18 @@ mutants() {
 @ kkt-rhs-sign | src/core/kkt.c | test_sensitivity
 - if (k->fidx[i] >= 0) k->b[k->fidx[i]] = -k->dgl[i];
 + if (k->fidx[i] >= 0) k->b[k->fidx[i]] = k->dgl[i];
+@ kkt-assembly-no-transpose | src/core/kkt.c | test_kkt_values test_sensitivity
+- add_triplet(k, col, k->nfree + r, k->nnz_hess + e);
++ (void)0;
+@ sens-json-chain | src/entry/sensitivity_report.c | test_kkt_values
+- json_object_set_new(o, "dV_dp_chain", num(sp->dV_chain));
++ json_object_set_new(o, "dV_dp_chain", num(sp->dV));
+@ sens-table-fd-half | src/entry/sensitivity_report.c | test_kkt_values
+- cell(f, sp->has_fd, sp->fd_dV_half);
++ cell(f, sp->has_fd, sp->fd_dV);
+@ sens-trajectory-gamma-deg | src/entry/sensitivity_report.c | test_kkt_values
+- {1.0, DEG, DEG, 1.0, DEG, DEG}
++ {1.0, DEG, DEG, 1.0, 1.0, DEG}
 @ units-foot | src/problem/units.c | test_problem
 - #define FT 0.3048          /* m */
 + #define FT 0.3047          /* m */
@@ -135,6 +147,12 @@ mutants() {
 @ sweep-chain-start | src/study/sweep.c | test_study
 - pt.chain_start = chain > 0 ? k_in % chain == 0 : k_in == 0;
 + pt.chain_start = k_in == 0;
+@ study-hash-chain | src/study/study.c | test_study
+- while (first > 0 && !s->points[first].chain_start)
++ while (0 && !s->points[first].chain_start)
+@ study-run-chain-split | src/study/study_run.c | test_study
+- while (j < end && !w->s->points[j].chain_start)
++ while (0 && !w->s->points[j].chain_start)
 @ sweep-axis-value | src/study/sweep.c | test_study
 - return a->from + (a->to - a->from) * k / (a->steps - 1);
 + return a->from + (a->to - a->from) * k / a->steps;
