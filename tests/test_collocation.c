@@ -13,6 +13,7 @@
 
 #include "hgvopt/hgvopt.h"
 #include "ocp_examples.h"
+#include "test_helpers.h"
 
 #define BD_L (1.0 / 9.0)
 #define BD_J (4.0 / (9.0 * BD_L))          /* J* = 4 / (9 l) = 4 */
@@ -70,9 +71,15 @@ static void test_bd_hermite_simpson_exact(void **state)
     }
 }
 
-/* Trapezoidal is second order: the error ratio on doubling N tends to 4.
- * Measured 4.02 and 3.94 at N = 24 -> 48 -> 96; the band [3.5, 4.5] allows
- * the O(h^3) remainder on these meshes and rejects first or third order. */
+/* Order checks (hgv_test_order): per halving of h = 1/N the error falls by
+ * 2^p within the margin |c| h / 2 of the next term of its expansion; on
+ * these smooth problems of unit time scale |c| <= 4, so the margin is 2 / N
+ * of the coarser mesh (N >= 6: below 1/3, rejecting the neighbouring
+ * orders). */
+#define ORDER_MARGIN(N) (2.0 / (N))
+
+/* Trapezoidal is second order: 4 per doubling of N (24 -> 48 -> 96; the
+ * uniform meshes have nodes at the junctions 1/3 and 2/3). */
 static void test_bd_trapezoidal_order(void **state)
 {
     (void)state;
@@ -82,8 +89,8 @@ static void test_bd_trapezoidal_order(void **state)
     double e48 = objective_error(&o, HGV_METHOD_TRAPEZOIDAL, 48, BD_J);
     double e96 = objective_error(&o, HGV_METHOD_TRAPEZOIDAL, 96, BD_J);
     assert_true(e24 > 0.0 && e48 > 0.0 && e96 > 0.0);
-    assert_true(e24 / e48 > 3.5 && e24 / e48 < 4.5);
-    assert_true(e48 / e96 > 3.5 && e48 / e96 < 4.5);
+    hgv_test_order("trapezoidal 24 -> 48", e24, e48, 2, ORDER_MARGIN(24));
+    hgv_test_order("trapezoidal 48 -> 96", e48, e96, 2, ORDER_MARGIN(48));
 }
 
 static double mult_sum(const hgv_colloc_result *r)
@@ -98,7 +105,8 @@ static double mult_sum(const hgv_colloc_result *r)
  * of two solves at l +- 1e-3 (truncation (1e-3)^2 |J'''| / 6 = 2.9e-3, i.e.
  * 8e-5 relative, since J''' = -24 / (9 l^4) = -17496). Each solve uses a
  * mesh with nodes at the junctions 3l and 1 - 3l, where HS is exact, so
- * only Ipopt's tolerance is left (1e-4 relative measured): 1e-3.
+ * only Ipopt's tolerance is left: tol 1e-8 on J ~ 4 over the difference's
+ * 2e-3 is 2e-5 of dJ/dl; 1e-3 relative covers it and the 8e-5 truncation.
  * Also: zero off the constrained arc [3l, 1 - 3l], non-positive on it. */
 static hgv_colloc *bd_junction_mesh(hgv_ocp *o, double l)
 {
@@ -142,10 +150,12 @@ static void test_bd_multipliers(void **state)
 }
 
 /* Costates on the unconstrained arc t < 1/3: lambda_v = -u = 6 (1 - 3t),
- * lambda_x = 2 / (9 l^2) = 18 (H = u^2/2 + lambda_x v + lambda_v u). HS at
- * N = 48 reproduces them to 3e-4 (measured); 1e-3 absolute, relative to
- * values of order 10. Trapezoidal converges at second order: the error
- * of lambda_x at N = 96 is 4x smaller than at 48 within [3, 5]. */
+ * lambda_x = 2 / (9 l^2) = 18 (H = u^2/2 + lambda_x v + lambda_v u). The
+ * costates from HS's defect multipliers are second-order accurate, h^2 =
+ * 4e-4 of their scale 18 x (l^-1 ~ 10 per unit t): 1e-3 for lambda_v,
+ * linear on the arc, 1e-2 for lambda_x and the bound multipliers, whose
+ * error the junction at 3l concentrates. Trapezoidal converges at second
+ * order: lambda_x's error falls by 4 from N = 48 to 96. */
 static void test_bd_costates(void **state)
 {
     (void)state;
@@ -173,15 +183,14 @@ static void test_bd_costates(void **state)
         hgv_colloc_result_free(&r);
         hgv_colloc_free(&c);
     }
-    assert_true(err[0] / err[1] > 3.0 && err[0] / err[1] < 5.0);
+    hgv_test_order("trapezoidal costate 48 -> 96", err[0], err[1], 2, ORDER_MARGIN(48));
 }
 
 /* ---- brachistochrone (free final time) ----------------------------------------- */
 
-/* HS is fourth order on this smooth problem: ratio 16 on doubling N;
- * measured 17.2 and 14.9 for N = 6 -> 12 -> 24 (beyond that Ipopt's
- * tolerance is reached). The band [10, 25] rejects third and fifth order.
- * Trapezoidal: measured 3.75, 3.88 for N = 24 -> 48 -> 96, band [3.5, 4.5]. */
+/* HS is fourth order on this smooth problem: 16 per doubling of N, on N =
+ * 6 -> 12 -> 24 (beyond, its error nears Ipopt's tol 1e-8 on O(1)
+ * numbers). Trapezoidal: 4, on N = 24 -> 48 -> 96. */
 static void test_brachistochrone_orders(void **state)
 {
     (void)state;
@@ -189,30 +198,33 @@ static void test_brachistochrone_orders(void **state)
     br_setup(&o);
     double T = br_tf_exact(), e[3], t[3];
     for (int k = 0; k < 3; k++) e[k] = objective_error(&o, HGV_METHOD_HERMITE_SIMPSON, 6 << k, T);
-    assert_true(e[0] / e[1] > 10.0 && e[0] / e[1] < 25.0);
-    assert_true(e[1] / e[2] > 10.0 && e[1] / e[2] < 25.0);
+    hgv_test_order("HS 6 -> 12", e[0], e[1], 4, ORDER_MARGIN(6));
+    hgv_test_order("HS 12 -> 24", e[1], e[2], 4, ORDER_MARGIN(12));
     for (int k = 0; k < 3; k++) t[k] = objective_error(&o, HGV_METHOD_TRAPEZOIDAL, 24 << k, T);
-    assert_true(t[0] / t[1] > 3.5 && t[0] / t[1] < 4.5);
-    assert_true(t[1] / t[2] > 3.5 && t[1] / t[2] < 4.5);
+    hgv_test_order("trapezoidal 24 -> 48", t[0], t[1], 2, ORDER_MARGIN(24));
+    hgv_test_order("trapezoidal 48 -> 96", t[1], t[2], 2, ORDER_MARGIN(48));
     /* The two methods agree as N grows: their gap shrinks like the
      * trapezoidal error (x4 per doubling, at least x3). */
     double g24 = fabs(objective_error(&o, HGV_METHOD_HERMITE_SIMPSON, 24, T) - t[0]);
     double g96 = fabs(objective_error(&o, HGV_METHOD_HERMITE_SIMPSON, 96, T) - t[2]);
     assert_true(g96 < g24 / 9.0);
-    /* HS-mean ties the midpoint control to the node mean, an O(h^2)
-     * perturbation: at least second order (ratio > 3.5; measured 16). */
+    /* HS-mean ties the midpoint control to the node mean. The optimal
+     * control theta = w t / 2 is linear, so the mean is its midpoint value
+     * and HS-mean keeps HS's fourth order here. */
     double m6 = objective_error(&o, HGV_METHOD_HERMITE_SIMPSON_MEAN, 6, T);
     double m12 = objective_error(&o, HGV_METHOD_HERMITE_SIMPSON_MEAN, 12, T);
-    assert_true(m6 / m12 > 3.5 && m12 > 0.0);
+    assert_true(m12 > 0.0);
+    hgv_test_order("HS-mean 6 -> 12", m6, m12, 4, ORDER_MARGIN(6));
 }
 
 /* Along the optimum the cycloid parameter is p = w t, w = sqrt(g / a), and
  * the control theta = p / 2 (tan theta = dx/dy = tan(p/2)). HS at N = 24:
- * state error O(h^4) ~ 1e-7 m measured; 1e-5 m. Control from
- * hgv_colloc_control_at between the points: 1e-4 rad (the quadratic
- * control interpolant of a linear law is exact up to the solution error,
- * measured 2e-6; the start, where v = 0 makes theta weakly determined, is
- * excluded). */
+ * state error O(h^4), a (pf / N)^4 = 4.8e-5 m times Simpson's constant
+ * (1/180): 3e-7 m; 1e-5 m. Control from hgv_colloc_control_at between the
+ * points: 1e-4 rad (the quadratic control interpolant of a linear law is
+ * exact, leaving the solution's error: tol 1e-8 over the weak
+ * determination of theta at small v; the start, where v = 0 leaves theta
+ * undetermined, is excluded). */
 static void test_brachistochrone_path(void **state)
 {
     (void)state;
@@ -260,9 +272,8 @@ static void test_nonuniform_mesh(void **state)
 /* ---- solver plumbing ---------------------------------------------------------- */
 
 /* Warm start from the solution of the same transcription, multipliers
- * included: fewer iterations than the cold start (measured 8 vs 13 with
- * the default warm-start options) and the same objective (1e-8: both
- * solves meet tol = 1e-8 on O(1) numbers; 1e-9 measured). */
+ * included: fewer iterations than the cold start and the same objective
+ * (1e-8: both solves meet tol = 1e-8 on O(1) numbers). */
 static void test_warm_start(void **state)
 {
     (void)state;

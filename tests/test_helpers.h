@@ -62,4 +62,15 @@ static inline void hgv_test_close(const char *what, double a, double b, double r
         fail_msg("%s: %.17g, expected %.17g (rel %.3g, abs %.3g)", what, a, b, rel, abs);
 }
 
+/* Order check: an error e = C h^p (1 + c h + ...) falls by 2^p (1 + c h / 2)
+ * per halving of h, so coarse / fine must be 2^order within the relative
+ * margin |c| h / 2 the caller derives (below 1/3 it rejects the
+ * neighbouring orders, 2^(order -+ 1)). */
+static inline void hgv_test_order(const char *what, double coarse, double fine, int order, double margin)
+{
+    double ratio = coarse / fine, want = ldexp(1.0, order);
+    if (!(fabs(ratio / want - 1.0) <= margin))
+        fail_msg("%s: error ratio %.4g, expected %g within %.3g relative", what, ratio, want, margin);
+}
+
 #endif

@@ -17,6 +17,7 @@
 #include "hgvopt/hgvopt.h"
 #include "hgvopt/mesh.h"
 #include "ocp_examples.h"
+#include "test_helpers.h"
 
 /* The transcription and its guess; create's status (HGV_ERR_NOMEM under
  * the fault injector) when it fails, *c then NULL. */
@@ -83,17 +84,17 @@ static void estimate(const hgv_ocp *o, const hgv_colloc_result *r, double *max, 
 
 /* ---- the estimate ------------------------------------------------------------------ */
 
-/* eta falls with h at the order refine assumes: per halving of h, measured
- * 15.9, 16.0, 16.0 (Hermite-Simpson) and 7.8, 7.96, 7.99 (trapezoidal)
- * for N = 4 -> 8 -> 16 -> 32; bands [13, 19] and [6.5, 9.5] reject the
- * neighbouring orders (8, 32; 4, 16). */
+/* eta falls with h at the order refine assumes (mesh.c: 4 Hermite-Simpson,
+ * 3 trapezoidal): 2^p per halving within 2 / N of the coarser mesh (the
+ * next term of the expansion, hgv_test_order, as in test_collocation.c),
+ * for N = 8 -> 16 -> 32 (N = 4, with its margin 1/2, is only solved). */
 static void test_estimate_order(void **state)
 {
     (void)state;
     hgv_ocp o;
     br_setup(&o);
     const hgv_method m[2] = {HGV_METHOD_HERMITE_SIMPSON, HGV_METHOD_TRAPEZOIDAL};
-    const double lo[2] = {13.0, 6.5}, hi[2] = {19.0, 9.5};
+    const int order[2] = {4, 3};
     for (int k = 0; k < 2; k++) {
         double prev = 0.0;
         for (int N = 4; N <= 32; N *= 2) {
@@ -104,7 +105,7 @@ static void test_estimate_order(void **state)
             estimate(&o, &r, &mx, &sum);
             if (prev > 0.0) {
                 print_message("  %s N=%d: eta %.3e, ratio %.2f\n", hgv_method_name(m[k]), N, mx, prev / mx);
-                assert_true(prev / mx > lo[k] && prev / mx < hi[k]);
+                if (N >= 16) hgv_test_order(hgv_method_name(m[k]), prev, mx, order[k], 2.0 / (N / 2));
             }
             prev = mx;
             hgv_colloc_result_free(&r);
@@ -114,11 +115,14 @@ static void test_estimate_order(void **state)
 }
 
 /* The estimate tracks the true error: the state error at the points is the
- * accumulated local error, so it lies below the sum of the eta_k (times 3:
- * the error growth along this trajectory; measured true / sum 0.03-0.11 HS,
- * 0.78-1.18 trapezoidal), and for the trapezoidal method, whose error is
- * well above Ipopt's tolerance, not far below it either (ratio > 0.3), so
- * the estimate does not cry wolf. N = 4 .. 64. */
+ * accumulated local error, so it lies below the sum of the eta_k times the
+ * error growth along the trajectory, exp(L tf) with L <= 1 / s (|df/dx| <=
+ * |sin|, |cos| <= 1) and tf = 0.64 s: 1.9, asserted 3. For the trapezoidal
+ * method, whose error is well above Ipopt's tolerance, the growth damps
+ * the accumulated local errors by at most exp(-L tf) = 0.53, and they
+ * cancel only where a third derivative changes sign (x''' ~ cos p, at p =
+ * pi/2): the true error is above 0.3 of the sum, so the estimate does not
+ * cry wolf. N = 4 .. 64. */
 static void test_estimate_tracks_true_error(void **state)
 {
     (void)state;
@@ -213,12 +217,13 @@ static hgv_status refine(const hgv_ocp *o, hgv_method m, int N, double tol, int 
     return s;
 }
 
-/* Brachistochrone from N = 4: the estimate falls below the tolerance in a
- * few passes (measured: HS to 1e-8 in 3 passes, 4 -> 20 -> 75 intervals;
- * trapezoidal to 1e-6 in 3, 4 -> 20 -> 100), the history records each
- * pass, and the true error is consistent with the estimate: below 3 sum
- * eta (test_estimate_tracks_true_error) and, for HS, at Ipopt's level
- * (2e-8 measured; 1e-6 asserted). */
+/* Brachistochrone from N = 4: the estimate falls below the tolerance in 2
+ * to 4 passes (each pass splits an interval into (eta / (kappa tol))^(1/p)
+ * pieces, mesh.c, so one pass meets tol where the order holds; a second
+ * corrects the coarse first estimate), the history records each pass, and
+ * the true error is consistent with the estimate: below 3 sum eta
+ * (test_estimate_tracks_true_error) and, for HS, below the sum of ~100
+ * estimates each under tol 1e-8: 1e-6. */
 static void test_refine_brachistochrone(void **state)
 {
     (void)state;
@@ -253,8 +258,9 @@ static void test_refine_brachistochrone(void **state)
 
 /* Bryson-Denham (l = 1/9) on 10 intervals, whose breakpoints miss the
  * junctions t = 1/3 and 2/3 of the constrained arc: the refinement puts
- * its smallest intervals there (measured 0.025 around both, from 0.1) and
- * leaves the unconstrained ends alone. */
+ * its smallest intervals there (the jump in u' makes those intervals'
+ * error the largest, so each is split at least in two: <= 0.05 from 0.1)
+ * and leaves the unconstrained ends alone. */
 static void test_refine_bryson_denham(void **state)
 {
     (void)state;
@@ -360,9 +366,8 @@ static hgv_status coarse(int N, int n0, hgv_colloc_progress_fn stop, hgv_colloc_
  * are the same, only the start differs: tf to 1e-9 relative, Ipopt's tol
  * 1e-8 on a problem of O(1) scale) and the cycloid's (tf 1e-6 relative,
  * the HS discretisation error at N = 400 being far below), and the first
- * mesh, started next to its optimum, takes fewer iterations than cold
- * (measured: 16 cold, 8 + 1 + 1 then 3 with the coarse start). The totals
- * add up over every solve. */
+ * mesh, started next to its optimum, takes fewer iterations than cold.
+ * The totals add up over every solve. */
 static void test_coarse_start(void **state)
 {
     (void)state;
