@@ -221,8 +221,10 @@ static void test_table(void **state)
  * phugoid, no skip) and gamma stays within 10 % of the hand-computed
  * quasi-equilibrium angle gamma_ref = -2 g H / (E V^2) (E taken at the flown
  * C_L). The deviation that remains is the first-order lag of the 20 s loop
- * behind a gamma_ref that steepens as V falls, tau dgamma_ref/dt: measured
- * 1.6 % at 5900 m/s growing to 6.7 % at 2500 m/s. The unstabilised glide law,
+ * behind a gamma_ref that steepens as V falls, tau d ln(gamma_ref)/dt ~
+ * tau 2 |dV/dt| / V = 2 tau g / (E V) (dV/dt = -g / E in the glide): at
+ * most 7 % at 2500 m/s with E >= 2.2 (C_L < 0.5); 10 % leaves room for the
+ * change of E. The unstabilised glide law,
  * by contrast, freezes gamma and ends within 400 s. */
 static void test_glide_damped_is_stable(void **state)
 {

@@ -196,9 +196,11 @@ static int close_to(double a, double b, double tol, double floor)
 /* Six laws at baseline and the +-20 % sensitivity cases of glide, skip and
  * bank-constant. The final sample time must agree exactly (same step
  * count); the rest to 1e-9 relative (1e-9 of 1 km for cross-range). The
- * codes differ only in rounding (~1e-16 per operation; measured worst
- * difference 1e-13 relative over the 24 cases), while any difference in a
- * printed formula or constant moves these figures by 1e-6 or more. */
+ * codes differ only in rounding (~1e-16 per operation, ~1e2 operations
+ * per step over 3600 steps, summed: 4e-11; 1e-9 allows a factor 25 of
+ * growth along the trajectory), while
+ * any difference in a printed formula or constant moves these figures by
+ * 1e-6 or more. */
 static void test_against_independent_reference(void **state)
 {
     (void)state;
@@ -242,8 +244,9 @@ static void test_against_independent_reference(void **state)
  *   V(h) = V0 exp( C_D S rho0 H (e^(-h/H) - e^(-h0/H)) / (2 m sin gamma0) ).
  * Entry at 80 km, 6500 m/s, gamma0 = -10 deg, to the 500 m/s floor. RK4's
  * error at 0.5 s against the deceleration time scale (~5 s at peak) is
- * 8e-9 relative (measured); 1e-7 bounds it, while a drag constant off by
- * 1e-6 or a dropped factor misses by more. */
+ * (0.5 / 5)^4 / 180 = 6e-7 over a flight spent at peak deceleration, a
+ * few seconds of it in fact: 1e-7, while a drag constant off by 1e-6 or
+ * a dropped factor misses by more. */
 static void test_ballistic_allen_eggers(void **state)
 {
     (void)state;

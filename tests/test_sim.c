@@ -12,6 +12,7 @@
 
 #include "hgvopt/hgvopt.h"
 #include "hgv_a1_fixture.h"
+#include "test_helpers.h"
 
 #define DEG (M_PI / 180.0)
 #define MU 3.986004418e14
@@ -57,10 +58,11 @@ static hgv_sim_result fly(const hgv_model *m, const hgv_sim_options *o, const do
  * 16. Lifting, banked skip flight from the HGV-A1 entry state for 400 s
  * (time-limited, so no event cut), errors of V, gamma and psi against a
  * reference at dt/16 of the finest step (its own error is 16^-4 = 1.5e-5 of
- * the finest run's, negligible). Measured ratios: 15.5-15.9. The window
- * [14, 18] excludes third order (8) and fifth order (32). Altitude is
- * checked on the finest halving only: its error still carries a visible
- * fifth-order part at dt = 1 s (ratio 18.5 there, 17.3 at 0.5 -> 0.25 s). */
+ * the finest run's, negligible). The margin (hgv_test_order) is the next
+ * term of the error expansion, |c| dt / 2 with |c| <= 2 / T for the fastest
+ * time scale T ~ 5 s of the flight (the deceleration at the skip's
+ * bottom): dt / 5 s, 0.2 at dt = 1 s and 0.1 at 0.5 s, which rejects third
+ * (8) and fifth order (32). */
 static void test_rk4_fourth_order(void **state)
 {
     (void)state;
@@ -76,25 +78,22 @@ static void test_rk4_fourth_order(void **state)
         assert_int_equal(r[i].reason, HGV_STOP_TIME);
         assert_true(r[i].final.t == 400.0);
     }
-    const int comp[3] = {HGV_X_V, HGV_X_GAMMA, HGV_X_PSI};
-    for (int c = 0; c < 3; c++) {
+    const int comp[4] = {HGV_X_H, HGV_X_V, HGV_X_GAMMA, HGV_X_PSI};
+    for (int c = 0; c < 4; c++) {
         for (int i = 0; i + 1 < 3; i++) {
             double e0 = fabs(r[i].final.x[comp[c]] - ref.final.x[comp[c]]);
             double e1 = fabs(r[i + 1].final.x[comp[c]] - ref.final.x[comp[c]]);
-            assert_true(e0 / e1 > 14.0 && e0 / e1 < 18.0);
+            hgv_test_order("RK4", e0, e1, 4, dts[i] / 5.0);
         }
     }
-    double eh0 = fabs(r[1].final.x[HGV_X_H] - ref.final.x[HGV_X_H]);
-    double eh1 = fabs(r[2].final.x[HGV_X_H] - ref.final.x[HGV_X_H]);
-    assert_true(eh0 / eh1 > 14.0 && eh0 / eh1 < 18.0);
 }
 
 /* In vacuum (rho0 = 1e-30 kg/m^3: drag and lift ~1e-45 m/s^2) specific
  * energy V^2/2 - mu/r is a constant of the motion. An inclined elliptic
  * orbit (perigee 300 km, apogee ~930 km, start at 10 deg latitude, heading
  * 30 deg), flown for one full period with 1 s steps: RK4's energy error per
- * orbit is ~(omega dt)^4 ~ 1e-12 (measured 4e-15); 1e-9 relative is the
- * bound the issue asks for. A missing or wrong term (V^2/r, g sin gamma)
+ * orbit is ~(omega dt)^4 ~ 1e-12 relative (omega = 2 pi / 6000 s); 1e-9
+ * relative bounds it with the rounding of ~6000 steps (6000 x 1e-16). A missing or wrong term (V^2/r, g sin gamma)
  * breaks it at the 1e-3 level. */
 static void test_energy_vacuum(void **state)
 {
@@ -151,9 +150,12 @@ static void test_circular_orbit(void **state)
 /* With sigma = 0 the lift lies in the vertical plane of the velocity, so
  * the ground track is the great circle through the start along the initial
  * heading: the cross-range of hgv_range_eval stays zero. Start at 10 deg
- * latitude, heading 30 deg, lifting glide (C_L = 0.3) for 8800 km. Measured
- * |cross-range| <= 1.5e-8 m; 1e-5 m bounds rounding and RK4 error, while a
- * wrong heading equation (e.g. a dropped tan(phi) term) gives kilometres. */
+ * latitude, heading 30 deg, lifting glide (C_L = 0.3) for 8800 km. The
+ * cross-range is then zero up to rounding: ~1e-16 relative per step on a
+ * radius of 6.4e6 m over 7200 steps (random walk: sqrt(7200) x 6.4e-10 m)
+ * is 5e-8 m, and RK4 keeps the great circle exactly (a symmetry, not an
+ * accuracy); 1e-5 m, while a wrong heading equation (e.g. a dropped
+ * tan(phi) term) gives kilometres. */
 static void test_sigma_zero_great_circle(void **state)
 {
     (void)state;
@@ -179,7 +181,9 @@ static void test_sigma_zero_great_circle(void **state)
  * floor (2000 m/s) to 1e-6 m/s, and the final downrange agrees to 0.1 m.
  * Without landing the flights would end up to one step of travel apart,
  * V dt ~ 430 m (altitude case) and 1 km (speed case); with it only the RK4
- * error separates them (measured 3e-3 m and 7e-4 m). */
+ * error separates them, (dt / T)^4 / 180 of the range with T ~ 5 s the
+ * deceleration time at peak: 0.35 m over 1000 km if the whole flight were
+ * at peak deceleration, of which it spends ~1/10: 0.1 m. */
 static void test_event_landing(void **state)
 {
     (void)state;
