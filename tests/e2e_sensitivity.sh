@@ -4,9 +4,11 @@
 #    (so that it is active), two parameters, --check-fd: exit 0, the three
 #    files written, one table row per parameter, and in the table the KKT
 #    slope of the heat limit equal to the sum of its path multipliers
-#    (1e-6 relative: test_sensitivity.c measures 1e-9 for the same
-#    identity) and to the extrapolated finite difference (1e-6 relative:
-#    measured 1e-9 to 1e-11 for HGV-A1);
+#    (1e-6 relative: above the table's 12 digits and the 1e-7 that
+#    test_sensitivity.c derives for the same identity) and to the
+#    extrapolated finite difference (1e-6 relative: its O(h^4) remainder
+#    and noise, 1e-7 |dV| in test_sensitivity.c, with a factor 10 for the
+#    coarser N = 20);
 #  - an unknown parameter and a malformed --set exit 2 naming what is
 #    wrong; a missing problem file exits 3.
 # Exits non-zero on any mismatch.

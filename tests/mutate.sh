@@ -150,7 +150,7 @@ mutants() {
 @ study-hash-chain | src/study/study.c | test_study
 - while (first > 0 && !s->points[first].chain_start)
 + while (0 && !s->points[first].chain_start)
-@ study-run-chain-split | src/study/study_run.c | test_study
+@ study-run-chain-split | src/study/study_run.c | test_chains test_study
 - while (j < end && !w->s->points[j].chain_start)
 + while (0 && !w->s->points[j].chain_start)
 @ sweep-axis-value | src/study/sweep.c | test_study

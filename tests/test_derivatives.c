@@ -433,8 +433,10 @@ static void test_transcription_hs_mean(void **state)
  * limit) and Betts' Shuttle with the heat limit (angle-of-attack
  * polynomials, the Shuttle heating formula, a path constraint). Step 1e-5
  * instead of 1e-4: the re-entry functions' third derivatives make the
- * O(h^2) truncation error of the 1e-4 step 1.5e-6 of the Hessian's size
- * (the final speed's diagonal, measured), above FD_TOL; at 1e-5 it is 100
+ * O(h^2) truncation error of the 1e-4 step, h^2 |f'''| / 6 with |f'''| ~
+ * (R / H) |f''| ~ 1e3 |f''| (the density's exp(-h / H) in an altitude
+ * scaled by a length ~R; the final speed's diagonal): 1.5e-6 of the Hessian's size,
+ * above FD_TOL; at 1e-5 it is 100
  * times smaller and the rounding error (1e-16 |L| / h) stays near 1e-9. */
 static void check_entry_transcription(const char *file)
 {

@@ -14,6 +14,7 @@
 #include <cmocka.h>
 
 #include "hgvopt/hgvopt.h"
+#include "test_helpers.h"
 
 #define DEG (M_PI / 180.0)
 #define PROBLEMS HGV_SOURCE_DIR "/problems/"
@@ -32,24 +33,13 @@ static double energy(double h, double v)
     return 0.5 * v * v - MU / (RE + h);
 } /* [J/kg] */
 
-static char *slurp(const char *name)
-{
-    char path[512];
-    snprintf(path, sizeof path, PROBLEMS "%s", name);
-    FILE *f = fopen(path, "rb");
-    assert_non_null(f);
-    char *buf = calloc(1, 1 << 16);
-    assert_non_null(buf);
-    size_t n = fread(buf, 1, (1 << 16) - 1, f);
-    fclose(f);
-    assert_true(n > 0);
-    return buf;
-}
-
 /* text with each old[i] (which must occur exactly once) replaced by new[i]. */
 static char *edit(const char *name, int n, const char *const *old, const char *const *rep)
 {
-    char *t = slurp(name);
+    char path[512];
+    snprintf(path, sizeof path, PROBLEMS "%s", name);
+    char *t = hgv_test_slurp(path, NULL);
+    assert_non_null(t);
     for (int i = 0; i < n; i++) {
         char *at = strstr(t, old[i]);
         if (!at || strstr(at + 1, old[i])) fail_msg("'%s' is not in %s exactly once", old[i], name);

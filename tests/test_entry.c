@@ -14,6 +14,7 @@
 
 #include "base/alloc.h" /* private: the fault injector */
 #include "hgvopt/hgvopt.h"
+#include "test_helpers.h"
 
 #define DEG (M_PI / 180.0)
 #define PROBLEMS HGV_SOURCE_DIR "/problems/"
@@ -309,8 +310,10 @@ static void test_guess_law(void **state)
 /* HGV-A1 maximum downrange: the trapezoidal (second-order) and
  * Hermite-Simpson (fourth-order) optima approach each other as N doubles;
  * the gap |D_trap - D_HS| / D_HS is the trapezoidal error, which falls by
- * 4 per doubling asymptotically. Asserted: >= 3.5 from N = 100 to 200 (the
- * O(h^3) remainder, measured gaps 8.8e-4 -> 2.2e-4), >= 2 on the coarser
+ * 4 per doubling asymptotically. Asserted: 4 from N = 100 to 200 within the
+ * next term's margin |c| h / 2 (hgv_test_order), |c| ~ 2 tf / T = 20 for
+ * the pull-out and phugoid time T ~ 200 s of a tf ~ 2000 s flight: 10 / N
+ * = 0.1; >= 2 on the coarser
  * pre-asymptotic pairs (25 -> 50 -> 100, where constrained-arc junctions
  * move with the mesh); and HS's own change from N = 100 to 200 below the
  * trapezoidal gap at 200 (a fourth-order error under a second-order one). */
@@ -330,7 +333,8 @@ static void test_trapezoidal_hs_agree(void **state)
         gap[i] = fabs(s.downrange - dhs[i]) / dhs[i];
         hgv_entry_solution_free(&s);
         print_message("  N = %3d: HS %.1f m, |trap - HS| / HS = %.3g\n", n[i], dhs[i], gap[i]);
-        if (i > 0) assert_true(gap[i - 1] / gap[i] >= (i == 3 ? 3.5 : 2.0));
+        if (i == 3) hgv_test_order("|trap - HS| 100 -> 200", gap[2], gap[3], 2, 10.0 / n[2]);
+        else if (i > 0) assert_true(gap[i - 1] / gap[i] >= 2.0);
     }
     assert_true(fabs(dhs[2] - dhs[3]) < gap[3] * dhs[3]);
     free(p);
@@ -434,7 +438,7 @@ static double heat_load(const hgv_entry_solution *s)
  * bank free the heat-load and time objectives have mirror-image optima
  * (bank +-sigma) and Ipopt needs ten times the iterations. Without the
  * coarse start (mesh.h): these planar variants are multimodal, and which
- * local optimum Ipopt reaches depends on where it starts. Measured, tf of
+ * local optimum Ipopt reaches depends on where it starts. Found, tf of
  * max-time / heat load of min-heat-load: from the straight line on N = 50
  * 2030.5 s / 6.34e8 J/m2; from 25 coarse intervals 1991.5 s (a local
  * optimum below max-downrange's 2026.7 s, which this test would reject)

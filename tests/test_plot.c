@@ -22,6 +22,7 @@
 
 #include "hgvopt/hgvopt.h"
 #include "hgv_a1_fixture.h"
+#include "test_helpers.h"
 
 #define DEG (M_PI / 180.0)
 
@@ -85,21 +86,6 @@ static int teardown(void **state)
     return 0;
 }
 
-/* The whole file at path (NUL-terminated; caller frees) and its size. */
-static char *slurp(const char *path, long *size)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
-    fseek(fp, 0, SEEK_END);
-    *size = ftell(fp);
-    rewind(fp);
-    char *buf = malloc((size_t)*size + 1);
-    if (buf && fread(buf, 1, (size_t)*size, fp) != (size_t)*size) *size = -1;
-    fclose(fp);
-    if (buf) buf[*size > 0 ? *size : 0] = '\0';
-    return buf;
-}
-
 static long count(const char *hay, long size, const char *needle)
 {
     long n = 0;
@@ -122,7 +108,7 @@ static unsigned be32(const unsigned char *b)
 static void check_file(const char *path, hgv_plot_format fmt, int width, int height)
 {
     long size = 0;
-    char *b = slurp(path, &size);
+    char *b = hgv_test_slurp(path, &size);
     assert_non_null(b);
     if (fmt == HGV_PLOT_PNG) {
         static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};

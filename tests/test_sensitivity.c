@@ -57,11 +57,15 @@ static double path_mult_sum(const hgv_colloc_result *r)
 /* J* = 4 / (9 l) for l <= 1/6 (ocp_examples.h), so d(J*)/dl = -36 at l = 1/9.
  * HS on N = 12 uniform intervals has nodes at the junctions 3l = 1/3 and
  * 1 - 3l = 2/3 and represents the optimum exactly; polished to tol 1e-11,
- * what is left of Ipopt's tolerance is 3e-6 relative (measured): 1e-5. The
+ * what is left is Ipopt's: at tol 1e-11 the arc's ~7 interior points keep
+ * multipliers up to 5e-5 each (below), which the envelope sums, 7 x 5e-5
+ * / 36 = 1e-5 relative: 1e-5. The
  * active set is then exactly the 9 points of [1/3, 2/3] (unpolished, at
  * tol 1e-8, the points next to it look active too: m / s = 0.05). The
  * limit enters only the bound, so envelope and chain rule must agree to
- * the KKT residual (3e-10 measured: 1e-8 relative), and the envelope must
+ * the KKT residual (tol 1e-11 times |dz/dl|, ~1e2 in scaled units per
+ * unit l, over 36: 3e-11) plus the multipliers the frozen active set sets
+ * to zero (mu / s, kkt.h): 1e-8 relative, and the envelope must
  * equal the sum of the path multipliers that nlp.c reports (same
  * multipliers, another code path; 1e-8). On the constrained arc x = l, so
  * dx/dl = 1 there (1e-6). (Only there: the arc's interior points carry
@@ -145,11 +149,11 @@ static void brg_solve(double *g, hgv_colloc_result *out)
 /* tf* = pf sqrt(a / g) with the end point fixed, so d(tf*)/dg = -tf / (2 g)
  * = -0.0325 s per m/s^2. HS at N = 24 gives tf to 1e-8 s, 2e-8 relative
  * (test_collocation.c), and its dependence on g as accurately: 1e-7
- * relative for dJ (= dtf, J = tf) and for the tf component of dz (2e-9
- * measured). No inequality is active, so the whole dz/dg must match
+ * relative for dJ (= dtf, J = tf) and for the tf component of dz (5x
+ * that discretisation error). No inequality is active, so the whole dz/dg must match
  * re-solves at g (1 -+ 1e-4): their truncation error is O(dg^2) ~ 1e-8
  * relative and their noise tol / dg = 1e-11 / 1e-3 on O(1) scaled
- * variables: 1e-8 absolute (3e-10 measured). */
+ * variables: 1e-8 absolute. */
 static void test_brachistochrone_gravity(void **state)
 {
     (void)state;
@@ -356,15 +360,20 @@ static const hgv_sens_param *param(const a1_fixture *f, const char *key)
  * warm-started and polished like the base optimum. The central
  * differences' error is their truncation, c h^2, estimated by Richardson
  * (fd_error = |D(h) - D(h/2)| / 3; 1e-7 to 1e-5 relative here): the KKT
- * slope must lie within 3 fd_error of D(h/2) (measured within 1.02
- * fd_error). The extrapolation (4 D(h/2) - D(h)) / 3 removes the h^2 term,
+ * slope must lie within 3 fd_error of D(h/2) (the estimate is exact for a
+ * pure c h^2 error; 3 covers the O(h^4) term, h^2 = 1e-6 of it, and the
+ * noise below). The extrapolation (4 D(h/2) - D(h)) / 3 removes the h^2 term,
  * leaving O(h^4) and the re-solves' noise (tol 1e-11 on F = J / R, i.e.
  * 6e-5 m of downrange, over 2 h p): it must match the KKT slope to
- * 0.05 fd_error + 1e-7 |dV| (measured 0.007 fd_error, 1e-9 relative: the
- * KKT slope is as good as the extrapolated FD). The KKT's own consistency:
- * envelope and chain rule within 1e-7 relative (polished: 1e-9 measured).
- * d tf/dp, from the KKT's dz, against the h/2 re-solves: 1e-4 relative
- * (their h^2 error on tf; 2e-6 measured). */
+ * 0.05 fd_error + 1e-7 |dV| (the noise, 6e-5 m / (2 h p), is 3e-9 of p dV
+ * ~ e V ~ 1e7 m for an elasticity e ~ 1: 1e-7 covers elasticities down
+ * to 0.03; the O(h^4) remainder is ~h^2 fd_error, and 0.05 fd_error allows
+ * the noise inside fd_error). The KKT's own consistency: envelope and
+ * chain rule within 1e-7 relative (they differ by the KKT residual at tol
+ * 1e-11 and the zeroed multipliers, kkt.h). d tf/dp, from the KKT's dz,
+ * against the h/2 re-solves: 1e-4 relative (their (h/2)^2 = 2.5e-7 error
+ * times tf's curvature in p, p^2 |tf''| / |tf'| up to ~100, and the
+ * re-solves' noise on tf, tol / h = 1e-8). */
 static void check_fd(a1_fixture *f, const char *key)
 {
     hgv_error err;
@@ -397,17 +406,20 @@ static void test_a1_fd_heat_limit(void **state)
  * (hgv_entry_sensitivity polishes the optimum to tol 1e-11 first):
  *  - heat limit: dV/dq_max = the sum of the limit's path multipliers
  *    (ocp.h), which nlp.c derives from the same multipliers, while the
- *    envelope differences the bounds of rebuilt transcriptions: 1e-7
- *    relative (1e-9 measured);
+ *    envelope differences the bounds of rebuilt transcriptions, exact for
+ *    bounds linear in p up to the rounding eps / h = 1e-10: 1e-7 relative;
  *  - q = k sqrt(rho / R_n) V^3 <= q_max involves R_n and k only through
  *    q_max sqrt(R_n) / k, so the elasticities obey e(R_n) = e(q_max) / 2
  *    and e(k) = -e(q_max): 1e-7 relative (each is its own RHS through its
- *    own central difference; 1e-8 measured);
+ *    own central difference, truncation and rounding below 1e-9,
+ *    sensitivity.h);
  *  - the polar's L/D scales C_D0 and K by (L/D)_0 / (L/D), so e(L/D) =
- *    -(e(C_D0) + e(K)), by the linearity of the KKT solve: 1e-9 (9e-11);
+ *    -(e(C_D0) + e(K)), by the linearity of the KKT solve, up to the two
+ *    RHS' central differences (1e-10 each, sensitivity.h): 1e-9;
  *  - x(0) is fixed: dV/dV_0 is the bound multiplier of V(0),
  *    -x_bound_mult (natural sign of a maximisation) of the unpolished
- *    solve: 1e-6 (6.5e-8 measured, what the polish moves it). */
+ *    solve: 1e-6 (the polish moves the multipliers by the unpolished
+ *    solve's tol 1e-8 over the objective scale's conditioning, ~1e2). */
 static void test_a1_identities(void **state)
 {
     a1_fixture *f = *state;

@@ -7,14 +7,14 @@
  * Published: final latitude 34.1412 deg at tf = 2008.59 s (no limit),
  * 30.6255 deg at tf = 2198.6 s (q <= 70 BTU/ft^2/s).
  *
- * Tolerances. Measured here, N = 100 -> 200 (Hermite-Simpson):
- *   no limit:   latitude changes by 5e-8 deg, tf by 0.002 s;
- *   heat limit: latitude changes by 5e-5 deg, tf by 0.07 s (the limit is
- *               enforced at the collocation points only, so the heat-limited
- *               arc converges more slowly).
- * Betts' figures are rounded to 5e-5 deg and 0.005 s / 0.05 s. Asserted:
- * latitude within 5e-4 deg and tf within 0.2 s of Betts: the rounding plus
- * the N = 100 discretisation error, with a margin of about 3. */
+ * Tolerances: Betts' printed digits (rounded to 5e-5 deg and 0.005 s /
+ * 0.05 s) plus the N = 100 discretisation error, which the change from N =
+ * 100 to 200 (Hermite-Simpson) estimates by the order: 16/15 of it where
+ * the solution is smooth, 4/3 (second order) on the heat-limited arc,
+ * enforced at the collocation points only. The changes are 5e-8 deg and
+ * 0.002 s without the limit, 5e-5 deg and 0.07 s with it: bounds 1.2e-4
+ * deg and 0.15 s. Asserted: latitude within 5e-4 deg and tf within 0.2 s
+ * of Betts. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -30,10 +30,9 @@
 #define LAT_TOL 5e-4 /* [deg] */
 #define TF_TOL 0.2   /* [s] */
 /* Ipopt iterations from the straight-line guess, over every solve (the
- * files use the default coarse start, mesh.h: 25 intervals, then 100):
- * 52 + 7 and 29 + 10 measured (60 and 43 on N = 100 alone); a peer tool
- * on this machine needed 79 (design.md). Twice that is a regression of the
- * scaling, the guess or the coarse start. */
+ * files use the default coarse start, mesh.h: 25 intervals, then 100): a
+ * peer tool on this machine needed 79 (design.md); twice that is a
+ * regression of the scaling, the guess or the coarse start. */
 #define MAX_ITER 160
 
 static void solve_file_tol(const char *name, double mesh_tolerance, hgv_problem **pp, hgv_entry_solution *s)
@@ -125,7 +124,7 @@ static void test_shuttle_heat_limit(void **state)
  *
  * Betts' own solutions come from his mesh refinement; refined here too, the
  * optimum must match his published digits, not only the N = 100 bands
- * above. Measured (1e-6, from N = 100; passes, intervals, max error, Ipopt
+ * above. Found (1e-6, from N = 100; passes, intervals, max error, Ipopt
  * iterations, latitude, tf):
  *   no limit:   2 passes, 100 -> 205, 8.3e-5 -> 9.8e-7, 60 + 6,
  *               34.141185 deg, 2008.5891 s;
@@ -134,9 +133,8 @@ static void test_shuttle_heat_limit(void **state)
  * Betts: 34.1412 deg, 2008.59 s; 30.6255 deg, 2198.67 s (quoted to 0.01 s
  * in his table, e.g. dymos' test_reentry.py "Expected results from
  * Betts"; 2198.6 is the same figure cut to 0.1 s). Asserted: latitude
- * within 1e-4 deg (no limit) and 5e-5 deg (half a unit of the last
- * published digit, heat limit), tf within 0.01 s of 2008.59 and within
- * 0.05 s of 2198.67. Tighter tolerances settle the heat-limited optimum
+ * within 5e-5 deg (half a unit of the last published digit), tf within
+ * 0.005 s of 2008.59 (the same) and within 0.05 s of 2198.67. Tighter tolerances settle the heat-limited optimum
  * at 30.62547 deg, 2198.659 s (1e-7: 30.625472, 2198.6593; 1e-8:
  * 30.625463, 2198.6591), 0.011 s below Betts' tf: a band of 0.01 s would
  * assert his mesh rather than the problem. */
@@ -167,7 +165,7 @@ static void test_shuttle_refined(void **state)
     hgv_problem *p;
     hgv_entry_solution s;
     solve_file_tol("shuttle-max-crossrange.ini", 1e-6, &p, &s);
-    check_refined(&s, 34.1412, 1e-4, 2008.59, 0.01);
+    check_refined(&s, 34.1412, 5e-5, 2008.59, 0.005);
     hgv_entry_solution_free(&s);
     free(p);
 }
