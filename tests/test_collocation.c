@@ -203,11 +203,12 @@ static void test_brachistochrone_orders(void **state)
     for (int k = 0; k < 3; k++) t[k] = objective_error(&o, HGV_METHOD_TRAPEZOIDAL, 24 << k, T);
     hgv_test_order("trapezoidal 24 -> 48", t[0], t[1], 2, ORDER_MARGIN(24));
     hgv_test_order("trapezoidal 48 -> 96", t[1], t[2], 2, ORDER_MARGIN(48));
-    /* The two methods agree as N grows: their gap shrinks like the
-     * trapezoidal error (x4 per doubling, at least x3). */
+    /* The two methods agree as N grows: their gap is the trapezoidal error
+     * (HS's is 1e-4 of it), 16 over two doublings, 24 -> 96, within
+     * (1 + c h / 2)(1 + c h / 4) - 1 = 3 |c| h / 4 = 0.125 (|c| <= 4, as above). */
     double g24 = fabs(objective_error(&o, HGV_METHOD_HERMITE_SIMPSON, 24, T) - t[0]);
     double g96 = fabs(objective_error(&o, HGV_METHOD_HERMITE_SIMPSON, 96, T) - t[2]);
-    assert_true(g96 < g24 / 9.0);
+    hgv_test_order("|HS - trapezoidal| 24 -> 96", g24, g96, 4, 3.0 / 24);
     /* HS-mean ties the midpoint control to the node mean. The optimal
      * control theta = w t / 2 is linear, so the mean is its midpoint value
      * and HS-mean keeps HS's fourth order here. */

@@ -341,10 +341,10 @@ static void test_trapezoidal_hs_agree(void **state)
 }
 
 /* The recheck error falls as N grows: Hermite-Simpson's state error is
- * O(h^4) on smooth arcs, 16 per doubling asymptotically. Asserted: >= 16/1.5
- * from N = 50 to 100 (the margin: the error is the largest of three
- * normalised components, and which one leads changes the constant), >= 4
- * from the coarse N = 25 (at least second order there). The status is the
+ * O(h^4) on smooth arcs, 16 per doubling asymptotically. Asserted: 16 from
+ * N = 50 to 100 within the next term's margin 10 / N = 0.2 (as for the
+ * trapezoidal gap above), >= 4 from the coarse N = 25 (pre-asymptotic:
+ * at least second order there). The status is the
  * recheck's decision on the error it reports: HGV_OK exactly when e <= the
  * file's recheck_tolerance. */
 static void test_recheck_falls(void **state)
@@ -364,7 +364,8 @@ static void test_recheck_falls(void **state)
                       s.recheck.altitude_error, s.recheck.velocity_error);
         assert_int_equal(st, e <= p->recheck_tolerance ? HGV_OK : HGV_ERR_RECHECK);
         assert_int_equal(s.recheck.passed, st == HGV_OK);
-        if (i > 0) assert_true(prev / e >= (i == 2 ? 16.0 / 1.5 : 4.0));
+        if (i == 2) hgv_test_order("recheck error 50 -> 100", prev, e, 4, 10.0 / n[1]);
+        else if (i == 1) assert_true(prev / e >= 4.0);
         if (n[i] == 100) assert_int_equal(st, HGV_OK); /* the file's own N passes its recheck */
         prev = e;
         hgv_entry_solution_free(&s);
