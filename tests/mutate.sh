@@ -220,13 +220,18 @@ mkdir -p "$tree" "$build"
 # Files a mutant touches: newer than any object a previous run left.
 table | cut -f2 | sort -u | while read -r f; do touch "$tree/$f"; done
 
+configured=0
 build() { # $1: the tests to build for (their programs; the command for e2e_*)
     local targets=""
     for t in ${1:-}; do
         case $t in e2e_*) targets="$targets hgvopt_cli" ;; *) targets="$targets $t" ;; esac
     done
-    cmake -S "$tree" -B "$build" -DCMAKE_BUILD_TYPE=Release >"$log" 2>&1 &&
-        cmake --build "$build" -j"$jobs" ${targets:+--target $targets} >>"$log" 2>&1
+    : >"$log"
+    if [ $configured = 0 ]; then # once per run: a mutant changes no CMakeLists.txt
+        cmake -S "$tree" -B "$build" -DCMAKE_BUILD_TYPE=Release >>"$log" 2>&1 || return
+        configured=1
+    fi
+    cmake --build "$build" -j"$jobs" ${targets:+--target $targets} >>"$log" 2>&1
 }
 run_tests() { # $1: blank-separated test names
     local re="^($(echo "$1" | tr ' ' '|'))\$"

@@ -17,18 +17,6 @@
 #include "test_helpers.h"
 
 #define DEG (M_PI / 180.0)
-#define PROBLEMS HGV_SOURCE_DIR "/problems/"
-
-static hgv_problem *load(const char *name)
-{
-    hgv_problem *p = malloc(sizeof *p);
-    hgv_error err;
-    char path[512];
-    snprintf(path, sizeof path, PROBLEMS "%s", name);
-    assert_non_null(p);
-    if (hgv_problem_read(path, p, &err) != HGV_OK) fail_msg("%s: %s", path, err.message);
-    return p;
-}
 
 /* Solve p with the given method and N (recheck optional); returns the status. */
 static hgv_status solve(const hgv_problem *p, hgv_method m, int n, int recheck, hgv_entry_solution *s)
@@ -53,7 +41,7 @@ static hgv_status solve(const hgv_problem *p, hgv_method m, int n, int recheck, 
 static void test_setup(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-max-range.ini");
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_entry e;
     hgv_ocp o;
     hgv_error err;
@@ -88,13 +76,13 @@ static void test_setup(void **state)
 static void test_setup_errors(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-heuristics.ini");
+    hgv_problem *p = hgv_test_problem("hgv-a1-heuristics.ini");
     hgv_entry e;
     hgv_ocp o;
     hgv_error err;
     assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, &e, &o, &err), HGV_ERR_INPUT);
     free(p);
-    p = load("hgv-a1-max-range.ini");
+    p = hgv_test_problem("hgv-a1-max-range.ini");
     p->x0[HGV_X_GAMMA] = -89.5 * DEG; /* beyond |gamma| <= 89 deg */
     assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, &e, &o, &err), HGV_ERR_INPUT);
     assert_non_null(strstr(err.message, "flight-path angle"));
@@ -219,14 +207,14 @@ static void check_derivatives(hgv_problem *p)
 static void test_derivatives(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-max-range.ini"); /* 3 path limits, downrange Mayer term */
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini"); /* 3 path limits, downrange Mayer term */
     check_derivatives(p);
     p->objective = HGV_OBJ_MAX_CROSSRANGE;
     check_derivatives(p);
     p->objective = HGV_OBJ_MIN_HEAT_LOAD; /* Lagrange term q */
     check_derivatives(p);
     free(p);
-    p = load("shuttle-max-crossrange-heat.ini"); /* alpha aero, Betts' heating */
+    p = hgv_test_problem("shuttle-max-crossrange-heat.ini"); /* alpha aero, Betts' heating */
     check_derivatives(p);
     free(p);
 }
@@ -240,7 +228,7 @@ static void test_derivatives(void **state)
 static void test_guess_straight_line(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-max-range.ini");
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_entry e;
     hgv_ocp o;
     hgv_error err;
@@ -273,7 +261,7 @@ static void test_guess_straight_line(void **state)
 static void test_guess_law(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-max-range.ini");
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_entry e;
     hgv_ocp o;
     hgv_error err;
@@ -320,7 +308,7 @@ static void test_guess_law(void **state)
 static void test_trapezoidal_hs_agree(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-max-range.ini");
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     const int n[] = {25, 50, 100, 200};
     double gap[4], dhs[4];
     for (int i = 0; i < 4; i++) {
@@ -350,7 +338,7 @@ static void test_trapezoidal_hs_agree(void **state)
 static void test_recheck_falls(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-max-range.ini");
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     const int n[] = {25, 50, 100};
     double prev = INFINITY;
     for (int i = 0; i < 3; i++) {
@@ -407,7 +395,7 @@ static void test_path_limits(void **state)
     const char *files[] = {"hgv-a1-max-range.ini", "hgv-a1-max-crossrange.ini"};
     const double tight[] = {1.5e6, 2.5e6};
     for (int i = 0; i < 2; i++) {
-        hgv_problem *p = load(files[i]);
+        hgv_problem *p = hgv_test_problem(files[i]);
         check_limits(p, 0);
         p->limit[HGV_P_HEAT] = tight[i];
         check_limits(p, 1);
@@ -447,7 +435,7 @@ static double heat_load(const hgv_entry_solution *s)
 static void test_objectives(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-max-range.ini");
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     p->bank_min = p->bank_max = 0.0;
     p->xf[HGV_X_V].hi = INFINITY;
     p->coarse_intervals = 0;
@@ -489,7 +477,7 @@ static void test_objectives(void **state)
 static void test_out_of_memory(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-max-range.ini");
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_entry_options o;
     hgv_entry_options_default(p, &o);
     o.intervals = 4;

@@ -18,17 +18,8 @@
 
 #include "hgvopt/hgvopt.h"
 #include "hgvopt/study.h"
+#include "test_helpers.h"
 
-#define PROBLEM HGV_SOURCE_DIR "/problems/hgv-a1-max-range.ini"
-
-static hgv_problem *read_problem(void)
-{
-    hgv_problem *p = malloc(sizeof *p);
-    hgv_error err;
-    assert_non_null(p);
-    assert_int_equal(hgv_problem_read(PROBLEM, p, &err), HGV_OK);
-    return p;
-}
 
 static hgv_sweep_axis axis(const char *key, double from, double to, int steps)
 {
@@ -62,7 +53,7 @@ static void remove_tree(const char *d)
 static void test_shards_cover_whole_chains(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem();
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_sweep_axis ax[2] = {axis("vehicle.mass", 1400, 1700, 4), axis("limits.heat_flux", 2e6, 6e6, 5)};
     hgv_study s;
     hgv_error err;
@@ -94,7 +85,7 @@ static void test_shards_cover_whole_chains(void **state)
 static void test_hash_follows_the_chain(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem();
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_sweep_axis ax = axis("limits.heat_flux", 2e6, 6e6, 6);
     hgv_study s;
     hgv_error err;
@@ -120,7 +111,7 @@ static void test_hash_follows_the_chain(void **state)
 static void test_manifest_round_trip(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem();
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_study s, t;
     hgv_error err;
     hgv_sweep_axis ax = axis("final.altitude", 24e3, 26e3, 3);
@@ -167,7 +158,7 @@ static void flights_study(hgv_study *s, const hgv_problem *p)
 static void test_run_resume_and_jobs(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem();
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_study s, t1, t2;
     flights_study(&s, p);
     char *d1 = temp_dir(), *d2 = temp_dir();
@@ -213,7 +204,7 @@ static void test_run_resume_and_jobs(void **state)
 static void test_footprint_symmetry(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem();
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_error err;
     assert_true(hgv_footprint_symmetric(p)); /* equator, due east, bank -90..90 deg, free latitude */
     hgv_problem q = *p;
@@ -231,7 +222,7 @@ static void test_footprint_symmetry(void **state)
 static void test_footprint_polygon_of_a_disc(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem();
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_study s;
     hgv_error err;
     int n = 7;
@@ -290,7 +281,7 @@ static hgv_study_record *quadratic_records(const hgv_study *s, double mult_facto
 static void test_sweep_slopes_against_a_quadratic(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem();
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_sweep_axis ax = axis("limits.heat_flux", 1e6, 3e6, 5);
     hgv_study s;
     hgv_error err;
@@ -330,7 +321,7 @@ static void test_sweep_slopes_against_a_quadratic(void **state)
 static void test_warm_start_reaches_the_cold_optimum(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem();
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_error err;
     hgv_entry_options o;
     hgv_entry_solution a, cold, warm;
