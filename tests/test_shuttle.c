@@ -13,7 +13,7 @@
  * the solution is smooth, 4/3 (second order) on the heat-limited arc,
  * enforced at the collocation points only. The changes are 5e-8 deg and
  * 0.002 s without the limit, 5e-5 deg and 0.07 s with it: bounds 1.2e-4
- * deg and 0.15 s. Asserted: latitude within 5e-4 deg and tf within 0.2 s
+ * deg and 0.15 s. Asserted: latitude within 2e-4 deg and tf within 0.2 s
  * of Betts. */
 #include <math.h>
 #include <setjmp.h>
@@ -27,7 +27,7 @@
 
 #define DEG (180.0 / M_PI)
 #define FT 0.3048
-#define LAT_TOL 5e-4 /* [deg] */
+#define LAT_TOL 2e-4 /* [deg] */
 #define TF_TOL 0.2   /* [s] */
 /* Ipopt iterations from the straight-line guess, over every solve (the
  * files use the default coarse start, mesh.h: 25 intervals, then 100): a
