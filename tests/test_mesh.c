@@ -203,6 +203,32 @@ static void test_refine(void **state)
     assert_int_equal(n, 4);
 }
 
+/* The kappa = 1/4 aim (mesh.h): an error 5e-6 against tol 1e-6 asks for
+ * ceil((20)^(1/3)) = 3 trapezoidal pieces (ceil(5^(1/3)) = 2 without it),
+ * 1e-5 for ceil(40^(1/4)) = 3 Hermite-Simpson pieces (2 without). */
+static void test_refine_kappa(void **state)
+{
+    (void)state;
+    double tau[9] = {0.0, 0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 1.0}, e[4] = {5e-6, 1e-9, 1e-9, 1e-9}, *m;
+    hgv_colloc_result r;
+    memset(&r, 0, sizeof r);
+    r.method = HGV_METHOD_TRAPEZOIDAL, r.intervals = 4, r.npoints = 5;
+    double tt[5] = {0.0, 0.25, 0.5, 0.75, 1.0};
+    r.tau = tt;
+    int n;
+    hgv_error err;
+    assert_int_equal(hgv_mesh_refine(&r, e, 1e-6, 2000, &m, &n, &err), HGV_OK);
+    assert_int_equal(n, 6);
+    assert_true(fabs(m[1] - 0.25 / 3.0) < 1e-15 && fabs(m[2] - 0.5 / 3.0) < 1e-15 && m[3] == 0.25);
+    hgv_free(m);
+    r.method = HGV_METHOD_HERMITE_SIMPSON, r.npoints = 9, r.tau = tau; /* nodes at even points */
+    e[0] = 1e-5;
+    assert_int_equal(hgv_mesh_refine(&r, e, 1e-6, 2000, &m, &n, &err), HGV_OK);
+    assert_int_equal(n, 6);
+    assert_true(fabs(m[1] - 0.25 / 3.0) < 1e-15 && m[3] == 0.25);
+    hgv_free(m);
+}
+
 /* ---- the loop ----------------------------------------------------------------------------- */
 
 static hgv_status refine(const hgv_ocp *o, hgv_method m, int N, double tol, int passes, int max_n,
@@ -541,6 +567,7 @@ int main(void)
         cmocka_unit_test(test_estimate_tracks_true_error),
         cmocka_unit_test(test_interpolate),
         cmocka_unit_test(test_refine),
+        cmocka_unit_test(test_refine_kappa),
         cmocka_unit_test(test_refine_brachistochrone),
         cmocka_unit_test(test_refine_bryson_denham),
         cmocka_unit_test(test_refine_limits),

@@ -312,6 +312,36 @@ static void test_sweep_slopes_against_a_quadratic(void **state)
     free(p);
 }
 
+/* The FD error estimate by hand: for O(v) = c v^3 + b v the central
+ * difference over +-h errs by exactly c h^2 and over +-2h by 4 c h^2, so
+ * Richardson's |D_h - D_2h| / 3 is c h^2 = 0.025 (h = 5e5 W/m2, c = 1e-13) at
+ * the middle point, plus the objectives' noise 1e-8 (|O_-| + |O_+|) / 2h =
+ * 2.8e-8 (1.1e-6 of it): 2e-6 relative. */
+static void test_sweep_fd_error_on_a_cubic(void **state)
+{
+    (void)state;
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
+    hgv_sweep_axis ax = axis("limits.heat_flux", 1e6, 3e6, 5);
+    hgv_study s;
+    hgv_error err;
+    assert_int_equal(hgv_sweep_build(&s, p, &ax, 1, 0, &err), HGV_OK);
+    const double c = 1e-13, b = 0.7, h = 5e5;
+    hgv_study_record *recs = quadratic_records(&s, 1.0);
+    for (int i = 0; i < s.npoints; i++) {
+        double v = s.points[i].ov[0].value;
+        recs[i].objective_value = c * v * v * v + b * v;
+        recs[i].c[HGV_P_HEAT].dJ_dlimit = -(3 * c * v * v + b);
+    }
+    hgv_sweep_slope sl[5];
+    assert_int_equal(hgv_sweep_slopes(&s, recs, sl, &err), HGV_OK);
+    double v = s.points[2].ov[0].value, exact = 3 * c * v * v + b;
+    hgv_test_close("central difference", sl[2].fd - exact, c * h * h, 1e-9, 0.0);
+    hgv_test_close("Richardson's estimate", sl[2].fd_error, c * h * h, 2e-6, 0.0);
+    free(recs);
+    hgv_study_free(&s);
+    free(p);
+}
+
 /* ---- warm start (entry.h) ------------------------------------------------------------------- */
 
 /* Re-solving from the solution of a nearby problem (heat-flux limit 1.80
@@ -353,6 +383,7 @@ int main(void)
         cmocka_unit_test(test_footprint_symmetry),
         cmocka_unit_test(test_footprint_polygon_of_a_disc),
         cmocka_unit_test(test_sweep_slopes_against_a_quadratic),
+        cmocka_unit_test(test_sweep_fd_error_on_a_cubic),
         cmocka_unit_test(test_warm_start_reaches_the_cold_optimum),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
