@@ -49,8 +49,8 @@ mutants() {
 - SCALE(SQRT(ADD(SQ(lm), SQ(dm))), 1.0 / HGV_G0)
 + SCALE(SQRT(SQ(lm)), 1.0 / HGV_G0)
 @ model-sutton-graves-power | src/model/model_eqs.h | test_hand_values test_model
-- return SCALE(MUL(s, POWC(v, 3.0)), h->k);
-+ return SCALE(MUL(s, POWC(v, 2.9)), h->k);
+- return SCALE(MUL(s, POWC(v, h->velocity_exponent)), h->k);
++ return SCALE(MUL(s, POWC(v, 0.97 * h->velocity_exponent)), h->k);
 @ model-polar-linear | src/model/model_eqs.h | test_hand_values test_model
 - ADDC(SCALE(SQ(u), a->k), a->cd0)
 + ADDC(SCALE(u, a->k), a->cd0)
@@ -120,6 +120,18 @@ mutants() {
 @ kkt-rhs-sign | src/core/kkt.c | test_sensitivity
 - if (k->fidx[i] >= 0) k->b[k->fidx[i]] = -k->dgl[i];
 + if (k->fidx[i] >= 0) k->b[k->fidx[i]] = k->dgl[i];
+@ kkt-assembly-no-transpose | src/core/kkt.c | test_kkt_values test_sensitivity
+- add_triplet(k, col, k->nfree + r, k->nnz_hess + e);
++ (void)0;
+@ sens-json-chain | src/entry/sensitivity_report.c | test_kkt_values
+- json_object_set_new(o, "dV_dp_chain", num(sp->dV_chain));
++ json_object_set_new(o, "dV_dp_chain", num(sp->dV));
+@ sens-table-fd-half | src/entry/sensitivity_report.c | test_kkt_values
+- cell(f, sp->has_fd, sp->fd_dV_half);
++ cell(f, sp->has_fd, sp->fd_dV);
+@ sens-trajectory-gamma-deg | src/entry/sensitivity_report.c | test_kkt_values
+- {1.0, DEG, DEG, 1.0, DEG, DEG}
++ {1.0, DEG, DEG, 1.0, 1.0, DEG}
 @ units-foot | src/problem/units.c | test_problem
 - #define FT 0.3048          /* m */
 + #define FT 0.3047          /* m */
@@ -135,6 +147,12 @@ mutants() {
 @ sweep-chain-start | src/study/sweep.c | test_study
 - pt.chain_start = chain > 0 ? k_in % chain == 0 : k_in == 0;
 + pt.chain_start = k_in == 0;
+@ study-hash-chain | src/study/study.c | test_study
+- while (first > 0 && !s->points[first].chain_start)
++ while (0 && !s->points[first].chain_start)
+@ study-run-chain-split | src/study/study_run.c | test_chains test_study
+- while (j < end && !w->s->points[j].chain_start)
++ while (0 && !w->s->points[j].chain_start)
 @ sweep-axis-value | src/study/sweep.c | test_study
 - return a->from + (a->to - a->from) * k / (a->steps - 1);
 + return a->from + (a->to - a->from) * k / a->steps;
@@ -202,13 +220,18 @@ mkdir -p "$tree" "$build"
 # Files a mutant touches: newer than any object a previous run left.
 table | cut -f2 | sort -u | while read -r f; do touch "$tree/$f"; done
 
-build() { # $1: the tests to build for (their programs; the command for e2e_*), default all
+configured=0
+build() { # $1: the tests to build for (their programs; the command for e2e_*)
     local targets=""
     for t in ${1:-}; do
         case $t in e2e_*) targets="$targets hgvopt_cli" ;; *) targets="$targets $t" ;; esac
     done
-    cmake -S "$tree" -B "$build" -DCMAKE_BUILD_TYPE=Release >"$log" 2>&1 &&
-        cmake --build "$build" -j"$jobs" ${targets:+--target $targets} >>"$log" 2>&1
+    : >"$log"
+    if [ $configured = 0 ]; then # once per run: a mutant changes no CMakeLists.txt
+        cmake -S "$tree" -B "$build" -DCMAKE_BUILD_TYPE=Release >>"$log" 2>&1 || return
+        configured=1
+    fi
+    cmake --build "$build" -j"$jobs" ${targets:+--target $targets} >>"$log" 2>&1
 }
 run_tests() { # $1: blank-separated test names
     local re="^($(echo "$1" | tr ' ' '|'))\$"
@@ -217,7 +240,7 @@ run_tests() { # $1: blank-separated test names
 
 start=$(date +%s)
 all_tests=$(table | awk -F'\t' -v s="$select" '$1 ~ s {print $3}' | tr ' ' '\n' | sort -u | tr '\n' ' ')
-if ! build; then
+if ! build "$all_tests"; then
     echo "the unmutated tree does not build:"; tail -20 "$log"; exit 2
 fi
 if ! run_tests "${all_tests% }"; then
@@ -252,6 +275,6 @@ while IFS=$'\t' read -r id file tests from to <&3; do
     cat "$work/orig" >"$tree/$file" # new mtime: rebuilt by the next build
     printf '%-9s %-32s %-28s %4d s  %s\n' "$result" "$id" "$file" $(($(date +%s) - t0)) "$detail"
 done 3< <(table)
-build >/dev/null # leave the scratch build unmutated
+build "$all_tests" >/dev/null # leave the scratch build unmutated
 echo "mutants $total: killed $killed, survived $survived, stale $stale, unbuilt $unbuilt; $(($(date +%s) - start)) s"
 [ $killed = $total ] && [ $stale = 0 ]

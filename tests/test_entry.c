@@ -14,20 +14,9 @@
 
 #include "base/alloc.h" /* private: the fault injector */
 #include "hgvopt/hgvopt.h"
+#include "test_helpers.h"
 
 #define DEG (M_PI / 180.0)
-#define PROBLEMS HGV_SOURCE_DIR "/problems/"
-
-static hgv_problem *load(const char *name)
-{
-    hgv_problem *p = malloc(sizeof *p);
-    hgv_error err;
-    char path[512];
-    snprintf(path, sizeof path, PROBLEMS "%s", name);
-    assert_non_null(p);
-    if (hgv_problem_read(path, p, &err) != HGV_OK) fail_msg("%s: %s", path, err.message);
-    return p;
-}
 
 /* Solve p with the given method and N (recheck optional); returns the status. */
 static hgv_status solve(const hgv_problem *p, hgv_method m, int n, int recheck, hgv_entry_solution *s)
@@ -52,7 +41,7 @@ static hgv_status solve(const hgv_problem *p, hgv_method m, int n, int recheck, 
 static void test_setup(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-max-range.ini");
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_entry e;
     hgv_ocp o;
     hgv_error err;
@@ -87,13 +76,13 @@ static void test_setup(void **state)
 static void test_setup_errors(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-heuristics.ini");
+    hgv_problem *p = hgv_test_problem("hgv-a1-heuristics.ini");
     hgv_entry e;
     hgv_ocp o;
     hgv_error err;
     assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, &e, &o, &err), HGV_ERR_INPUT);
     free(p);
-    p = load("hgv-a1-max-range.ini");
+    p = hgv_test_problem("hgv-a1-max-range.ini");
     p->x0[HGV_X_GAMMA] = -89.5 * DEG; /* beyond |gamma| <= 89 deg */
     assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, &e, &o, &err), HGV_ERR_INPUT);
     assert_non_null(strstr(err.message, "flight-path angle"));
@@ -218,14 +207,14 @@ static void check_derivatives(hgv_problem *p)
 static void test_derivatives(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-max-range.ini"); /* 3 path limits, downrange Mayer term */
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini"); /* 3 path limits, downrange Mayer term */
     check_derivatives(p);
     p->objective = HGV_OBJ_MAX_CROSSRANGE;
     check_derivatives(p);
     p->objective = HGV_OBJ_MIN_HEAT_LOAD; /* Lagrange term q */
     check_derivatives(p);
     free(p);
-    p = load("shuttle-max-crossrange-heat.ini"); /* alpha aero, Betts' heating */
+    p = hgv_test_problem("shuttle-max-crossrange-heat.ini"); /* alpha aero, Betts' heating */
     check_derivatives(p);
     free(p);
 }
@@ -239,7 +228,7 @@ static void test_derivatives(void **state)
 static void test_guess_straight_line(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-max-range.ini");
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_entry e;
     hgv_ocp o;
     hgv_error err;
@@ -272,7 +261,7 @@ static void test_guess_straight_line(void **state)
 static void test_guess_law(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-max-range.ini");
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_entry e;
     hgv_ocp o;
     hgv_error err;
@@ -309,15 +298,17 @@ static void test_guess_law(void **state)
 /* HGV-A1 maximum downrange: the trapezoidal (second-order) and
  * Hermite-Simpson (fourth-order) optima approach each other as N doubles;
  * the gap |D_trap - D_HS| / D_HS is the trapezoidal error, which falls by
- * 4 per doubling asymptotically. Asserted: >= 3.5 from N = 100 to 200 (the
- * O(h^3) remainder, measured gaps 8.8e-4 -> 2.2e-4), >= 2 on the coarser
+ * 4 per doubling asymptotically. Asserted: 4 from N = 100 to 200 within the
+ * next term's margin |c| h / 2 (hgv_test_order), |c| ~ 2 tf / T = 20 for
+ * the pull-out and phugoid time T ~ 200 s of a tf ~ 2000 s flight: 10 / N
+ * = 0.1; >= 2 on the coarser
  * pre-asymptotic pairs (25 -> 50 -> 100, where constrained-arc junctions
  * move with the mesh); and HS's own change from N = 100 to 200 below the
  * trapezoidal gap at 200 (a fourth-order error under a second-order one). */
 static void test_trapezoidal_hs_agree(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-max-range.ini");
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     const int n[] = {25, 50, 100, 200};
     double gap[4], dhs[4];
     for (int i = 0; i < 4; i++) {
@@ -330,23 +321,24 @@ static void test_trapezoidal_hs_agree(void **state)
         gap[i] = fabs(s.downrange - dhs[i]) / dhs[i];
         hgv_entry_solution_free(&s);
         print_message("  N = %3d: HS %.1f m, |trap - HS| / HS = %.3g\n", n[i], dhs[i], gap[i]);
-        if (i > 0) assert_true(gap[i - 1] / gap[i] >= (i == 3 ? 3.5 : 2.0));
+        if (i == 3) hgv_test_order("|trap - HS| 100 -> 200", gap[2], gap[3], 2, 10.0 / n[2]);
+        else if (i > 0) assert_true(gap[i - 1] / gap[i] >= 2.0);
     }
     assert_true(fabs(dhs[2] - dhs[3]) < gap[3] * dhs[3]);
     free(p);
 }
 
 /* The recheck error falls as N grows: Hermite-Simpson's state error is
- * O(h^4) on smooth arcs, 16 per doubling asymptotically. Asserted: >= 16/1.5
- * from N = 50 to 100 (the margin: the error is the largest of three
- * normalised components, and which one leads changes the constant), >= 4
- * from the coarse N = 25 (at least second order there). The status is the
+ * O(h^4) on smooth arcs, 16 per doubling asymptotically. Asserted: 16 from
+ * N = 50 to 100 within the next term's margin 10 / N = 0.2 (as for the
+ * trapezoidal gap above), >= 4 from the coarse N = 25 (pre-asymptotic:
+ * at least second order there). The status is the
  * recheck's decision on the error it reports: HGV_OK exactly when e <= the
  * file's recheck_tolerance. */
 static void test_recheck_falls(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-max-range.ini");
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     const int n[] = {25, 50, 100};
     double prev = INFINITY;
     for (int i = 0; i < 3; i++) {
@@ -360,7 +352,8 @@ static void test_recheck_falls(void **state)
                       s.recheck.altitude_error, s.recheck.velocity_error);
         assert_int_equal(st, e <= p->recheck_tolerance ? HGV_OK : HGV_ERR_RECHECK);
         assert_int_equal(s.recheck.passed, st == HGV_OK);
-        if (i > 0) assert_true(prev / e >= (i == 2 ? 16.0 / 1.5 : 4.0));
+        if (i == 2) hgv_test_order("recheck error 50 -> 100", prev, e, 4, 10.0 / n[1]);
+        else if (i == 1) assert_true(prev / e >= 4.0);
         if (n[i] == 100) assert_int_equal(st, HGV_OK); /* the file's own N passes its recheck */
         prev = e;
         hgv_entry_solution_free(&s);
@@ -402,7 +395,7 @@ static void test_path_limits(void **state)
     const char *files[] = {"hgv-a1-max-range.ini", "hgv-a1-max-crossrange.ini"};
     const double tight[] = {1.5e6, 2.5e6};
     for (int i = 0; i < 2; i++) {
-        hgv_problem *p = load(files[i]);
+        hgv_problem *p = hgv_test_problem(files[i]);
         check_limits(p, 0);
         p->limit[HGV_P_HEAT] = tight[i];
         check_limits(p, 1);
@@ -434,7 +427,7 @@ static double heat_load(const hgv_entry_solution *s)
  * bank free the heat-load and time objectives have mirror-image optima
  * (bank +-sigma) and Ipopt needs ten times the iterations. Without the
  * coarse start (mesh.h): these planar variants are multimodal, and which
- * local optimum Ipopt reaches depends on where it starts. Measured, tf of
+ * local optimum Ipopt reaches depends on where it starts. Found, tf of
  * max-time / heat load of min-heat-load: from the straight line on N = 50
  * 2030.5 s / 6.34e8 J/m2; from 25 coarse intervals 1991.5 s (a local
  * optimum below max-downrange's 2026.7 s, which this test would reject)
@@ -442,7 +435,7 @@ static double heat_load(const hgv_entry_solution *s)
 static void test_objectives(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-max-range.ini");
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     p->bank_min = p->bank_max = 0.0;
     p->xf[HGV_X_V].hi = INFINITY;
     p->coarse_intervals = 0;
@@ -484,7 +477,7 @@ static void test_objectives(void **state)
 static void test_out_of_memory(void **state)
 {
     (void)state;
-    hgv_problem *p = load("hgv-a1-max-range.ini");
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_entry_options o;
     hgv_entry_options_default(p, &o);
     o.intervals = 4;

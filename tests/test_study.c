@@ -18,17 +18,8 @@
 
 #include "hgvopt/hgvopt.h"
 #include "hgvopt/study.h"
+#include "test_helpers.h"
 
-#define PROBLEM HGV_SOURCE_DIR "/problems/hgv-a1-max-range.ini"
-
-static hgv_problem *read_problem(void)
-{
-    hgv_problem *p = malloc(sizeof *p);
-    hgv_error err;
-    assert_non_null(p);
-    assert_int_equal(hgv_problem_read(PROBLEM, p, &err), HGV_OK);
-    return p;
-}
 
 static hgv_sweep_axis axis(const char *key, double from, double to, int steps)
 {
@@ -62,7 +53,7 @@ static void remove_tree(const char *d)
 static void test_shards_cover_whole_chains(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem();
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_sweep_axis ax[2] = {axis("vehicle.mass", 1400, 1700, 4), axis("limits.heat_flux", 2e6, 6e6, 5)};
     hgv_study s;
     hgv_error err;
@@ -94,7 +85,7 @@ static void test_shards_cover_whole_chains(void **state)
 static void test_hash_follows_the_chain(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem();
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_sweep_axis ax = axis("limits.heat_flux", 2e6, 6e6, 6);
     hgv_study s;
     hgv_error err;
@@ -120,7 +111,7 @@ static void test_hash_follows_the_chain(void **state)
 static void test_manifest_round_trip(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem();
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_study s, t;
     hgv_error err;
     hgv_sweep_axis ax = axis("final.altitude", 24e3, 26e3, 3);
@@ -167,7 +158,7 @@ static void flights_study(hgv_study *s, const hgv_problem *p)
 static void test_run_resume_and_jobs(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem();
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_study s, t1, t2;
     flights_study(&s, p);
     char *d1 = temp_dir(), *d2 = temp_dir();
@@ -213,7 +204,7 @@ static void test_run_resume_and_jobs(void **state)
 static void test_footprint_symmetry(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem();
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_error err;
     assert_true(hgv_footprint_symmetric(p)); /* equator, due east, bank -90..90 deg, free latitude */
     hgv_problem q = *p;
@@ -231,7 +222,7 @@ static void test_footprint_symmetry(void **state)
 static void test_footprint_polygon_of_a_disc(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem();
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_study s;
     hgv_error err;
     int n = 7;
@@ -290,7 +281,7 @@ static hgv_study_record *quadratic_records(const hgv_study *s, double mult_facto
 static void test_sweep_slopes_against_a_quadratic(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem();
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_sweep_axis ax = axis("limits.heat_flux", 1e6, 3e6, 5);
     hgv_study s;
     hgv_error err;
@@ -321,6 +312,36 @@ static void test_sweep_slopes_against_a_quadratic(void **state)
     free(p);
 }
 
+/* The FD error estimate by hand: for O(v) = c v^3 + b v the central
+ * difference over +-h errs by exactly c h^2 and over +-2h by 4 c h^2, so
+ * Richardson's |D_h - D_2h| / 3 is c h^2 = 0.025 (h = 5e5 W/m2, c = 1e-13) at
+ * the middle point, plus the objectives' noise 1e-8 (|O_-| + |O_+|) / 2h =
+ * 2.8e-8 (1.1e-6 of it): 2e-6 relative. */
+static void test_sweep_fd_error_on_a_cubic(void **state)
+{
+    (void)state;
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
+    hgv_sweep_axis ax = axis("limits.heat_flux", 1e6, 3e6, 5);
+    hgv_study s;
+    hgv_error err;
+    assert_int_equal(hgv_sweep_build(&s, p, &ax, 1, 0, &err), HGV_OK);
+    const double c = 1e-13, b = 0.7, h = 5e5;
+    hgv_study_record *recs = quadratic_records(&s, 1.0);
+    for (int i = 0; i < s.npoints; i++) {
+        double v = s.points[i].ov[0].value;
+        recs[i].objective_value = c * v * v * v + b * v;
+        recs[i].c[HGV_P_HEAT].dJ_dlimit = -(3 * c * v * v + b);
+    }
+    hgv_sweep_slope sl[5];
+    assert_int_equal(hgv_sweep_slopes(&s, recs, sl, &err), HGV_OK);
+    double v = s.points[2].ov[0].value, exact = 3 * c * v * v + b;
+    hgv_test_close("central difference", sl[2].fd - exact, c * h * h, 1e-9, 0.0);
+    hgv_test_close("Richardson's estimate", sl[2].fd_error, c * h * h, 2e-6, 0.0);
+    free(recs);
+    hgv_study_free(&s);
+    free(p);
+}
+
 /* ---- warm start (entry.h) ------------------------------------------------------------------- */
 
 /* Re-solving from the solution of a nearby problem (heat-flux limit 1.80
@@ -330,7 +351,7 @@ static void test_sweep_slopes_against_a_quadratic(void **state)
 static void test_warm_start_reaches_the_cold_optimum(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem();
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_error err;
     hgv_entry_options o;
     hgv_entry_solution a, cold, warm;
@@ -362,6 +383,7 @@ int main(void)
         cmocka_unit_test(test_footprint_symmetry),
         cmocka_unit_test(test_footprint_polygon_of_a_disc),
         cmocka_unit_test(test_sweep_slopes_against_a_quadratic),
+        cmocka_unit_test(test_sweep_fd_error_on_a_cubic),
         cmocka_unit_test(test_warm_start_reaches_the_cold_optimum),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
