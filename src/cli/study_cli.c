@@ -1,6 +1,7 @@
 /* The study commands' common options, progress line, run and outputs
  * (study_cli.h). */
 #include "study_cli.h"
+#include "base/clock.h"
 #include "hgvopt/laws.h"
 
 #include <math.h>
@@ -136,18 +137,11 @@ typedef struct {
     int kept_total;
 } progress;
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* One line per point: "[k/n] point i: status, objective, iterations, time". */
 static void on_event(void *ctx, const hgv_study_event *ev)
 {
     progress *p = ctx;
-    double el = now_s() - p->t0;
+    double el = hgv_clock_s() - p->t0;
     p->kept_total += ev->kept;
     int solved = ev->finished - p->kept_total;
     double eta = solved > 0 ? el / solved * (ev->total - ev->finished) : NAN;
@@ -188,7 +182,7 @@ int hgv_study_cli_run(const hgv_study_cli *a, const hgv_study *s, const hgv_prob
     o.shard = a->shard, o.nshards = a->nshards;
     o.stop_after = hgv_study_cli_stop_after();
     o.write_trajectories = a->trajectories;
-    progress pr = {a->cmd, isatty(fileno(stderr)), 0, now_s(), 0};
+    progress pr = {a->cmd, isatty(fileno(stderr)), 0, hgv_clock_s(), 0};
     if (!a->quiet) o.progress = on_event, o.progress_ctx = &pr;
     hgv_study_stats st;
     hgv_error err;

@@ -15,6 +15,7 @@
  * index of the Hessian / Jacobian entry each one copies; the CSC values are
  * refilled through UMFPACK's triplet-to-column map. */
 #include "base/alloc.h"
+#include "base/clock.h"
 #include "core/colloc_impl.h"
 #include "hgvopt/kkt.h"
 
@@ -51,13 +52,6 @@ struct hgv_kkt {
     double *dres, *dzb, *dgl;                  /* [m] d(g - b)/dp, [n] d bound/dp, [n] d grad L/dp */
     hgv_kkt_info stat;
 };
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void hgv_kkt_options_default(hgv_kkt_options *o)
 {
@@ -281,9 +275,9 @@ static hgv_status build_pattern(hgv_kkt *k, hgv_error *err)
         return hgv_error_set(err, HGV_ERR_INTERNAL, f, "umfpack_di_triplet_to_col: status %d", st);
     k->stat.nnz = k->Ap[k->dim];
     k->stat.dim = k->dim;
-    double t0 = now_s();
+    double t0 = hgv_clock_s();
     st = umfpack_di_symbolic(k->dim, k->dim, k->Ap, k->Ai, k->Ax, &k->symbolic, k->control, k->info);
-    k->stat.symbolic_time_s = now_s() - t0;
+    k->stat.symbolic_time_s = hgv_clock_s() - t0;
     k->stat.nsymbolic++;
     if (st != UMFPACK_OK)
         return hgv_error_set(err, st == UMFPACK_ERROR_out_of_memory ? HGV_ERR_NOMEM : HGV_ERR_SOLVER, f,
@@ -307,9 +301,9 @@ static hgv_status factor_numeric(hgv_kkt *k, hgv_error *err)
     for (int t = 0; t < k->nt; t++)
         k->Ax[k->map[t]] += source_value(k, k->tsrc[t]);
     if (k->numeric) umfpack_di_free_numeric(&k->numeric);
-    double t0 = now_s();
+    double t0 = hgv_clock_s();
     int st = umfpack_di_numeric(k->Ap, k->Ai, k->Ax, k->symbolic, &k->numeric, k->control, k->info);
-    k->stat.numeric_time_s = now_s() - t0;
+    k->stat.numeric_time_s = hgv_clock_s() - t0;
     k->stat.nnumeric++;
     k->stat.rcond = k->info[UMFPACK_RCOND];
     k->stat.singular = st == UMFPACK_WARNING_singular_matrix;
@@ -341,7 +335,7 @@ static double stationarity(const hgv_kkt *k)
  * (when the pattern is new) and factorise. */
 static hgv_status factor_at(hgv_kkt *k, hgv_colloc *c, const hgv_colloc_result *r, hgv_error *err)
 {
-    double t0 = now_s();
+    double t0 = hgv_clock_s();
     memcpy(k->z, r->z, sizeof(double) * (size_t)k->n);
     memcpy(k->lambda, r->lambda, sizeof(double) * (size_t)k->m);
     memcpy(k->zl, r->z_lo_mult, sizeof(double) * (size_t)k->n);
@@ -363,7 +357,7 @@ static hgv_status factor_at(hgv_kkt *k, hgv_colloc *c, const hgv_colloc_result *
     int analyse = changed || !k->symbolic;
     if (analyse) st = build_pattern(k, err);
     k->stat.assemble_time_s =
-        now_s() - t0 - (analyse ? k->stat.symbolic_time_s : 0.0); /* without UMFPACK's */
+        hgv_clock_s() - t0 - (analyse ? k->stat.symbolic_time_s : 0.0); /* without UMFPACK's */
     if (!st) st = factor_numeric(k, err);
     k->stat.stationarity = stationarity(k);
     return st;
@@ -430,9 +424,9 @@ hgv_status hgv_kkt_solve(hgv_kkt *k, double *b, hgv_error *err)
                              "the %d x %d KKT matrix is singular (%d free variables, %d active rows): no "
                              "second-order sufficiency, or dependent active constraints",
                              k->dim, k->dim, k->nfree, k->nact);
-    double t0 = now_s();
+    double t0 = hgv_clock_s();
     int st = umfpack_di_solve(UMFPACK_A, k->Ap, k->Ai, k->Ax, k->x, b, k->numeric, k->control, k->info);
-    k->stat.solve_time_s = now_s() - t0;
+    k->stat.solve_time_s = hgv_clock_s() - t0;
     if (st != UMFPACK_OK)
         return hgv_error_set(err, HGV_ERR_SOLVER, __func__, "UMFPACK solve failed (status %d)", st);
     memcpy(b, k->x, sizeof(double) * (size_t)k->dim);

@@ -2,6 +2,7 @@
  * collocation residual between the points, the error per interval, the
  * refined mesh, and the solve-estimate-refine loop. */
 #include "hgvopt/mesh.h"
+#include "base/clock.h"
 #include "base/alloc.h"
 #include "core/colloc_impl.h"
 
@@ -13,13 +14,6 @@
 
 #define KAPPA 0.25     /* aim at kappa tol when choosing how many pieces (mesh.h) */
 #define WARM_PUSH 1e-8 /* mu_init, bound_push, bound_frac of a refined pass (mesh.h) */
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int stride(const hgv_colloc_result *r)
 {
@@ -415,7 +409,7 @@ static hgv_status coarse_start(hgv_colloc *c, const hgv_mesh_options *o, const h
     memset(&prev, 0, sizeof prev);
     for (int j = 0; j < n; j++) {
         hgv_error serr; /* a stage's own failure is not the solve's */
-        double t0 = now_s();
+        double t0 = hgv_clock_s();
         memset(&r, 0, sizeof r);
         hgv_mesh_pass *ps = &hist->stage[hist->nstages++];
         ps->pass = j + 1;
@@ -427,7 +421,7 @@ static hgv_status coarse_start(hgv_colloc *c, const hgv_mesh_options *o, const h
         if (!ps->status) solve_one(cur, opts, nopts, j > 0, 1, &r, ps, hist, &serr);
         hgv_colloc_free(&cur);
         hgv_colloc_result_free(&prev);
-        ps->time_s = now_s() - t0;
+        ps->time_s = hgv_clock_s() - t0;
         if (ps->status) {
             hgv_colloc_result_free(&r);
             if (ps->status != HGV_ERR_NOMEM) return HGV_OK;
@@ -436,11 +430,11 @@ static hgv_status coarse_start(hgv_colloc *c, const hgv_mesh_options *o, const h
         prev = r;
     }
     if (n == 0) return HGV_OK;
-    double t0 = now_s();
+    double t0 = hgv_clock_s();
     hgv_error serr;
     hgv_status st = start_from(c, &prev, &serr);
     hgv_colloc_result_free(&prev);
-    hist->stage[hist->nstages - 1].time_s += now_s() - t0;
+    hist->stage[hist->nstages - 1].time_s += hgv_clock_s() - t0;
     if (st == HGV_ERR_NOMEM) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "%s", serr.message);
     hist->stages_used = st == HGV_OK;
     return HGV_OK;
@@ -461,7 +455,7 @@ hgv_status hgv_mesh_solve(hgv_colloc **c, const hgv_mesh_options *o, const hgv_s
     if ((s = coarse_start(*c, o, opts, nopts, hist, err))) return s;
     double setup = 0.0; /* wall time of the next pass's transcription and guess [s] */
     for (;;) {
-        double t0 = now_s(), *e = NULL, *mesh = NULL;
+        double t0 = hgv_clock_s(), *e = NULL, *mesh = NULL;
         hgv_mesh_pass *ps = &hist->pass[hist->npasses++];
         ps->pass = hist->npasses;
         s = one_pass(*c, opts, nopts, ps->pass > 1 || hist->stages_used, res, ps, hist, &e, err);
@@ -469,7 +463,7 @@ hgv_status hgv_mesh_solve(hgv_colloc **c, const hgv_mesh_options *o, const hgv_s
         if (!s && o->tolerance > 0.0 && ps->max_error > o->tolerance && hist->npasses < o->max_passes)
             s = hgv_mesh_refine(res, e, o->tolerance, o->max_intervals, &mesh, &N, err);
         hgv_free(e);
-        ps->time_s = setup + now_s() - t0;
+        ps->time_s = setup + hgv_clock_s() - t0;
         if (s || o->tolerance <= 0.0) return s;
         if (ps->max_error <= o->tolerance) {
             hist->met = 1;
@@ -478,13 +472,13 @@ hgv_status hgv_mesh_solve(hgv_colloc **c, const hgv_mesh_options *o, const hgv_s
         if (hist->npasses == o->max_passes) return not_met(hist, res, "mesh_max_passes reached", err);
         if (!mesh) return not_met(hist, res, "mesh_max_intervals reached", err);
         hgv_colloc *next = NULL;
-        t0 = now_s();
+        t0 = hgv_clock_s();
         s = next_transcription(*c, res, N, mesh, &next, err);
         hgv_free(mesh);
         if (s) return s;
         hgv_colloc_free(c);
         *c = next;
         hgv_colloc_result_free(res);
-        setup = now_s() - t0;
+        setup = hgv_clock_s() - t0;
     }
 }

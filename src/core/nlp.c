@@ -1,6 +1,7 @@
 /* Ipopt glue: callbacks over the transcription, options, status mapping,
  * and the solution unscaled into an hgv_colloc_result. */
 #include "base/alloc.h"
+#include "base/clock.h"
 #include "core/colloc_impl.h"
 
 #include <IpStdCInterface.h>
@@ -86,42 +87,35 @@ typedef struct {
     int stopped;
 } solve_ctx;
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static Bool cb_f(Index n, Number *x, Bool new_x, Number *f, UserDataPtr ud)
 {
     solve_ctx *s = ud;
-    double t0 = now();
+    double t0 = hgv_clock_s();
     (void)n, (void)new_x; /* the jet cache compares x itself */
     hgv_status st = hgv_colloc_eval_objective(s->c, x, f);
     s->nf++;
-    s->eval_time += now() - t0;
+    s->eval_time += hgv_clock_s() - t0;
     return st == HGV_OK;
 }
 
 static Bool cb_grad(Index n, Number *x, Bool new_x, Number *grad, UserDataPtr ud)
 {
     solve_ctx *s = ud;
-    double t0 = now();
+    double t0 = hgv_clock_s();
     (void)n, (void)new_x;
     hgv_status st = hgv_colloc_eval_gradient(s->c, x, grad);
-    s->eval_time += now() - t0;
+    s->eval_time += hgv_clock_s() - t0;
     return st == HGV_OK;
 }
 
 static Bool cb_g(Index n, Number *x, Bool new_x, Index m, Number *g, UserDataPtr ud)
 {
     solve_ctx *s = ud;
-    double t0 = now();
+    double t0 = hgv_clock_s();
     (void)n, (void)new_x, (void)m;
     hgv_status st = hgv_colloc_eval_constraints(s->c, x, g);
     s->ng++;
-    s->eval_time += now() - t0;
+    s->eval_time += hgv_clock_s() - t0;
     return st == HGV_OK;
 }
 
@@ -134,10 +128,10 @@ static Bool cb_jac(Index n, Number *x, Bool new_x, Index m, Index nele, Index *r
         hgv_colloc_jacobian_structure(s->c, rows, cols);
         return TRUE;
     }
-    double t0 = now();
+    double t0 = hgv_clock_s();
     hgv_status st = hgv_colloc_eval_jacobian(s->c, x, values);
     s->njac++;
-    s->eval_time += now() - t0;
+    s->eval_time += hgv_clock_s() - t0;
     return st == HGV_OK;
 }
 
@@ -151,10 +145,10 @@ static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Num
         hgv_colloc_hessian_structure(s->c, rows, cols);
         return TRUE;
     }
-    double t0 = now();
+    double t0 = hgv_clock_s();
     hgv_status st = hgv_colloc_eval_hessian(s->c, x, obj_factor, lambda, values);
     s->nhess++;
-    s->eval_time += now() - t0;
+    s->eval_time += hgv_clock_s() - t0;
     return st == HGV_OK;
 }
 
@@ -462,9 +456,9 @@ static hgv_status run_ipopt(hgv_colloc *c, IpoptProblem nlp, hgv_colloc_result *
         memcpy(res->z_hi_mult, c->zu0, sizeof(double) * (size_t)c->n);
     }
     c->cache_level = 0;
-    double t0 = now();
+    double t0 = hgv_clock_s();
     int st = IpoptSolve(nlp, res->z, g, &F, res->lambda, res->z_lo_mult, res->z_hi_mult, &s);
-    res->solve_time_s = now() - t0;
+    res->solve_time_s = hgv_clock_s() - t0;
     res->eval_time_s = s.eval_time;
     res->iterations = s.iter;
     res->n_eval_f = s.nf, res->n_eval_g = s.ng, res->n_eval_jac = s.njac, res->n_eval_hess = s.nhess;

@@ -2,6 +2,7 @@
  * run Ipopt, evaluate the path quantities at every collocation point and
  * recheck the solution with the RK4 simulator. */
 #include "hgvopt/entry.h"
+#include "base/clock.h"
 #include "base/alloc.h"
 #include "entry/entry_diagnose.h"
 
@@ -10,13 +11,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void hgv_entry_options_default(const hgv_problem *p, hgv_entry_options *o)
 {
@@ -119,9 +113,9 @@ static hgv_status prepare(const hgv_problem *p, const hgv_entry_options *o, hgv_
 
 static hgv_status recheck(const hgv_problem *p, hgv_entry_solution *s, hgv_error *err)
 {
-    double t0 = now_s();
+    double t0 = hgv_clock_s();
     hgv_status st = hgv_recheck_run(p, &s->r, &s->recheck, NULL, err);
-    s->recheck_time_s = now_s() - t0;
+    s->recheck_time_s = hgv_clock_s() - t0;
     if (st != HGV_OK) return st;
     s->has_recheck = 1;
     if (s->recheck.passed) return HGV_OK;
@@ -248,11 +242,11 @@ static hgv_status solve_once(const hgv_problem *p, const hgv_entry_options *o, h
     hgv_entry *e = hgv_malloc(sizeof *e); /* ocp.ctx: must stay put while c lives */
     if (!e) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "no memory");
     hgv_colloc *c = NULL;
-    double t0 = now_s();
+    double t0 = hgv_clock_s();
     hgv_status st = hgv_entry_precheck(p, &s->diagnosis, err);
     if (st == HGV_OK) st = prepare(p, o, e, &c, err);
     if (st == HGV_OK) st = hgv_entry_check_guess(p, e, c, &s->diagnosis, err);
-    s->setup_time_s = now_s() - t0;
+    s->setup_time_s = hgv_clock_s() - t0;
     if (st == HGV_OK) {
         st = solve_nlp(p, o, e, &c, s, err);
         hgv_status dst = s->r.npoints > 0 ? derive(p, e, s, err) : HGV_OK;

@@ -4,6 +4,7 @@
  * solve, and the summary in physical units (objective, final time, h(t),
  * path quantities and their peaks). */
 #include "base/alloc.h"
+#include "base/clock.h"
 #include "core/colloc_impl.h"
 #include "entry/sensitivity_impl.h"
 
@@ -11,13 +12,6 @@
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void hgv_sens_options_default(hgv_sens_options *o)
 {
@@ -198,7 +192,7 @@ static hgv_status alloc_param(hgv_sens_param *sp, int P)
 /* Transcriptions at p0 (1 -+ h) with the base scales, the KKT solve, the summary. */
 static hgv_status one_param(sens_ctx *x, const char *key, hgv_sens_param *sp, hgv_error *err)
 {
-    double t0 = now_s(), h = x->opt.rel_step;
+    double t0 = hgv_clock_s(), h = x->opt.rel_step;
     hgv_sens_pdef d;
     hgv_sens_build *bp = NULL, *bm = NULL;
     hgv_status st = hgv_sens_pdef_find(x->p, key, &d, err);
@@ -215,7 +209,7 @@ static hgv_status one_param(sens_ctx *x, const char *key, hgv_sens_param *sp, hg
     if (!st) summarise(x, &d, &der, step, sp);
     hgv_sens_build_free(&bp);
     hgv_sens_build_free(&bm);
-    sp->time_s = now_s() - t0;
+    sp->time_s = hgv_clock_s() - t0;
     if (st && err && !err->key[0]) snprintf(err->key, sizeof err->key, "%s", key);
     return st;
 }
@@ -300,7 +294,7 @@ static void polish(sens_ctx *x, hgv_sens_result *res)
 static hgv_status prepare(sens_ctx *x, hgv_sens_result *res, hgv_error *err)
 {
     static const char *f = "hgv_entry_sensitivity";
-    double t0 = now_s();
+    double t0 = hgv_clock_s();
     hgv_status st = hgv_sens_build_create(x->p, x->scaling, NULL, &x->s->r, &x->base, err);
     if (!st && (x->base->c->n != x->s->r.nvars || x->base->c->m != x->s->r.ncons))
         st = hgv_error_set(err, HGV_ERR_INPUT, f,
@@ -309,7 +303,7 @@ static hgv_status prepare(sens_ctx *x, hgv_sens_result *res, hgv_error *err)
     if (!st) polish(x, res);
     if (!st) st = hgv_kkt_create(x->base->c, x->r, &x->opt.kkt, &x->kkt, err);
     if (x->kkt) hgv_kkt_get_info(x->kkt, &res->kkt);
-    res->setup_time_s = now_s() - t0;
+    res->setup_time_s = hgv_clock_s() - t0;
     if (st) return st;
     x->plus = hgv_malloc(sizeof *x->plus);
     x->minus = hgv_malloc(sizeof *x->minus);

@@ -5,6 +5,7 @@
  * (hgv_sens_resolve), never from another point, so its result does not
  * depend on which process or machine ran it. */
 #include "study/study_impl.h"
+#include "base/clock.h"
 
 #include "hgvopt/sensitivity.h"
 
@@ -15,13 +16,6 @@
 #include <time.h>
 
 static const char *const fd_label[4] = {"fd0", "fd1", "fd2", "fd3"};
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* One point: key at value, labelled. */
 static hgv_status add_point(hgv_study *s, const char *key, double value, const char *label, hgv_error *err)
@@ -73,7 +67,7 @@ hgv_status hgv_sens_study_eval(void *ctx, const hgv_study *s, const hgv_problem 
     (void)base, (void)warm;
     const hgv_sens_study_ctx *c = ctx;
     const hgv_study_override *ov = &s->points[i].ov[0];
-    double t0 = now_s(), V = NAN, tf = NAN;
+    double t0 = hgv_clock_s(), V = NAN, tf = NAN;
     int iters = 0;
     hgv_error e;
     hgv_error_clear(&e);
@@ -87,7 +81,7 @@ hgv_status hgv_sens_study_eval(void *ctx, const hgv_study *s, const hgv_problem 
     rec->objective_value = rec->status == HGV_OK ? V : NAN;
     rec->final_time = rec->status == HGV_OK ? tf : NAN;
     rec->iterations = iters;
-    rec->solve_time_s = rec->total_time_s = now_s() - t0;
+    rec->solve_time_s = rec->total_time_s = hgv_clock_s() - t0;
     return HGV_OK;
 }
 

@@ -1,6 +1,7 @@
 /* Study points (study.h): evaluating one point — a solve or a law flight —
  * into a record, and the record as JSON (points/NNNN.json). */
 #include "base/alloc.h"
+#include "base/clock.h"
 #include "base/atomic.h"
 #include "hgvopt/laws.h"
 #include "study/study_impl.h"
@@ -19,13 +20,6 @@ const char *const hgv_study_path_key[HGV_NP] = {"heat_flux", "dynamic_pressure",
 const char *const hgv_study_path_unit[HGV_NP] = {"W_m2", "Pa", "g"};
 static const char *const state_key[HGV_NX] = {"altitude_m",   "longitude_rad",         "latitude_rad",
                                               "velocity_m_s", "flight_path_angle_rad", "heading_rad"};
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* ---- status tokens ----------------------------------------------------------------- */
 
@@ -229,9 +223,9 @@ static hgv_status fly_point(const hgv_study_point *pt, hgv_problem *q, hgv_study
 {
     hgv_error err;
     hgv_sim_result res;
-    double t0 = now_s();
+    double t0 = hgv_clock_s();
     rec->status = fly(q, pt->law, NULL, &res, &err);
-    rec->solve_time_s = now_s() - t0;
+    rec->solve_time_s = hgv_clock_s() - t0;
     if (rec->status != HGV_OK) {
         set_message(rec, &err);
         return rec->status == HGV_ERR_NOMEM ? HGV_ERR_NOMEM : HGV_OK;
@@ -253,7 +247,7 @@ static hgv_status fly_point(const hgv_study_point *pt, hgv_problem *q, hgv_study
 hgv_status hgv_study_eval(const hgv_study *s, const hgv_problem *base, int i, const hgv_colloc_result *warm,
                           hgv_study_record *rec, hgv_entry_solution *sol, hgv_error *err)
 {
-    double t0 = now_s();
+    double t0 = hgv_clock_s();
     hgv_entry_solution local;
     if (!sol) sol = &local;
     memset(sol, 0, sizeof *sol);
@@ -272,7 +266,7 @@ hgv_status hgv_study_eval(const hgv_study *s, const hgv_problem *base, int i, co
         st = solve_point(s, &s->points[i], q, warm, rec, sol);
     hgv_free(q);
     if (sol == &local) hgv_entry_solution_free(&local);
-    rec->total_time_s = now_s() - t0;
+    rec->total_time_s = hgv_clock_s() - t0;
     if (st) hgv_error_set(err, st, __func__, "point %d: out of memory", i);
     return st;
 }

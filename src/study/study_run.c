@@ -1,6 +1,7 @@
 /* The study runner (study.h): resume, warm-started chains, worker
  * processes and the warm-start files of unfinished chains. */
 #include "base/alloc.h"
+#include "base/clock.h"
 #include "base/atomic.h"
 #include "study/study_impl.h"
 
@@ -17,13 +18,6 @@
 #include <unistd.h>
 
 #define WARM_MAGIC "hgvopt-warm-1\n"
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void hgv_study_run_options_default(hgv_study_run_options *o)
 {
@@ -555,7 +549,7 @@ static int chain_index(const hgv_study *s, int i)
 hgv_status hgv_study_run(const hgv_study *s, const hgv_problem *base, const char *out,
                          const hgv_study_run_options *o, hgv_study_stats *stats, hgv_error *err)
 {
-    double t0 = now_s();
+    double t0 = hgv_clock_s();
     memset(stats, 0, sizeof *stats);
     hgv_status st = check_options(s, o, err);
     if (st == HGV_OK) st = prepare_dir(s, out, err);
@@ -581,6 +575,6 @@ hgv_status hgv_study_run(const hgv_study *s, const hgv_problem *base, const char
     stats->assigned = end - first;
     stats->kept = w.kept, stats->evaluated = w.evaluated, stats->failed = w.failed,
     stats->stopped = w.stopped;
-    stats->wall_s = now_s() - t0;
+    stats->wall_s = hgv_clock_s() - t0;
     return st;
 }
