@@ -86,6 +86,10 @@
  * alpha-hat in degrees: C_L, C_D and the heating factor q_a. */
 static const double hgv_shuttle_cl[2] = {-0.20704, 0.029244};
 static const double hgv_shuttle_cd[3] = {0.07854, -0.61592e-2, 0.621408e-3};
+/* Rounded temperature corners of the speed of sound (see sound_speed). */
+#define HGV_SOUND_ROUND_W 3000.0 /* half-width w [m] */
+static const double hgv_round_c[5] = {3.0 / 16, -8.0 / 16, 6.0 / 16, 0.0, -1.0 / 16};
+static const double hgv_round_s[6] = {0.0, 0.0, 0.0, 10.0, -15.0, 6.0};
 static const double hgv_shuttle_qa[4] = {1.0672181, -0.19213774e-1, 0.21286289e-3, -0.10117249e-5};
 #endif
 
@@ -121,8 +125,10 @@ static inline void FN(ussa76_upper)(J h, J *t, J *p, J *rho)
     J dh = ADDC(h, -h0);
     *rho = SCALE(EXP(SCALE(dh, slope)), s[1]);
     double tslope = (s[5] - s[2]) / (h1 - h0);
-    if (VAL(h) > h1) tslope = 0.0; /* isothermal beyond the table */
-    *t = ADDC(SCALE(dh, tslope), s[2]);
+    if (VAL(h) > h1) /* isothermal beyond the table, at its last temperature */
+        *t = CONST(s[5]);
+    else
+        *t = ADDC(SCALE(dh, tslope), s[2]);
     *p = MUL(SCALE(*rho, HGV_R_STAR / HGV_M0_AIR), *t); /* ideal gas, M0 */
 }
 
@@ -146,13 +152,71 @@ static inline J FN(atmosphere_density)(const hgv_atmosphere *a, J h)
 }
 
 /* ---- speed of sound ----------------------------------------------------- */
+/* USSA76: a = sqrt(gamma R T_s(h)), T_s the standard's temperature with its
+ * corners rounded, so that the Mach number (and the tabulated aerodynamics
+ * through it) is C^2 in altitude. T is piecewise linear: in geopotential Z
+ * below 86 km (slope jumps dL at the layer bases, and at 86 km, where the
+ * isothermal upper table takes over, with a step dT = -0.076 K: the
+ * table's 186.87 K against the layers' 186.946 K), in h above (slope jumps
+ * at the table rows). Within w = HGV_SOUND_ROUND_W of a corner s0, with
+ * x = (s - s0)/w:  T_s = T + dL w c(|x|), c(u) = (3 - 8u + 6u^2 - u^4)/16,
+ * i.e. T follows the quartic with T'' = 3 dL (1 - x^2) / (4 w); and at
+ * 86 km also T_s = T -+ dT S((1 - |x|)/2) above / below, S(t) the quintic
+ * smoothstep t^3 (10 - 15t + 6t^2). Both are C^2 at |x| = 1 and cancel the
+ * kink / step at x = 0. Outside the bands T_s = T; inside, |T_s - T| <= the
+ * sum over the bands containing h of 3/16 w |dL| (+ |dT|/2 at 86 km): at
+ * most 4.22 K (110 km), 3.66 K (11 km), under 0.9 % in a. w = 3 km: with
+ * 1 - 2 km the optimiser still cycles on the CAV-H problems. */
+static inline J FN(round_corner)(J s, double s0, double dl, int above)
+{
+    J u = SCALE(ADDC(s, -s0), 1.0 / HGV_SOUND_ROUND_W); /* |x| */
+    if (!above) u = NEG(u);
+    return SCALE(POLY(u, hgv_round_c, 4), dl * HGV_SOUND_ROUND_W);
+}
+
+static inline J FN(round_step)(J s, double s0, double dt, int above)
+{
+    J u = SCALE(ADDC(s, -s0), 1.0 / HGV_SOUND_ROUND_W);
+    if (!above) u = NEG(u);
+    return SCALE(POLY(ADDC(SCALE(u, -0.5), 0.5), hgv_round_s, 5), above ? -dt : dt);
+}
+
+static inline J FN(ussa76_sound_temperature)(J h)
+{
+    J t, p, rho;
+    FN(ussa76_eval)(h, &t, &p, &rho);
+    int nl, nu;
+    const double *l = hgv_ussa76_layers(&nl), *r = hgv_ussa76_upper_rows(&nu);
+    const double w = HGV_SOUND_ROUND_W, hv = VAL(h), hb = HGV_USSA76_UPPER_BASE;
+    double zv = HGV_R_EARTH_GEOPOT * hv / (hv + HGV_R_EARTH_GEOPOT);
+    double zb = HGV_R_EARTH_GEOPOT * hb / (hb + HGV_R_EARTH_GEOPOT);
+    if (zv < zb + w) { /* corners in Z */
+        J z = DIV(SCALE(h, HGV_R_EARTH_GEOPOT), ADDC(h, HGV_R_EARTH_GEOPOT));
+        for (int b = 1; b < nl; b++)
+            if (fabs(zv - l[4 * b]) < w)
+                t = ADD(t, FN(round_corner)(z, l[4 * b], l[4 * b + 2] - l[4 * b - 2], zv >= l[4 * b]));
+        if (fabs(zv - zb) < w) { /* the table's first segment is isothermal: slope 0 in Z too */
+            const double *top = l + 4 * (nl - 1);
+            double dl = (r[5] - r[2]) / (r[3] - r[0]) - top[2];
+            double dt = r[2] - (top[1] + top[2] * (zb - top[0]));
+            t = ADD(t, FN(round_corner)(z, zb, dl, hv >= hb));
+            t = ADD(t, FN(round_step)(z, zb, dt, hv >= hb));
+        }
+    }
+    for (int i = 1; i < nu; i++) { /* corners in h at the table rows; isothermal beyond the last */
+        const double *q = r + 3 * i;
+        if (fabs(hv - q[0]) >= w) continue;
+        double before = (q[2] - q[-1]) / (q[0] - q[-3]);
+        double after = i < nu - 1 ? (q[5] - q[2]) / (q[3] - q[0]) : 0.0;
+        t = ADD(t, FN(round_corner)(h, q[0], after - before, i < nu - 1 ? hv >= q[0] : hv > q[0]));
+    }
+    return t;
+}
+
 static inline J FN(sound_speed)(const hgv_atmosphere *a, J h)
 {
-    if (a->kind == HGV_ATMOSPHERE_USSA76) {
-        J t, p, rho;
-        FN(ussa76_eval)(h, &t, &p, &rho);
-        return SQRT(SCALE(t, HGV_GAMMA_AIR * HGV_R_AIR)); /* a = sqrt(gamma R T) */
-    }
+    if (a->kind == HGV_ATMOSPHERE_USSA76)
+        return SQRT(SCALE(FN(ussa76_sound_temperature)(h), HGV_GAMMA_AIR * HGV_R_AIR));
     return CONST(sqrt(HGV_GAMMA_AIR * HGV_G0 * a->scale_height)); /* isothermal: R T = g0 H */
 }
 

@@ -38,4 +38,16 @@ const double *hgv_ussa76_upper_row(double h)
     return upper[i];
 }
 
+const double *hgv_ussa76_layers(int *n)
+{
+    *n = 7;
+    return layer[0];
+}
+
+const double *hgv_ussa76_upper_rows(int *n)
+{
+    *n = N_UPPER;
+    return upper[0];
+}
+
 void hgv_ussa76_eval(hgv_jet h, hgv_jet *t, hgv_jet *p, hgv_jet *rho) { ussa76_eval_j(h, t, p, rho); }

@@ -22,4 +22,10 @@ const double *hgv_ussa76_layer(double z);
  * pointer + 3). The last segment is continued beyond the table. */
 const double *hgv_ussa76_upper_row(double h);
 
+/* The layer rows the model uses (as hgv_ussa76_layer; at the last base,
+ * 84.852 km geopotential = 86 km geometric, the table takes over) and the upper-table rows
+ * (as hgv_ussa76_upper_row), row-major; their number in *n. */
+const double *hgv_ussa76_layers(int *n);
+const double *hgv_ussa76_upper_rows(int *n);
+
 #endif
