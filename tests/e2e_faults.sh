@@ -18,6 +18,13 @@ export OMP_NUM_THREADS=1
 P=$SRC/problems/hgv-a1-max-range.ini
 VARY='limits.heat_flux=1:4:4 MW/m2'
 QUICK=(--intervals 30 --no-recheck --chain 2)
+# AddressSanitizer reserves terabytes of address space at start-up, so an
+# address-space limit (ulimit -v) cannot be tested on such a build.
+ASAN=0
+if ldd "$BIN" 2>/dev/null | grep -q libasan; then
+    ASAN=1
+    echo "e2e_faults: the ulimit -v cases are skipped: $BIN is built with AddressSanitizer"
+fi
 
 # want N: run item N's section (FAULT_ITEMS="3 4" runs only those; default all)
 want() { [ -z "${FAULT_ITEMS:-}" ] || [[ " $FAULT_ITEMS " == *" $1 "* ]]; }
@@ -168,12 +175,14 @@ if want 6; then
     # out of memory (exit 4) after a good run at the same paths: both earlier files go
     run 0 "$BIN" solve "$P" --intervals 100 --json "$WORK/s6.json" --csv "$WORK/s6.csv" --quiet
     [ -s "$WORK/s6.json" ] && [ -s "$WORK/s6.csv" ] || fail "the good run wrote no JSON / CSV"
-    code=0
-    (ulimit -v 300000 && exec "$BIN" solve "$P" --intervals 20000 --json "$WORK/s6.json" --csv "$WORK/s6.csv" \
-        --quiet) 2>"$WORK/err" || code=$?
-    [ "$code" -eq 4 ] || { cat "$WORK/err" >&2; fail "out of memory: exit $code, expected 4"; }
-    [ ! -e "$WORK/s6.json" ] || fail "exit 4 left the earlier JSON (status ok)"
-    [ ! -e "$WORK/s6.csv" ] || fail "exit 4 left the earlier CSV"
+    if [ "$ASAN" -eq 0 ]; then
+        code=0
+        (ulimit -v 300000 && exec "$BIN" solve "$P" --intervals 20000 --json "$WORK/s6.json" --csv "$WORK/s6.csv" \
+            --quiet) 2>"$WORK/err" || code=$?
+        [ "$code" -eq 4 ] || { cat "$WORK/err" >&2; fail "out of memory: exit $code, expected 4"; }
+        [ ! -e "$WORK/s6.json" ] || fail "exit 4 left the earlier JSON (status ok)"
+        [ ! -e "$WORK/s6.csv" ] || fail "exit 4 left the earlier CSV"
+    fi
     # a CSV that cannot be written after a good solve: no JSON claiming success is left
     run 0 "$BIN" solve "$P" --intervals 100 --json "$WORK/s6.json" --quiet
     run 3 "$BIN" solve "$P" --intervals 100 --json "$WORK/s6.json" --csv "$WORK/no-such-dir/s6.csv" --quiet
@@ -255,7 +264,7 @@ if want 1; then
 fi
 
 # ---- item 2: a solve under a memory limit ends with exit 4, in bounded time ----------
-if want 2; then
+if want 2 && [ "$ASAN" -eq 0 ]; then
     for lim in 150000 200000 250000; do # kB of address space: where the BLAS used to spin
         code=0
         (ulimit -v $lim && exec timeout 60 "$BIN" solve "$SRC/problems/shuttle-max-crossrange.ini" --intervals 2000 \

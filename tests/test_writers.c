@@ -227,12 +227,19 @@ static void test_record_valid(void **state)
     assert_int_equal(r.present, 0);
     hgv_study_free(&other);
 
+    /* the record of point 1 of a two-point study, at point 0's path */
+    hgv_study two;
+    hgv_sweep_axis ax2 = {"limits.heat_flux", 3e6, 3.1e6, 2, "W/m2", 1.0, "W/m2"};
+    if (hgv_sweep_build(&two, prob, &ax2, 1, 0, &err)) fail_msg("%s", err.message);
     hgv_study_record moved = rec;
     moved.index = 1;
-    if (hgv_study_record_write(path, &study, &moved, &err)) fail_msg("%s", err.message);
+    if (hgv_study_record_write(path, &two, &moved, &err)) fail_msg("%s", err.message);
     memset(&r, 0, sizeof r);
     assert_int_equal(hgv_study_record_valid(path, &study, 0, &r, &err), HGV_OK);
     assert_int_equal(r.present, 0);
+    /* a record of no point of the study is refused, not written */
+    assert_int_equal(hgv_study_record_write(path, &study, &moved, &err), HGV_ERR_INTERNAL);
+    hgv_study_free(&two);
 }
 
 int main(void)

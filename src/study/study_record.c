@@ -356,6 +356,9 @@ static int record_checksum(json_t *o, char out[HGV_STUDY_HASH_LEN])
 hgv_status hgv_study_record_write(const char *path, const hgv_study *s, const hgv_study_record *rec,
                                   hgv_error *err)
 {
+    if (rec->index < 0 || rec->index >= s->npoints)
+        return hgv_error_set(err, HGV_ERR_INTERNAL, __func__, "record %d is no point of this %d-point study",
+                             rec->index, s->npoints);
     json_t *root = record_json(s, rec);
     char sum[HGV_STUDY_HASH_LEN];
     if (!root || record_checksum(root, sum)) {
