@@ -24,19 +24,26 @@ typedef struct {
     double v, d1, d2;
 } val2;
 
+/* Value and derivatives of a jet in one variable; a constant jet (n = 0,
+ * e.g. the isothermal atmosphere beyond the table) has none stored. */
+static val2 of_jet(hgv_jet t)
+{
+    if (t.n == 0) return (val2){t.v, 0.0, 0.0};
+    return (val2){t.v, t.g[0], hgv_jet_hess(&t, 0, 0)};
+}
+
 /* The rounded temperature and its first two derivatives in h. */
 static val2 t_smooth(double h)
 {
     hgv_jet a = hgv_atmosphere_sound_speed(&std76, hgv_jet_var(h, 0, 1));
-    hgv_jet t = hgv_jet_scale(hgv_jet_sq(a), 1.0 / GAMMA_R);
-    return (val2){t.v, t.g[0], hgv_jet_hess(&t, 0, 0)};
+    return of_jet(hgv_jet_scale(hgv_jet_sq(a), 1.0 / GAMMA_R));
 }
 
 static val2 t_raw(double h)
 {
     hgv_jet t, p, rho;
     hgv_ussa76_eval(hgv_jet_var(h, 0, 1), &t, &p, &rho);
-    return (val2){t.v, t.g[0], hgv_jet_hess(&t, 0, 0)};
+    return of_jet(t);
 }
 
 static double h_of_z(double z) { return R0 * z / (R0 - z); }
