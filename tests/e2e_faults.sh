@@ -21,10 +21,12 @@ QUICK=(--intervals 30 --no-recheck --chain 2)
 # AddressSanitizer reserves terabytes of address space at start-up, so an
 # address-space limit (ulimit -v) cannot be tested on such a build.
 ASAN=0
-if ldd "$BIN" 2>/dev/null | grep -q libasan; then
+case "$(ldd "$BIN" 2>/dev/null || true)" in
+*libasan*)
     ASAN=1
     echo "e2e_faults: the ulimit -v cases are skipped: $BIN is built with AddressSanitizer"
-fi
+    ;;
+esac
 
 # want N: run item N's section (FAULT_ITEMS="3 4" runs only those; default all)
 want() { [ -z "${FAULT_ITEMS:-}" ] || [[ " $FAULT_ITEMS " == *" $1 "* ]]; }
