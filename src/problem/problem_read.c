@@ -209,10 +209,8 @@ static hgv_status apply_number(const interp *s, int i, const entry *e, void *bas
 
 static hgv_status apply_int(const interp *s, int i, const entry *e, void *base, const char *fk)
 {
-    char *end;
-    errno = 0;
-    long v = strtol(e->text, &end, 10);
-    if (*end || end == e->text || errno || v < INT_MIN || v > INT_MAX)
+    long v;
+    if (hgv_units_integer(e->text, &v) || v < INT_MIN || v > INT_MAX)
         return bad_at(s, e->line, fk, "expected an integer (no unit), got '%s'", e->text);
     const char *why = hgv_problem_value_check(hgv_problem_keys[i].check, (double)v);
     if (why) return bad_at(s, e->line, fk, "%s, got '%s'", why, e->text);
