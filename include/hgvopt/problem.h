@@ -148,6 +148,8 @@ hgv_status hgv_problem_fly_case(const hgv_problem *p, int icase, hgv_model *m, h
 /* Names of the objective and method, as written in problem files. */
 const char *hgv_objective_name(hgv_objective o);
 const char *hgv_method_name(hgv_method m);
+/* The method of that name into *m: 1, or 0 for no such method. */
+int hgv_method_parse(const char *name, hgv_method *m);
 
 #ifdef __cplusplus
 }

@@ -103,17 +103,6 @@ hgv_status hgv_api_load(hgv_api *r, const char *path)
     return finish(r, st);
 }
 
-static int set_method(hgv_problem *p, const char *text)
-{
-    const hgv_method all[] = {HGV_METHOD_TRAPEZOIDAL, HGV_METHOD_HERMITE_SIMPSON, HGV_METHOD_HERMITE_SIMPSON_MEAN};
-    for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
-        if (!strcmp(text, hgv_method_name(all[i]))) {
-            p->method = all[i];
-            return 1;
-        }
-    return 0;
-}
-
 static int set_guess(hgv_problem *p, const char *text)
 {
     if (strcmp(text, "straight-line") && !hgv_law_find(text)) return 0;
@@ -129,7 +118,7 @@ hgv_status hgv_api_set(hgv_api *r, const char *key, const char *text)
     if (!r->p || !key || !text)
         return finish(r, hgv_error_set(&r->err, HGV_ERR_INPUT, __func__, "no problem loaded, or no key or value"));
     if (!strcmp(key, "solve.method") || !strcmp(key, "solve.guess")) {
-        int ok = key[6] == 'm' ? set_method(r->p, text) : set_guess(r->p, text);
+        int ok = key[6] == 'm' ? hgv_method_parse(text, &r->p->method) : set_guess(r->p, text);
         if (ok) return finish(r, HGV_OK);
         return finish(r, hgv_error_set_at(&r->err, HGV_ERR_INPUT, __func__, r->p->file, 0, key,
                                           key[6] == 'm' ? "'%s' is not trapezoidal, hermite-simpson or "

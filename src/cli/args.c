@@ -270,18 +270,6 @@ int hgv_cli_run_problem(const char *cmd, const char *path, const hgv_cli_overrid
     return rc;
 }
 
-int hgv_cli_method(const char *name, hgv_method *out)
-{
-    const hgv_method all[] = {HGV_METHOD_TRAPEZOIDAL, HGV_METHOD_HERMITE_SIMPSON,
-                              HGV_METHOD_HERMITE_SIMPSON_MEAN};
-    for (int i = 0; i < 3; i++)
-        if (!strcmp(name, hgv_method_name(all[i]))) {
-            *out = all[i];
-            return 1;
-        }
-    return 0;
-}
-
 /* ---- errors ------------------------------------------------------------------ */
 
 int hgv_cli_fail(const char *cmd, const hgv_error *err)

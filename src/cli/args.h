@@ -104,14 +104,12 @@ int hgv_args_override_int(hgv_args *a, const char *name, const char *key, hgv_cl
 /* Option name KEY=VALUE sets any numeric problem key; VALUE is read as the
  * problem file reads it (a unit for dimensional keys). */
 int hgv_args_set(hgv_args *a, const char *name, hgv_cli_overrides *ov);
+/* The message of a bad --method. */
+#define HGV_CLI_METHOD_HELP "--method takes trapezoidal, hermite-simpson or hermite-simpson-mean"
+
 /* Set the overrides in p in command-line order (hgv_problem_set_number);
  * on a bad one, err names the key and, in its message, the option. */
 hgv_status hgv_cli_overrides_apply(const hgv_cli_overrides *ov, hgv_problem *p, hgv_error *err);
-
-/* The transcription named name (as hgv_method_name writes it) into *out:
- * 1, or 0 when there is none of that name. */
-#define HGV_CLI_METHOD_HELP "--method takes trapezoidal, hermite-simpson or hermite-simpson-mean"
-int hgv_cli_method(const char *name, hgv_method *out);
 
 /* Read the problem file path into p and set the overrides in it. */
 hgv_status hgv_cli_read_problem(const char *path, const hgv_cli_overrides *ov, hgv_problem *p,

@@ -111,7 +111,7 @@ static int apply_overrides(const solve_args *a, const hgv_problem *p, hgv_entry_
         o->guess = a->guess;
     }
     if (!a->method) return -1;
-    return hgv_cli_method(a->method, &o->method) ? -1 : bad_choice(HGV_CLI_METHOD_HELP ", not", a->method);
+    return hgv_method_parse(a->method, &o->method) ? -1 : bad_choice(HGV_CLI_METHOD_HELP ", not", a->method);
 }
 
 /* ---- progress --------------------------------------------------------------------- */

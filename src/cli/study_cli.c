@@ -91,7 +91,7 @@ int hgv_study_cli_apply(const hgv_study_cli *a, hgv_study *s)
     if (a->guess) snprintf(s->guess, sizeof s->guess, "%s", a->guess);
     s->recheck = !a->no_recheck;
     s->warm_multipliers = a->warm_multipliers;
-    if (!a->method || hgv_cli_method(a->method, &s->method)) return -1;
+    if (!a->method || hgv_method_parse(a->method, &s->method)) return -1;
     fprintf(stderr, "hgvopt %s: " HGV_CLI_METHOD_HELP ", not '%s' (see hgvopt %s --help)\n", a->cmd,
             a->method, a->cmd);
     return 2;

@@ -260,3 +260,13 @@ const char *hgv_method_name(hgv_method m)
 {
     return word_of(method_words, (int)m);
 }
+
+int hgv_method_parse(const char *name, hgv_method *m)
+{
+    for (const enum_word *w = method_words; name && w->word; w++)
+        if (!strcmp(w->word, name)) {
+            *m = (hgv_method)w->value;
+            return 1;
+        }
+    return 0;
+}

@@ -321,18 +321,6 @@ hgv_status hgv_study_write_manifest(const hgv_study *s, const char *out, hgv_err
     return st;
 }
 
-static hgv_status method_parse(const char *name, hgv_method *m)
-{
-    const hgv_method all[] = {HGV_METHOD_TRAPEZOIDAL, HGV_METHOD_HERMITE_SIMPSON,
-                              HGV_METHOD_HERMITE_SIMPSON_MEAN};
-    for (int i = 0; i < 3; i++)
-        if (name && !strcmp(name, hgv_method_name(all[i]))) {
-            *m = all[i];
-            return HGV_OK;
-        }
-    return HGV_ERR_INPUT;
-}
-
 static hgv_status point_from_json(json_t *o, hgv_study_point *pt, hgv_error *err)
 {
     hgv_study_point_init(pt);
@@ -366,7 +354,7 @@ static hgv_status study_fields_from_json(json_t *root, hgv_study *s, const char 
                     &kind, "study_hash", hash, "problem_file", &file, "problem_hash", &phash, "solve",
                     "method", &method, "intervals", &s->intervals, "guess", &guess, "recheck", &recheck,
                     "warm_multipliers", &warm) ||
-        ver != MANIFEST_VERSION || method_parse(method, &s->method))
+        ver != MANIFEST_VERSION || !hgv_method_parse(method, &s->method))
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_study_load",
                              "the manifest is malformed or of another version");
     snprintf(s->kind, sizeof s->kind, "%s", kind);
