@@ -90,6 +90,10 @@ hgv_status hgv_entry_guess_straight_line(const hgv_problem *p, const hgv_entry *
  * fails. */
 hgv_status hgv_entry_guess_law(const hgv_problem *p, const char *law, hgv_colloc *c, hgv_error *err);
 
+/* 1 when guess names a first guess hgv_entry_guess knows: "straight-line"
+ * or a guidance law (laws.h). */
+int hgv_entry_guess_known(const char *guess);
+
 /* The guess the problem names: "straight-line" or a law. */
 hgv_status hgv_entry_guess(const hgv_problem *p, const hgv_entry *e, const char *guess, hgv_colloc *c,
                            hgv_error *err);

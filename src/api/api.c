@@ -105,7 +105,7 @@ hgv_status hgv_api_load(hgv_api *r, const char *path)
 
 static int set_guess(hgv_problem *p, const char *text)
 {
-    if (strcmp(text, "straight-line") && !hgv_law_find(text)) return 0;
+    if (!hgv_entry_guess_known(text)) return 0;
     if (strlen(text) >= sizeof p->guess) return 0;
     snprintf(p->guess, sizeof p->guess, "%s", text);
     return 1;

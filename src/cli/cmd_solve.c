@@ -105,7 +105,7 @@ static int apply_overrides(const solve_args *a, const hgv_problem *p, hgv_entry_
         mesh_set |= !strcmp(a->overrides.o[k].key, "solve.intervals") || !strcmp(a->overrides.o[k].key, "solve.mesh_tolerance");
     o->recover = !mesh_set && !a->method; /* the default solve recovers from a failed recheck (entry.h) */
     if (a->guess) {
-        if (strcmp(a->guess, "straight-line") && !hgv_law_find(a->guess))
+        if (!hgv_entry_guess_known(a->guess))
             return bad_choice("--guess takes straight-line or a law (hgvopt simulate --list-laws), not",
                               a->guess);
         o->guess = a->guess;

@@ -82,7 +82,7 @@ void hgv_study_cli_help(FILE *out)
 
 int hgv_study_cli_apply(const hgv_study_cli *a, hgv_study *s)
 {
-    if (a->guess && strcmp(a->guess, "straight-line") && !hgv_law_find(a->guess)) /* as solve: before any output */
+    if (a->guess && !hgv_entry_guess_known(a->guess)) /* as solve: before any output */
         return fprintf(stderr,
                        "hgvopt %s: --guess takes straight-line or a law (hgvopt simulate --list-laws), not "
                        "'%s' (see hgvopt %s --help)\n",

@@ -151,3 +151,8 @@ hgv_status hgv_entry_guess(const hgv_problem *p, const hgv_entry *e, const char 
         return hgv_entry_guess_straight_line(p, e, c, err);
     return hgv_entry_guess_law(p, guess, c, err);
 }
+
+int hgv_entry_guess_known(const char *guess)
+{
+    return guess && (!strcmp(guess, "straight-line") || hgv_law_find(guess));
+}
