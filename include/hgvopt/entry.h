@@ -88,7 +88,17 @@ hgv_status hgv_entry_guess_straight_line(const hgv_problem *p, const hgv_entry *
  * onto the collocation points by tau = t / t_end; tf = t_end.
  * HGV_ERR_INPUT for an unknown law; the simulator's status when the flight
  * fails. */
-hgv_status hgv_entry_guess_law(const hgv_problem *p, const char *law, hgv_colloc *c, hgv_error *err);
+hgv_status hgv_entry_guess_law(const hgv_problem *p, const hgv_entry *e, const char *law, hgv_colloc *c,
+                                hgv_error *err);
+
+/* A guess table in the entry problem's physical terms: npts >= 1 rows at
+ * increasing tau[npts] in [0, 1], x[npts*HGV_NX] the six states and
+ * u[npts*HGV_NU] the controls (lift control, bank), final time tf [s];
+ * made into the transcription's own variables (e's layout) and linearly
+ * interpolated onto its points (hgv_colloc_set_guess). Every guess of the
+ * entry problem goes through here. */
+hgv_status hgv_entry_guess_table(const hgv_entry *e, hgv_colloc *c, double tf, int npts, const double *tau,
+                                 const double *x, const double *u, hgv_error *err);
 
 /* 1 when guess names a first guess hgv_entry_guess knows: "straight-line"
  * or a guidance law (laws.h). */

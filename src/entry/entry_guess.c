@@ -102,8 +102,16 @@ static hgv_sim_options guess_options(const hgv_problem *p)
     return o;
 }
 
+hgv_status hgv_entry_guess_table(const hgv_entry *e, hgv_colloc *c, double tf, int npts, const double *tau,
+                                 const double *x, const double *u, hgv_error *err)
+{
+    (void)e;
+    return hgv_colloc_set_guess(c, tf, npts, tau, x, u, err);
+}
+
 /* The flight as a guess table: tau = t / t_end, strictly increasing. */
-static hgv_status table_from_flight(const hgv_trajectory *tr, hgv_colloc *c, hgv_error *err)
+static hgv_status table_from_flight(const hgv_trajectory *tr, const hgv_entry *e, hgv_colloc *c,
+                                    hgv_error *err)
 {
     int n = tr->n, k = 0;
     double t_end = tr->s[n - 1].t;
@@ -118,12 +126,13 @@ static hgv_status table_from_flight(const hgv_trajectory *tr, hgv_colloc *c, hgv
         memcpy(u + (size_t)k * HGV_NU, tr->s[i].u, sizeof(double) * HGV_NU);
         k++;
     }
-    hgv_status st = hgv_colloc_set_guess(c, t_end, k, tau, x, u, err);
+    hgv_status st = hgv_entry_guess_table(e, c, t_end, k, tau, x, u, err);
     hgv_free(tau);
     return st;
 }
 
-hgv_status hgv_entry_guess_law(const hgv_problem *p, const char *law, hgv_colloc *c, hgv_error *err)
+hgv_status hgv_entry_guess_law(const hgv_problem *p, const hgv_entry *e, const char *law, hgv_colloc *c,
+                                hgv_error *err)
 {
     const hgv_law *l = hgv_law_find(law);
     if (!l)
@@ -139,7 +148,7 @@ hgv_status hgv_entry_guess_law(const hgv_problem *p, const char *law, hgv_colloc
     if (st == HGV_OK && (tr.n < 2 || !(tr.s[tr.n - 1].t > 0.0)))
         st = hgv_error_set(err, HGV_ERR_INPUT, __func__, "the guess law '%s' does not fly (%d samples)", law,
                            tr.n);
-    if (st == HGV_OK) st = table_from_flight(&tr, c, err);
+    if (st == HGV_OK) st = table_from_flight(&tr, e, c, err);
     hgv_trajectory_free(&tr);
     return st;
 }
@@ -149,7 +158,7 @@ hgv_status hgv_entry_guess(const hgv_problem *p, const hgv_entry *e, const char 
 {
     if (!guess || !guess[0] || !strcmp(guess, "straight-line"))
         return hgv_entry_guess_straight_line(p, e, c, err);
-    return hgv_entry_guess_law(p, guess, c, err);
+    return hgv_entry_guess_law(p, e, guess, c, err);
 }
 
 int hgv_entry_guess_known(const char *guess)
