@@ -438,7 +438,7 @@ static void test_transcription_hs_mean(void **state)
  * scaled by a length ~R; the final speed's diagonal): 1.5e-6 of the Hessian's size,
  * above FD_TOL; at 1e-5 it is 100
  * times smaller and the rounding error (1e-16 |L| / h) stays near 1e-9. */
-static void check_entry_transcription(const char *file)
+static void check_entry_transcription_w(const char *file, double rate_weight)
 {
     char path[512];
     snprintf(path, sizeof path, HGV_SOURCE_DIR "/problems/%s", file);
@@ -447,6 +447,7 @@ static void check_entry_transcription(const char *file)
     hgv_error err;
     hgv_ocp o;
     assert_int_equal(hgv_problem_read(path, p, &err), HGV_OK);
+    if (rate_weight > 0.0) p->control_rate_weight = rate_weight;
     assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, &o, &err), HGV_OK);
     hgv_colloc *c = NULL;
     assert_int_equal(hgv_colloc_create(&o, HGV_METHOD_HERMITE_SIMPSON, 3, NULL, &c, &err), HGV_OK);
@@ -470,11 +471,16 @@ static void check_entry_transcription(const char *file)
     free(e), free(p);
 }
 
+static void check_entry_transcription(const char *file) { check_entry_transcription_w(file, 0.0); }
+
 static void test_transcription_entry(void **state)
 {
     (void)state;
     check_entry_transcription("hgv-a1-max-range.ini");
     check_entry_transcription("shuttle-max-crossrange-heat.ini");
+    /* rate limits: the controls as states, their rates the controls; and the rate penalty */
+    check_entry_transcription("shuttle-max-crossrange-rate.ini");
+    check_entry_transcription_w("hgv-a1-max-range.ini", 0.5);
 }
 
 /* Sizes of the separated and mean HS forms (design.md: the Shuttle at

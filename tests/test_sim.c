@@ -41,7 +41,7 @@ static int law_fails(void *ctx, const hgv_model *m, double t, const double x[HGV
 
 static hgv_sim_options opts(double step, double max_time, double min_h, double min_v)
 {
-    hgv_sim_options o = {HGV_SIM_3DOF, step, max_time, min_h, min_v, 1};
+    hgv_sim_options o = {HGV_SIM_3DOF, step, max_time, min_h, min_v, 1, {0.0, 0.0}};
     return o;
 }
 
@@ -291,6 +291,75 @@ static void test_errors_and_immediate_stop(void **state)
     hgv_trajectory_free(&tr);
 }
 
+/* A bank command: 0 until 10 s, then 30 deg (a step), or A sin(2 pi t / T)
+ * (sine = 1); C_L 0.2. */
+typedef struct {
+    int sine;
+} bank_law;
+
+static int law_bank(void *ctx, const hgv_model *m, double t, const double x[HGV_NX], double u[HGV_NU])
+{
+    const bank_law *b = ctx;
+    (void)m, (void)x;
+    u[HGV_U_LIFT] = 0.2;
+    u[HGV_U_BANK] = b->sine ? 45.0 * DEG * sin(2.0 * M_PI * t / 360.0) : (t < 10.0 ? 0.0 : 30.0 * DEG);
+    return 0;
+}
+
+/* Rate limiter (sim.h): a 30 deg bank step at t = 10 s under a 5 deg/s
+ * limit ramps at exactly 5 deg/s from the step's first guidance cycle (the
+ * law is asked at 10 s, a step boundary of the 0.5 s grid), so the bank is
+ * 15 deg at 13 s and reaches 30 deg at 16 s; the peak rate is the limit.
+ * Exact up to rounding (1e-12 rad). Unlimited, the same step shows as 30
+ * deg over one 0.5 s step: 60 deg/s. */
+static void test_rate_limit_ramp(void **state)
+{
+    (void)state;
+    hgv_model m = hgv_a1();
+    bank_law law = {0};
+    double x0[HGV_NX] = {60e3, 0.0, 0.0, 5000.0, 0.0, 0.0};
+    hgv_sim_result r;
+    hgv_error err;
+    hgv_trajectory tr = {0};
+    hgv_sim_options o = opts(0.5, 20.0, 0.0, 500.0);
+    assert_int_equal(hgv_sim_run(&m, &o, x0, law_bank, &law, &tr, &r, &err), HGV_OK);
+    hgv_test_close("r.peak_rate[HGV_U_BANK]", r.peak_rate[HGV_U_BANK], 60.0 * DEG, 0.0, 1e-9);
+    o.rate_max[HGV_U_BANK] = 5.0 * DEG;
+    assert_int_equal(hgv_sim_run(&m, &o, x0, law_bank, &law, &tr, &r, &err), HGV_OK);
+    hgv_test_close("r.peak_rate[HGV_U_BANK]", r.peak_rate[HGV_U_BANK], 5.0 * DEG, 0.0, 1e-12);
+    hgv_test_close("r.peak_rate[HGV_U_LIFT]", r.peak_rate[HGV_U_LIFT], 0.0, 0.0, 0.0); /* unlimited, and constant */
+    for (int k = 0; k < tr.n; k++) {
+        double t = tr.s[k].t, want = t <= 10.0 ? 0.0 : t >= 16.0 ? 30.0 * DEG : 5.0 * DEG * (t - 10.0);
+        hgv_test_close("tr.s[k].u[HGV_U_BANK]", tr.s[k].u[HGV_U_BANK], want, 0.0, 1e-12);
+    }
+    o.model = HGV_SIM_PAPER; /* only the 3-DOF simulator flies rate limits */
+    assert_int_equal(hgv_sim_run(&m, &o, x0, law_bank, &law, NULL, &r, &err), HGV_ERR_INPUT);
+    o.model = HGV_SIM_3DOF;
+    o.rate_max[HGV_U_BANK] = -1.0;
+    assert_int_equal(hgv_sim_run(&m, &o, x0, law_bank, &law, NULL, &r, &err), HGV_ERR_INPUT);
+    hgv_trajectory_free(&tr);
+}
+
+/* Peak rate of a sine bank A sin(w t): A w = 45 deg 2 pi / 360 s = 0.785
+ * deg/s at t = 0; the first step's difference quotient A sin(w dt) / dt is
+ * low by (w dt)^2 / 6 = 1.27e-5 relative at dt = 0.5 s: tolerance 2e-5
+ * relative. A limit above it changes nothing. */
+static void test_peak_rate_sine(void **state)
+{
+    (void)state;
+    hgv_model m = hgv_a1();
+    bank_law law = {1};
+    double x0[HGV_NX] = {60e3, 0.0, 0.0, 5000.0, 0.0, 0.0}, want = 45.0 * DEG * 2.0 * M_PI / 360.0;
+    hgv_sim_result r, rl;
+    hgv_error err;
+    hgv_sim_options o = opts(0.5, 200.0, 0.0, 500.0);
+    assert_int_equal(hgv_sim_run(&m, &o, x0, law_bank, &law, NULL, &r, &err), HGV_OK);
+    hgv_test_close("r.peak_rate[HGV_U_BANK]", r.peak_rate[HGV_U_BANK], want, 0.0, 2e-5 * want);
+    o.rate_max[HGV_U_BANK] = 2.0 * want;
+    assert_int_equal(hgv_sim_run(&m, &o, x0, law_bank, &law, NULL, &rl, &err), HGV_OK);
+    hgv_test_close("rl.peak_rate[HGV_U_BANK]", rl.peak_rate[HGV_U_BANK], r.peak_rate[HGV_U_BANK], 0.0, 1e-5 * want);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -298,6 +367,7 @@ int main(void)
         cmocka_unit_test(test_circular_orbit),         cmocka_unit_test(test_sigma_zero_great_circle),
         cmocka_unit_test(test_event_landing),          cmocka_unit_test(test_time_limit_exact),
         cmocka_unit_test(test_record_every_and_peaks), cmocka_unit_test(test_errors_and_immediate_stop),
+        cmocka_unit_test(test_rate_limit_ramp),        cmocka_unit_test(test_peak_rate_sine),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -126,6 +126,11 @@ void hgv_colloc_result_free(hgv_colloc_result *r);
  * linear between nodes (trapezoidal, HS-mean), quadratic through node,
  * midpoint and node (Hermite-Simpson). u_out[nu]. */
 void hgv_colloc_control_at(const hgv_colloc_result *r, double t, double *u_out);
+/* Integral of that control from 0 to t [control unit x s] (t clamped to
+ * [0, tf]): exact for the interpolant (Simpson's rule on whole
+ * Hermite-Simpson intervals), so a state whose rate is a control
+ * (dx/dt = u) is x(0) plus this. out[nu]. */
+void hgv_colloc_control_integral(const hgv_colloc_result *r, double t, double *out);
 
 /* Start from a previous solution. Same transcription (same sizes and tau):
  * its scaled primal vector is used as is and, when with_multipliers is 1,

@@ -56,7 +56,31 @@ typedef struct {
      * setup makes it (1, 0) for max-downrange and (0, 1) for max-crossrange;
      * hgv_entry_options.has_direction sets (cos a, sin a) (footprints). */
     double weight_down, weight_cross;
+    /* Rate limits (below): nx = HGV_NX + ncontrol_states OCP states; control
+     * i is state control_state[i] (or -1: an OCP control as it is), and
+     * then OCP control i is its rate, scaled by rate_ref[i]. */
+    int nx, ncontrol_states;
+    int control_state[HGV_NU];
+    double rate_ref[HGV_NU];  /* the rate limit, or the control's range / time scale */
+    double rate_weight;       /* L += rate_weight sum (rate_i / rate_ref_i)^2 [objective unit / s] */
+    int heat_lagrange;        /* L includes the heat flux (min-heat-load) */
 } hgv_entry;
+
+/* Rate limits. With [vehicle] bank_rate_max or lift_rate_max, or [solve]
+ * control_rate_weight > 0, the controls concerned become OCP states
+ * (after the six states of dynamics.h, lift control before bank), bounded
+ * by the control bounds along the path and free at both ends, and their
+ * rates the OCP's controls, bounded by the limits. control_rate_weight = w
+ * adds  w (J_ref / T_ref) integral of sum_i (rate_i / rate_ref_i)^2 dt  to
+ * J: J_ref the objective's scale (entry.h "Scaling"), T_ref the time
+ * scale, rate_ref_i the limit (or the control's range / T_ref): w is
+ * dimensionless, and w = 1 costs about J_ref when the rates sit at
+ * rate_ref for T_ref. The solution's objective_value excludes it
+ * (rate_penalty has it). */
+
+/* The controls (lift control, bank) at one point of the OCP: from their
+ * states where they are states, else the OCP controls. x[e->nx], u[HGV_NU]. */
+void hgv_entry_controls(const hgv_entry *e, const double *x, const double *u, double c[HGV_NU]);
 
 /* The OCP's state, control and final-time bounds for p ([bounds] within
  * the safety bounds, x(0), x(tf)) into an hgv_ocp_init'ed o. */
@@ -244,7 +268,13 @@ const char *hgv_entry_diag_stage_name(hgv_diag_stage s);
 
 /* A solved problem. Physical units; angles in radians. */
 typedef struct {
-    hgv_colloc_result r;     /* the NLP solution (owns its arrays) */
+    hgv_colloc_result r;     /* the NLP solution (owns its arrays), in the OCP's layout (hgv_entry) */
+    double *x, *u;           /* [npoints * HGV_NX], [npoints * HGV_NU]: the six states and the
+                                controls (lift control, bank) at each collocation point */
+    double *rate;            /* [npoints * HGV_NU] the control rates [1/s or rad/s] where the
+                                controls are states (NAN for one that is not); NULL when none is */
+    double rate_penalty;     /* the control-rate penalty's share of J (entry.h), 0 when none */
+    int control_state[HGV_NU]; /* r's state index of control i, -1 when it is an r control */
     hgv_status status;       /* what hgv_entry_solve returned */
     hgv_status solve_status; /* what hgv_colloc_solve returned */
     hgv_objective objective;

@@ -59,6 +59,8 @@ typedef struct {
     char aero_table_path[512];    /* the path it was read from (relative to the problem file) */
     double lift_min, lift_max;    /* bounds on the lift control (C_L, or alpha [rad]) */
     double bank_min, bank_max;    /* [rad] */
+    double lift_rate_max;         /* |d(lift control)/dt| [1/s for C_L, rad/s for alpha]; INFINITY = none */
+    double bank_rate_max;         /* |d(bank)/dt| [rad/s]; INFINITY = none */
 
     double x0[HGV_NX];            /* [initial] state */
     hgv_bound xf[HGV_NX];         /* [final] conditions (free when unset) */
@@ -91,6 +93,7 @@ typedef struct {
     int mesh_max_passes;          /* solves of one refinement, 1 .. 100 */
     int mesh_max_intervals;       /* largest refined mesh */
     int coarse_intervals;         /* coarse start (mesh.h): first coarse mesh, 0 = none */
+    double control_rate_weight;   /* smoothness penalty on the control rates (entry.h), 0 = none */
     int nsolver_options;
     hgv_solver_option solver_options[HGV_MAX_SOLVER_OPTIONS];
 } hgv_problem;
@@ -138,6 +141,16 @@ hgv_status hgv_problem_case_model(const hgv_problem *p, int icase, hgv_model *m,
 
 /* The guidance-law context of p: its control bounds and simulator model. */
 hgv_law_context hgv_problem_law_context(const hgv_problem *p);
+
+/* Rate limits of the controls (HGV_U_*): |du_i/dt| <= rate[i] [1/s for
+ * C_L, rad/s for alpha and bank], INFINITY where none. */
+void hgv_problem_rate_limits(const hgv_problem *p, double rate[HGV_NU]);
+
+/* The controls the optimiser flies as states (entry.h, "Rate limits"):
+ * control i when its rate is limited or [solve] control_rate_weight > 0.
+ * state_of[i] = its state index (HGV_NX, HGV_NX + 1, in control order) or
+ * -1. Returns how many. */
+int hgv_problem_control_states(const hgv_problem *p, int state_of[HGV_NU]);
 
 /* Fly case icase of p as hgvopt simulate does: its model into *m, its law
  * from [simulate]'s options, samples into tr (may be NULL), res filled.

@@ -19,9 +19,15 @@
  * entry altitude, of the entry speed".
  *
  * Path violation of a finite limit c_max: max over every RK4 step of
- * c / c_max - 1, or 0 when the path stays within the limit. The recheck
- * passes when the relative error <= recheck_tolerance and every path
- * violation <= recheck_path_tolerance. */
+ * c / c_max - 1, or 0 when the path stays within the limit. Rate
+ * violation: the same for the control rates between re-flown steps against
+ * [vehicle] lift_rate_max and bank_rate_max. The recheck passes when the
+ * relative error <= recheck_tolerance and every path and rate violation
+ * <= recheck_path_tolerance.
+ *
+ * A control the optimiser flies as a state (entry.h, "Rate limits") is
+ * re-flown as its initial value plus the integral of its rate's
+ * interpolant (hgv_colloc_control_integral): the rate history itself. */
 #ifndef HGVOPT_RECHECK_H
 #define HGVOPT_RECHECK_H
 
@@ -53,6 +59,9 @@ typedef struct {
     double peak_time[HGV_NP];                        /* when each peak happens [s]: found (by a second
                                                         flight that records every step) only when the
                                                         recheck fails on a path limit; NAN otherwise */
+    double peak_rate[HGV_NU];                        /* largest |du_i/dt| between re-flown steps */
+    double rate_violation;                           /* largest relative excess of a rate over its
+                                                        limit ([vehicle] *_rate_max), 0 if none */
     int passed;                                      /* 1 when both tolerances are met */
 } hgv_recheck;
 

@@ -30,6 +30,8 @@ typedef struct {
     double crossrange;    /* [m]; in paper mode R phi with phi from Eq. 5, not physical */
     double peak[HGV_NP];  /* peak heat flux [W/m^2], dynamic pressure [Pa], load factor [g0] */
     double heat_load;     /* integral of q dt [J/m^2] (hgv_sim_result) */
+    double peak_rate[HGV_NU]; /* largest |du/dt| of lift control [1/s or rad/s] and bank [rad/s] */
+    int lift_is_alpha;    /* the lift control is the angle of attack */
     double limit[HGV_NP]; /* the problem's [limits], INFINITY where none */
     char csv[1024];       /* the case's trajectory CSV, relative to the summary JSON's directory
                              (or absolute), written into the JSON as "csv"; "" = none */

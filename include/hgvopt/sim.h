@@ -35,6 +35,8 @@ typedef struct {
     double min_altitude; /* [m] */
     double min_velocity; /* [m/s] */
     int record_every;    /* keep every k-th step in the trajectory (>= 1); the last is always kept */
+    double rate_max[HGV_NU]; /* 3-DOF: limit on |du_i/dt| of the law's controls [1/s or rad/s]
+                                (hgv_sim_run, "Rate limits"); 0 or INFINITY = none */
 } hgv_sim_options;
 
 typedef struct {
@@ -43,6 +45,7 @@ typedef struct {
     double peak[HGV_NP]; /* maxima over every step (not only recorded samples) */
     double heat_load;    /* integral of the heat flux over the flight [J/m^2], trapezoidal rule
                             over every step (error O(step^2)) */
+    double peak_rate[HGV_NU]; /* largest |du_i/dt| between consecutive steps [1/s or rad/s] */
     hgv_sample final;    /* the last sample (on the stop event in 3-DOF mode) */
 } hgv_sim_result;
 
@@ -60,7 +63,12 @@ void hgv_sim_range(const hgv_model *m, hgv_sim_model mode, const double x0[HGV_N
  * step; no event landing. traj receives the samples (cleared first; traj
  * may be NULL when only res is wanted). The law is evaluated at every RK4
  * stage. res may be NULL. No allocation happens inside an RK4 step; only
- * hgv_trajectory_push may grow traj between steps. */
+ * hgv_trajectory_push may grow traj between steps.
+ * Rate limits (3-DOF only; o->rate_max): the vehicle starts on the law's
+ * command; at the start of every step the law is asked for its command
+ * and each rate-limited control ramps toward it, over the step, at no more
+ * than its rate (a guidance cycle per step, as flight software runs it);
+ * unlimited controls follow the law at every stage. */
 hgv_status hgv_sim_run(const hgv_model *m, const hgv_sim_options *o, const double x0[HGV_NX],
                        hgv_control_fn law, void *law_ctx, hgv_trajectory *traj,
                        hgv_sim_result *res, hgv_error *err);

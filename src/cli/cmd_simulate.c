@@ -85,9 +85,9 @@ static int any_limit(const hgv_problem *p)
 
 static void print_header(const hgv_case_summary *s, int width)
 {
-    printf("%-*s %-13s %-5s %8s %9s %8s %10s %10s %9s %9s %6s %9s %-14s", width, "case", "law", "model",
-           "t_f[s]", "h_f[km]", "V_f[m/s]", "down[km]", "cross[km]", "q[MW/m2]", "qbar[kPa]", "n[g]",
-           "Q[MJ/m2]", "stop");
+    printf("%-*s %-13s %-5s %8s %9s %8s %10s %10s %9s %9s %6s %9s %11s %11s %-14s", width, "case", "law",
+           "model", "t_f[s]", "h_f[km]", "V_f[m/s]", "down[km]", "cross[km]", "q[MW/m2]", "qbar[kPa]", "n[g]",
+           "Q[MJ/m2]", "bank'[deg/s]", s[0].lift_is_alpha ? "alpha'[deg/s]" : "C_L'[1/s]", "stop");
     for (int i = 0; i < HGV_NP; i++) {
         if (!isfinite(s[0].limit[i])) continue;
         char label[48];
@@ -106,11 +106,12 @@ static double shown(double v, double resolution)
 
 static void print_row(const hgv_case_summary *s, int width)
 {
-    printf("%-*s %-13s %-5s %8.1f %9.3f %8.1f %10.1f %10.1f %9.3f %9.2f %6.2f %9.1f %-14s", width, s->name, s->law,
-           s->model == HGV_SIM_PAPER ? "paper" : "3dof", s->final.t, shown(s->final.x[HGV_X_H] / 1e3, 1e-3),
-           s->final.x[HGV_X_V], s->downrange / 1e3, shown(s->crossrange / 1e3, 0.1),
-           s->peak[HGV_P_HEAT] / 1e6, s->peak[HGV_P_QBAR] / 1e3, s->peak[HGV_P_LOAD], s->heat_load / 1e6,
-           hgv_stop_reason_str(s->reason));
+    printf("%-*s %-13s %-5s %8.1f %9.3f %8.1f %10.1f %10.1f %9.3f %9.2f %6.2f %9.1f %11.3g %11.3g %-14s", width,
+           s->name, s->law, s->model == HGV_SIM_PAPER ? "paper" : "3dof", s->final.t,
+           shown(s->final.x[HGV_X_H] / 1e3, 1e-3), s->final.x[HGV_X_V], s->downrange / 1e3,
+           shown(s->crossrange / 1e3, 0.1), s->peak[HGV_P_HEAT] / 1e6, s->peak[HGV_P_QBAR] / 1e3,
+           s->peak[HGV_P_LOAD], s->heat_load / 1e6, s->peak_rate[HGV_U_BANK] * 180.0 / M_PI,
+           s->peak_rate[HGV_U_LIFT] * (s->lift_is_alpha ? 180.0 / M_PI : 1.0), hgv_stop_reason_str(s->reason));
     for (int i = 0; i < HGV_NP; i++) {
         if (!isfinite(s->limit[i])) continue;
         char cell[48];

@@ -190,6 +190,15 @@ static void print_recheck(const hgv_problem *p, const hgv_entry_solution *s)
            "%s\n",
            rc->relative_error, p->recheck_tolerance, 100.0 * rc->max_path_violation,
            100.0 * p->recheck_path_tolerance, rc->passed ? "passed" : "FAILED");
+    double limit[HGV_NU];
+    hgv_problem_rate_limits(p, limit);
+    int alpha = hgv_aero_control_is_alpha(&p->model.vehicle.aero);
+    printf("  rates      re-flown peak bank %.3g deg/s", rc->peak_rate[HGV_U_BANK] * DEG);
+    if (isfinite(limit[HGV_U_BANK])) printf(" (limit %.3g)", limit[HGV_U_BANK] * DEG);
+    printf(", %s %.3g %s", alpha ? "alpha" : "C_L", rc->peak_rate[HGV_U_LIFT] * (alpha ? DEG : 1.0),
+           alpha ? "deg/s" : "1/s");
+    if (isfinite(limit[HGV_U_LIFT])) printf(" (limit %.3g)", limit[HGV_U_LIFT] * (alpha ? DEG : 1.0));
+    printf("\n");
 }
 
 /* One line without refinement, else one row per pass (mesh.h). */
@@ -236,7 +245,7 @@ static void print_summary(const hgv_problem *p, const hgv_entry_solution *s)
 {
     const hgv_colloc_result *r = &s->r;
     const hgv_mesh_history *h = &s->mesh;
-    const double *x = r->x + (size_t)(r->npoints - 1) * HGV_NX;
+    const double *x = r->x + (size_t)(r->npoints - 1) * r->nx;
     printf("%s: %s, %s, N = %d (%d variables, %d constraints)\n", p->name, hgv_objective_name(s->objective),
            hgv_method_name(r->method), r->intervals, r->nvars, r->ncons);
     printf("  Ipopt      %s after %d iterations", r->ipopt_status_name ? r->ipopt_status_name : "?", r->iterations);
@@ -247,6 +256,9 @@ static void print_summary(const hgv_problem *p, const hgv_entry_solution *s)
     print_coarse(s);
     if (s->recovery[0]) printf("  defaults   %s\n", s->recovery);
     print_objective(s);
+    if (s->rate_penalty != 0.0)
+        printf("  penalty    control rates %.6g (%s, in the minimised objective, not above)\n", s->rate_penalty,
+               hgv_entry_objective_unit(s->objective));
     printf("  final      t %.3f s  h %.3f km  V %.2f m/s  gamma %.3f deg  heading %.3f deg\n", r->tf,
            x[HGV_X_H] / 1e3, x[HGV_X_V], x[HGV_X_GAMMA] * DEG, x[HGV_X_PSI] * DEG);
     printf("             latitude %.4f deg  longitude %.4f deg  downrange %.3f km  cross-range %.3f km\n",

@@ -132,35 +132,85 @@ void hgv_colloc_result_free(hgv_colloc_result *r)
     memset(r, 0, sizeof *r);
 }
 
-/* Lagrange basis through s = 0, 1/2, 1 (node, midpoint, node). */
-static void quadratic_weights(double s, double w[3])
+/* Lagrange basis through s = 0, 1/2, 1 (node, midpoint, node): its values
+ * at s (integral = 0), or its integrals from 0 to s (integral = 1). */
+static void quadratic_weights(double s, int integral, double w[3])
 {
+    if (integral) {
+        w[0] = s * (1.0 + s * (-1.5 + s * (2.0 / 3.0)));
+        w[1] = s * s * (2.0 - s * (4.0 / 3.0));
+        w[2] = s * s * (-0.5 + s * (2.0 / 3.0));
+        return;
+    }
     w[0] = 2.0 * (s - 0.5) * (s - 1.0);
     w[1] = -4.0 * s * (s - 1.0);
     w[2] = 2.0 * s * (s - 0.5);
 }
 
-void hgv_colloc_control_at(const hgv_colloc_result *r, double t, double *u_out)
+/* The interval lo holding s = t / tf (clamped to [0, 1]): node lo <= s <
+ * node lo + 1; *sig the fraction of the interval. */
+static int find_interval(const hgv_colloc_result *r, double t, double *sig)
 {
-    int nu = r->nu, stride = r->method == HGV_METHOD_TRAPEZOIDAL ? 1 : 2;
-    if (nu == 0 || r->npoints < 1) return;
+    int stride = r->method == HGV_METHOD_TRAPEZOIDAL ? 1 : 2;
     double s = r->tf > 0.0 ? t / r->tf : 0.0;
     s = fmin(fmax(s, 0.0), 1.0);
-    int lo = 0, hi = r->intervals; /* node lo <= s < node hi */
+    int lo = 0, hi = r->intervals;
     while (hi - lo > 1) {
         int m = (lo + hi) / 2;
         if (r->tau[m * stride] <= s) lo = m;
         else hi = m;
     }
     int pa = lo * stride, pb = (lo + 1) * stride;
-    double sig = (s - r->tau[pa]) / (r->tau[pb] - r->tau[pa]);
-    const double *ua = r->u + pa * nu, *ub = r->u + pb * nu;
-    if (r->method != HGV_METHOD_HERMITE_SIMPSON) { /* linear (HS-mean: the midpoint is the mean) */
-        for (int i = 0; i < nu; i++) u_out[i] = (1.0 - sig) * ua[i] + sig * ub[i];
+    *sig = (s - r->tau[pa]) / (r->tau[pb] - r->tau[pa]);
+    return lo;
+}
+
+/* Weights of interval k's node a, midpoint and node b in the control at
+ * fraction sig of it (integral = 0), or in its integral over [0, sig] in
+ * units of the interval's length (integral = 1). */
+static void interval_weights(const hgv_colloc_result *r, double sig, int integral, double w[3])
+{
+    if (r->method == HGV_METHOD_HERMITE_SIMPSON) {
+        quadratic_weights(sig, integral, w);
         return;
     }
-    double w[3];
-    quadratic_weights(sig, w);
-    const double *um = r->u + (pa + 1) * nu;
-    for (int i = 0; i < nu; i++) u_out[i] = w[0] * ua[i] + w[1] * um[i] + w[2] * ub[i];
+    /* linear between the nodes (HS-mean: the midpoint is their mean) */
+    w[1] = 0.0;
+    w[0] = integral ? sig - 0.5 * sig * sig : 1.0 - sig;
+    w[2] = integral ? 0.5 * sig * sig : sig;
+}
+
+/* Add c times interval k's control combination w into out[nu]. */
+static void add_interval(const hgv_colloc_result *r, int k, const double w[3], double c, double *out)
+{
+    int nu = r->nu, stride = r->method == HGV_METHOD_TRAPEZOIDAL ? 1 : 2, pa = k * stride, pb = pa + stride;
+    const double *ua = r->u + pa * nu, *ub = r->u + pb * nu, *um = stride == 2 ? r->u + (pa + 1) * nu : ua;
+    for (int i = 0; i < nu; i++)
+        out[i] += c * (w[0] * ua[i] + w[1] * um[i] + w[2] * ub[i]);
+}
+
+void hgv_colloc_control_at(const hgv_colloc_result *r, double t, double *u_out)
+{
+    if (r->nu == 0 || r->npoints < 1) return;
+    double sig, w[3];
+    int k = find_interval(r, t, &sig);
+    interval_weights(r, sig, 0, w);
+    for (int i = 0; i < r->nu; i++)
+        u_out[i] = 0.0;
+    add_interval(r, k, w, 1.0, u_out);
+}
+
+void hgv_colloc_control_integral(const hgv_colloc_result *r, double t, double *out)
+{
+    if (r->nu == 0 || r->npoints < 1) return;
+    int stride = r->method == HGV_METHOD_TRAPEZOIDAL ? 1 : 2;
+    double sig, w[3];
+    int k = find_interval(r, t, &sig);
+    for (int i = 0; i < r->nu; i++)
+        out[i] = 0.0;
+    interval_weights(r, 1.0, 1, w);
+    for (int j = 0; j < k; j++)
+        add_interval(r, j, w, r->t[(j + 1) * stride] - r->t[j * stride], out);
+    interval_weights(r, sig, 1, w);
+    add_interval(r, k, w, r->t[(k + 1) * stride] - r->t[k * stride], out);
 }

@@ -17,18 +17,28 @@
 
 /* ---- callbacks -------------------------------------------------------------- */
 
-/* f = hgv_dynamics_eval (the simulator's code), path = the finite limits'
- * quantities, L = heat flux (used for min-heat-load). */
+/* f = hgv_dynamics_eval (the simulator's code) with the controls taken from
+ * their states where they are states (whose rates are then the OCP's
+ * controls), path = the finite limits' quantities, L = heat flux
+ * (min-heat-load) plus the control-rate penalty (entry.h). */
 static int entry_dynamics(void *ctx, const hgv_jet *x, const hgv_jet *u, hgv_jet *f, hgv_jet *path,
                           hgv_jet *lagrange)
 {
     const hgv_entry *e = ctx;
-    hgv_jet q[HGV_NP];
-    hgv_dynamics_eval(&e->model, x, u, f, (path || lagrange) ? q : NULL);
+    hgv_jet q[HGV_NP], c[HGV_NU];
+    for (int i = 0; i < HGV_NU; i++)
+        c[i] = e->control_state[i] >= 0 ? x[e->control_state[i]] : u[i];
+    hgv_dynamics_eval(&e->model, x, c, f, (path || lagrange) ? q : NULL);
+    for (int i = 0; i < HGV_NU; i++)
+        if (e->control_state[i] >= 0) f[e->control_state[i]] = u[i];
     if (path)
         for (int j = 0; j < e->npath; j++)
             path[j] = q[e->path_quantity[j]];
-    if (lagrange) *lagrange = q[HGV_P_HEAT];
+    if (!lagrange) return 0;
+    *lagrange = hgv_jet_scale(q[HGV_P_HEAT], e->heat_lagrange ? 1.0 : 0.0);
+    for (int i = 0; i < HGV_NU && e->rate_weight > 0.0; i++)
+        if (e->control_state[i] >= 0)
+            *lagrange = hgv_jet_axpy(*lagrange, e->rate_weight, hgv_jet_sq(hgv_jet_scale(u[i], 1.0 / e->rate_ref[i])));
     return 0;
 }
 
@@ -82,11 +92,31 @@ static void state_bounds(const hgv_problem *p, hgv_ocp *o)
     o->u_hi[HGV_U_LIFT] = p->lift_max;
     o->u_lo[HGV_U_BANK] = p->bank_min;
     o->u_hi[HGV_U_BANK] = p->bank_max;
+    /* a control flown as a state keeps its bounds along the path, starts and
+     * ends free within them; its rate, the OCP control, is bounded by the limit */
+    int state_of[HGV_NU];
+    double rate[HGV_NU];
+    hgv_problem_control_states(p, state_of);
+    hgv_problem_rate_limits(p, rate);
+    for (int i = 0; i < HGV_NU; i++) {
+        int s = state_of[i];
+        if (s < 0) continue;
+        o->x_lo[s] = o->x0_lo[s] = o->xf_lo[s] = o->u_lo[i];
+        o->x_hi[s] = o->x0_hi[s] = o->xf_hi[s] = o->u_hi[i];
+        o->u_lo[i] = -rate[i];
+        o->u_hi[i] = rate[i];
+    }
     o->tf_lo = p->final_time.lo;
     o->tf_hi = p->final_time.hi;
 }
 
 void hgv_entry_state_bounds(const hgv_problem *p, hgv_ocp *o) { state_bounds(p, o); }
+
+void hgv_entry_controls(const hgv_entry *e, const double *x, const double *u, double c[HGV_NU])
+{
+    for (int i = 0; i < HGV_NU; i++)
+        c[i] = e->control_state[i] >= 0 ? x[e->control_state[i]] : u[i];
+}
 
 static const char *path_names[HGV_NP] = {"heat flux", "dynamic pressure", "load factor"};
 
@@ -152,6 +182,11 @@ static void set_scales(const hgv_problem *p, const hgv_entry *e, hgv_ocp *o)
     int alpha = hgv_aero_control_is_alpha(&p->model.vehicle.aero);
     o->u_scale[HGV_U_LIFT] = (!alpha && p->lift_max > 0.0) ? p->lift_max : 1.0;
     o->u_scale[HGV_U_BANK] = 1.0;
+    for (int i = 0; i < HGV_NU; i++) /* a control state keeps the control's scale; its rate has rate_ref */
+        if (e->control_state[i] >= 0) {
+            o->x_scale[e->control_state[i]] = o->u_scale[i];
+            o->u_scale[i] = e->rate_ref[i];
+        }
     switch (p->objective) {
     case HGV_OBJ_MAX_DOWNRANGE:
     case HGV_OBJ_MAX_CROSSRANGE:
@@ -170,15 +205,30 @@ static void set_scales(const hgv_problem *p, const hgv_entry *e, hgv_ocp *o)
     }
 }
 
-static void set_names(hgv_ocp *o)
+static void set_names(const hgv_entry *e, hgv_ocp *o)
 {
     static const char *xn[HGV_NX] = {"altitude", "longitude",         "latitude",
                                      "velocity", "flight-path angle", "heading"};
     static const char *un[HGV_NU] = {"lift control", "bank"};
     for (int i = 0; i < HGV_NX; i++)
         snprintf(o->x_name[i], HGV_OCP_NAME_LEN, "%s", xn[i]);
-    for (int i = 0; i < HGV_NU; i++)
-        snprintf(o->u_name[i], HGV_OCP_NAME_LEN, "%s", un[i]);
+    for (int i = 0; i < HGV_NU; i++) {
+        snprintf(o->u_name[i], HGV_OCP_NAME_LEN, "%s%s", un[i], e->control_state[i] >= 0 ? " rate" : "");
+        if (e->control_state[i] >= 0) snprintf(o->x_name[e->control_state[i]], HGV_OCP_NAME_LEN, "%s", un[i]);
+    }
+}
+
+/* Controls flown as states (entry.h, "Rate limits"): which, their rate
+ * scales and the penalty weight in objective units per unit time. */
+static void control_states(const hgv_problem *p, hgv_entry *e)
+{
+    double rate[HGV_NU], range[HGV_NU] = {p->lift_max - p->lift_min, p->bank_max - p->bank_min};
+    e->ncontrol_states = hgv_problem_control_states(p, e->control_state);
+    hgv_problem_rate_limits(p, rate);
+    for (int i = 0; i < HGV_NU; i++) {
+        double r = isfinite(rate[i]) ? rate[i] : range[i] / e->time;
+        e->rate_ref[i] = isfinite(r) && r > 0.0 ? r : 1.0;
+    }
 }
 
 /* ---- setup ------------------------------------------------------------------- */
@@ -199,15 +249,19 @@ hgv_status hgv_entry_setup(const hgv_problem *p, hgv_entry_scaling scaling, hgv_
         e->x0[i] = p->x0[i];
     reference_scales(p, scaling, e);
 
-    hgv_ocp_init(ocp, HGV_NX, HGV_NU, 0, 0);
+    control_states(p, e);
+    e->nx = HGV_NX + e->ncontrol_states;
+    hgv_ocp_init(ocp, e->nx, HGV_NU, 0, 0);
     ocp->ctx = e;
     ocp->dynamics = entry_dynamics;
-    ocp->has_lagrange = p->objective == HGV_OBJ_MIN_HEAT_LOAD;
-    ocp->mayer = ocp->has_lagrange ? NULL : entry_mayer;
+    e->heat_lagrange = p->objective == HGV_OBJ_MIN_HEAT_LOAD;
+    ocp->has_lagrange = e->heat_lagrange || (e->ncontrol_states > 0 && p->control_rate_weight > 0.0);
+    ocp->mayer = e->heat_lagrange ? NULL : entry_mayer;
     state_bounds(p, ocp);
     path_constraints(p, e, ocp);
     set_scales(p, e, ocp);
-    set_names(ocp);
+    set_names(e, ocp);
+    e->rate_weight = p->control_rate_weight * ocp->obj_scale / e->time;
     hgv_status st = hgv_ocp_check(ocp, err);
     if (st != HGV_OK && err) snprintf(err->file, sizeof err->file, "%s", p->file);
     return st;

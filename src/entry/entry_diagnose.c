@@ -399,6 +399,8 @@ static hgv_status eval_report(const hgv_problem *p, const hgv_entry *e, const hg
                               hgv_entry_diagnosis *d, hgv_error *err)
 {
     char fn[64], sh[32], sv[32], sg[32], sl[32], sb[32];
+    double u[HGV_NU];
+    hgv_entry_controls(e, f->x, f->u, u);
     function_name(e, f, fn, sizeof fn);
     diag_fields fd = fields(stage, fn, f->t, f->value, NAN, NAN, Q_NONE);
     return report(
@@ -408,8 +410,7 @@ static hgv_status eval_report(const hgv_problem *p, const hgv_entry *e, const hg
         prefix, f->derivative ? "derivative of " : "", fn, f->value, f->t, where,
         f->point >= 0 ? f->point : npoints - 1, npoints, show(Q_LENGTH, f->x[HGV_X_H], sh, sizeof sh),
         show(Q_SPEED, f->x[HGV_X_V], sv, sizeof sv), show(Q_ANGLE, f->x[HGV_X_GAMMA], sg, sizeof sg),
-        show(control_kind(p, HGV_U_LIFT), f->u[HGV_U_LIFT], sl, sizeof sl),
-        show(Q_ANGLE, f->u[HGV_U_BANK], sb, sizeof sb));
+        show(control_kind(p, HGV_U_LIFT), u[HGV_U_LIFT], sl, sizeof sl), show(Q_ANGLE, u[HGV_U_BANK], sb, sizeof sb));
 }
 
 hgv_status hgv_entry_check_guess(const hgv_problem *p, const hgv_entry *e, hgv_colloc *c,

@@ -71,9 +71,9 @@ static void great_circle_point(double theta0, double phi0, double psi0, double d
 hgv_status hgv_entry_guess_straight_line(const hgv_problem *p, const hgv_entry *e, hgv_colloc *c,
                                          hgv_error *err)
 {
-    (void)e;
-    const double *x0 = p->x0;
-    double xf[HGV_NX], u[HGV_NU];
+    double x0[HGV_JET_MAX], xf[HGV_JET_MAX], u[HGV_NU];
+    for (int i = 0; i < HGV_NX; i++)
+        x0[i] = p->x0[i];
     for (int i = 0; i < HGV_NX; i++)
         xf[i] = final_value(p->xf[i], x0[i]);
     double tf = clip(p->time_guess, p->final_time.lo, p->final_time.hi);
@@ -84,6 +84,11 @@ hgv_status hgv_entry_guess_straight_line(const hgv_problem *p, const hgv_entry *
     xf[HGV_X_PHI] = final_value(p->xf[HGV_X_PHI], ph);
     u[HGV_U_LIFT] = best_lift_control(p);
     u[HGV_U_BANK] = clip(0.0, p->bank_min, p->bank_max);
+    for (int i = 0; i < HGV_NU; i++) /* a control state holds the control; its rate is 0 */
+        if (e->control_state[i] >= 0) {
+            x0[e->control_state[i]] = xf[e->control_state[i]] = u[i];
+            u[i] = 0.0;
+        }
     return hgv_colloc_guess_straight_line(c, tf, x0, xf, u, err);
 }
 
@@ -105,8 +110,31 @@ static hgv_sim_options guess_options(const hgv_problem *p)
 hgv_status hgv_entry_guess_table(const hgv_entry *e, hgv_colloc *c, double tf, int npts, const double *tau,
                                  const double *x, const double *u, hgv_error *err)
 {
-    (void)e;
-    return hgv_colloc_set_guess(c, tf, npts, tau, x, u, err);
+    if (!e->ncontrol_states) return hgv_colloc_set_guess(c, tf, npts, tau, x, u, err);
+    /* control states from the controls; their rates by differences, clipped to the rate scale */
+    int nx = e->nx;
+    double *xa = hgv_malloc(sizeof(double) * (size_t)npts * (size_t)(nx + HGV_NU));
+    if (!xa) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "no memory for %d guess rows", npts);
+    double *ua = xa + (size_t)npts * nx;
+    for (int k = 0; k < npts; k++) {
+        int a = k > 0 ? k - 1 : 0, b = k + 1 < npts ? k + 1 : k;
+        double dt = tf * (tau[b] - tau[a]);
+        memcpy(xa + (size_t)k * nx, x + (size_t)k * HGV_NX, sizeof(double) * HGV_NX);
+        for (int i = 0; i < HGV_NU; i++) {
+            double v = u[(size_t)k * HGV_NU + i];
+            int s = e->control_state[i];
+            if (s < 0) {
+                ua[(size_t)k * HGV_NU + i] = v;
+                continue;
+            }
+            xa[(size_t)k * nx + s] = v;
+            double rate = dt > 0.0 ? (u[(size_t)b * HGV_NU + i] - u[(size_t)a * HGV_NU + i]) / dt : 0.0;
+            ua[(size_t)k * HGV_NU + i] = clip(rate, -e->rate_ref[i], e->rate_ref[i]);
+        }
+    }
+    hgv_status st = hgv_colloc_set_guess(c, tf, npts, tau, xa, ua, err);
+    hgv_free(xa);
+    return st;
 }
 
 /* The flight as a guess table: tau = t / t_end, strictly increasing. */

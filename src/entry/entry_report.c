@@ -49,7 +49,7 @@ static const char *status_token(hgv_status s)
 
 static const double *final_state(const hgv_entry_solution *s)
 {
-    return s->r.x + (size_t)(s->r.npoints - 1) * HGV_NX;
+    return s->x + (size_t)(s->r.npoints - 1) * HGV_NX;
 }
 
 static json_t *final_json(const hgv_entry_solution *s)
@@ -98,6 +98,18 @@ static json_t *recheck_json(const hgv_problem *p, const hgv_recheck *rc)
     json_object_set_new(o, "path_violation", path_json(rc->path_violation, "relative"));
     json_object_set_new(o, "peak", path_json(rc->peak, NULL));
     json_object_set_new(o, "heat_load_J_m2", num(rc->heat_load));
+    double limit[HGV_NU];
+    hgv_problem_rate_limits(p, limit);
+    int alpha = hgv_aero_control_is_alpha(&p->model.vehicle.aero);
+    double lu = alpha ? DEG : 1.0;
+    json_object_set_new(o, "peak_rate",
+                        json_pack("{s:o, s:o, s:o, s:o}", "bank_deg_s", num(rc->peak_rate[HGV_U_BANK] * DEG),
+                                  "bank_limit_deg_s", num(limit[HGV_U_BANK] * DEG),
+                                  alpha ? "angle_of_attack_deg_s" : "lift_coefficient_1_s",
+                                  num(rc->peak_rate[HGV_U_LIFT] * lu),
+                                  alpha ? "angle_of_attack_limit_deg_s" : "lift_coefficient_limit_1_s",
+                                  num(limit[HGV_U_LIFT] * lu)));
+    json_object_set_new(o, "rate_violation", num(rc->rate_violation));
     return o;
 }
 
@@ -191,6 +203,7 @@ static json_t *summary_json(const hgv_problem *p, const hgv_entry_solution *s)
     json_object_set_new(o, "diagnosis", diagnosis_json(&s->diagnosis));
     json_object_set_new(o, "objective_value", ok ? num(s->objective_value) : json_null());
     json_object_set_new(o, "objective_unit", json_string(hgv_entry_objective_unit(s->objective)));
+    json_object_set_new(o, "control_rate_penalty", ok ? num(s->rate_penalty) : json_null());
     json_object_set_new(o, "nlp",
                         json_pack("{s:i, s:i}", "variables", s->r.nvars, "constraints", s->r.ncons));
     json_object_set_new(o, "mesh_tolerance", s->mesh.tolerance > 0.0 ? num(s->mesh.tolerance) : json_null());
@@ -228,7 +241,7 @@ hgv_status hgv_entry_write_json(const char *path, const hgv_problem *p, const hg
 static const char *const state_col[HGV_NX] = {"altitude", "longitude",         "latitude",
                                               "velocity", "flight_path_angle", "heading"};
 
-static void csv_header(FILE *f, const hgv_problem *p)
+static void csv_header(FILE *f, const hgv_problem *p, const hgv_entry_solution *s)
 {
     int alpha = hgv_aero_control_is_alpha(&p->model.vehicle.aero);
     fprintf(f,
@@ -240,6 +253,9 @@ static void csv_header(FILE *f, const hgv_problem *p)
         fprintf(f, ",%s_multiplier", path_key[q]);
     for (int i = 0; i < HGV_NX; i++)
         fprintf(f, ",costate_%s", state_col[i]);
+    if (s->rate) /* controls flown as states (entry.h, "Rate limits"): their rates and costates */
+        fprintf(f, ",%s,bank_rate_deg_s,costate_lift_control,costate_bank",
+                alpha ? "angle_of_attack_rate_deg_s" : "lift_coefficient_rate_1_s");
     fputc('\n', f);
 }
 
@@ -254,11 +270,11 @@ static double path_multiplier(const hgv_entry_solution *s, int k, int q)
 static void csv_row(FILE *f, const hgv_problem *p, const hgv_entry_solution *s, int k)
 {
     const hgv_colloc_result *r = &s->r;
-    const double *x = r->x + (size_t)k * HGV_NX, *u = r->u + (size_t)k * HGV_NU;
+    const double *x = s->x + (size_t)k * HGV_NX, *u = s->u + (size_t)k * HGV_NU;
     const double *q = s->path + (size_t)k * HGV_NP;
-    double down, cross,
-        lift = u[HGV_U_LIFT] * (hgv_aero_control_is_alpha(&p->model.vehicle.aero) ? DEG : 1.0);
-    hgv_sim_range(&p->model, HGV_SIM_3DOF, r->x, x, &down, &cross);
+    double lift_unit = hgv_aero_control_is_alpha(&p->model.vehicle.aero) ? DEG : 1.0;
+    double down, cross, lift = u[HGV_U_LIFT] * lift_unit;
+    hgv_sim_range(&p->model, HGV_SIM_3DOF, s->x, x, &down, &cross);
     fprintf(f, "%.12g,%d,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g",
             r->t[k], r->is_node[k], x[HGV_X_H], x[HGV_X_THETA] * DEG, x[HGV_X_PHI] * DEG, x[HGV_X_V],
             x[HGV_X_GAMMA] * DEG, x[HGV_X_PSI] * DEG, lift, u[HGV_U_BANK] * DEG, q[HGV_P_HEAT], q[HGV_P_QBAR],
@@ -266,7 +282,14 @@ static void csv_row(FILE *f, const hgv_problem *p, const hgv_entry_solution *s, 
     for (int j = 0; j < HGV_NP; j++)
         fprintf(f, ",%.12g", path_multiplier(s, k, j));
     for (int i = 0; i < HGV_NX; i++)
-        fprintf(f, ",%.12g", r->costate[(size_t)k * HGV_NX + i]);
+        fprintf(f, ",%.12g", r->costate[(size_t)k * r->nx + i]);
+    if (s->rate) {
+        const double *rt = s->rate + (size_t)k * HGV_NU;
+        fprintf(f, ",%.12g,%.12g", rt[HGV_U_LIFT] * lift_unit, rt[HGV_U_BANK] * DEG);
+        for (int i = 0; i < HGV_NU; i++) /* a control that is no state has no costate: empty */
+            if (s->control_state[i] >= 0) fprintf(f, ",%.12g", r->costate[(size_t)k * r->nx + s->control_state[i]]);
+            else fputc(',', f);
+    }
     fputc('\n', f);
 }
 
@@ -279,7 +302,7 @@ hgv_status hgv_entry_write_csv(const char *path, const hgv_problem *p, const hgv
     size_t len = 0;
     FILE *f = open_memstream(&buf, &len);
     if (!f) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the trajectory CSV");
-    csv_header(f, p);
+    csv_header(f, p, s);
     for (int k = 0; k < s->r.npoints; k++)
         csv_row(f, p, s, k);
     return hgv_atomic_write_stream(f, &buf, &len, path, err);

@@ -31,7 +31,60 @@ void hgv_entry_solution_free(hgv_entry_solution *s)
     if (!s) return;
     hgv_colloc_result_free(&s->r);
     hgv_free(s->path);
-    s->path = NULL;
+    hgv_free(s->x);
+    hgv_free(s->rate);
+    s->path = s->x = s->u = s->rate = NULL;
+}
+
+/* Integral over the solution of v[k * stride] (one value per point):
+ * Simpson's rule on each interval with a midpoint, else trapezoidal. */
+static double integrate(const hgv_colloc_result *r, const double *v, int stride)
+{
+    double sum = 0.0;
+    for (int k = 0; k + 1 < r->npoints;) {
+        const double *a = v + (size_t)k * stride;
+        if (!r->is_node[k + 1] && k + 2 < r->npoints) { /* node, midpoint, node: Simpson */
+            sum += (r->t[k + 2] - r->t[k]) / 6.0 * (a[0] + 4.0 * a[stride] + a[2 * stride]);
+            k += 2;
+        } else {
+            sum += 0.5 * (r->t[k + 1] - r->t[k]) * (a[0] + a[stride]);
+            k += 1;
+        }
+    }
+    return sum;
+}
+
+/* The six states and the controls at every point, out of the OCP's layout
+ * (hgv_entry, "Rate limits"), with the rates where controls are states and
+ * the rate penalty's integral. */
+static hgv_status unpack(const hgv_entry *e, hgv_entry_solution *s, hgv_error *err)
+{
+    const hgv_colloc_result *r = &s->r;
+    size_t P = (size_t)r->npoints;
+    s->x = hgv_malloc(sizeof(double) * P * (HGV_NX + HGV_NU));
+    s->rate = e->ncontrol_states ? hgv_malloc(sizeof(double) * P * HGV_NU) : NULL;
+    if (!s->x || (e->ncontrol_states && !s->rate))
+        return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_entry_solve", "no memory for the solution's states");
+    s->u = s->x + P * HGV_NX;
+    memcpy(s->control_state, e->control_state, sizeof s->control_state);
+    double *pen = s->rate ? s->rate : s->u; /* scratch for the penalty's integrand, overwritten below */
+    for (size_t k = 0; k < P; k++) {
+        const double *x = r->x + k * (size_t)r->nx, *u = r->u + k * HGV_NU;
+        double L = 0.0;
+        memcpy(s->x + k * HGV_NX, x, sizeof(double) * HGV_NX);
+        for (int i = 0; i < HGV_NU; i++) {
+            int cs = e->control_state[i];
+            if (cs >= 0) L += e->rate_weight * (u[i] / e->rate_ref[i]) * (u[i] / e->rate_ref[i]);
+        }
+        pen[k * HGV_NU] = L;
+    }
+    s->rate_penalty = e->rate_weight > 0.0 ? integrate(r, pen, HGV_NU) : 0.0;
+    for (size_t k = 0; k < P; k++) {
+        hgv_entry_controls(e, r->x + k * (size_t)r->nx, r->u + k * HGV_NU, s->u + k * HGV_NU);
+        for (int i = 0; i < HGV_NU && s->rate; i++)
+            s->rate[k * HGV_NU + i] = e->control_state[i] >= 0 ? r->u[k * HGV_NU + i] : NAN;
+    }
+    return HGV_OK;
 }
 
 /* All three path quantities at every collocation point, their peaks, the
@@ -39,6 +92,8 @@ void hgv_entry_solution_free(hgv_entry_solution *s)
 static hgv_status derive(const hgv_problem *p, const hgv_entry *e, hgv_entry_solution *s, hgv_error *err)
 {
     const hgv_colloc_result *r = &s->r;
+    hgv_status st = unpack(e, s, err);
+    if (st != HGV_OK) return st;
     s->path = hgv_malloc(sizeof(double) * (size_t)r->npoints * HGV_NP);
     if (!s->path) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_entry_solve", "no memory for path values");
     for (int q = 0; q < HGV_NP; q++) {
@@ -47,26 +102,16 @@ static hgv_status derive(const hgv_problem *p, const hgv_entry *e, hgv_entry_sol
     }
     for (int k = 0; k < r->npoints; k++) {
         double f[HGV_NX], *q = s->path + (size_t)k * HGV_NP;
-        hgv_dynamics_eval_d(&p->model, r->x + (size_t)k * HGV_NX, r->u + (size_t)k * HGV_NU, f, q);
+        hgv_dynamics_eval_d(&p->model, s->x + (size_t)k * HGV_NX, s->u + (size_t)k * HGV_NU, f, q);
         for (int j = 0; j < HGV_NP; j++)
             s->peak[j] = fmax(s->peak[j], q[j]);
     }
-    s->heat_load = 0.0;
-    for (int k = 0; k + 1 < r->npoints;) {
-        const double *q = s->path + HGV_P_HEAT;
-        if (!r->is_node[k + 1] && k + 2 < r->npoints) { /* node, midpoint, node: Simpson */
-            s->heat_load += (r->t[k + 2] - r->t[k]) / 6.0 *
-                            (q[(size_t)k * HGV_NP] + 4.0 * q[(size_t)(k + 1) * HGV_NP] + q[(size_t)(k + 2) * HGV_NP]);
-            k += 2;
-        } else {
-            s->heat_load += 0.5 * (r->t[k + 1] - r->t[k]) * (q[(size_t)k * HGV_NP] + q[(size_t)(k + 1) * HGV_NP]);
-            k += 1;
-        }
-    }
-    const double *xf = r->x + (size_t)(r->npoints - 1) * HGV_NX;
+    s->heat_load = integrate(r, s->path + HGV_P_HEAT, HGV_NP);
+    const double *xf = s->x + (size_t)(r->npoints - 1) * HGV_NX;
     hgv_sim_range(&p->model, HGV_SIM_3DOF, e->x0, xf, &s->downrange, &s->crossrange);
     int maximise = p->objective != HGV_OBJ_MIN_HEAT_LOAD && p->objective != HGV_OBJ_MIN_TIME;
-    s->objective_value = maximise ? -r->objective : r->objective;
+    double J = r->objective - s->rate_penalty; /* the quantity itself, without the penalty */
+    s->objective_value = maximise ? -J : J;
     s->npath = e->npath;
     for (int j = 0; j < e->npath; j++)
         s->path_quantity[j] = e->path_quantity[j];
@@ -92,10 +137,11 @@ static hgv_status start_point(const hgv_problem *p, const hgv_entry_options *o, 
     const hgv_colloc_result *w = o->warm;
     if (!w) return hgv_entry_guess(p, e, o->guess, c, err);
     if (o->warm_multipliers) return hgv_colloc_set_guess_result(c, w, 1, err);
-    if (!w->tau || w->nx != HGV_NX || w->nu != HGV_NU)
+    if (!w->tau || (w->nx != e->nx && w->nx != HGV_NX) || w->nu != HGV_NU)
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_entry_solve",
                              "the warm start is not an entry solution");
-    return hgv_colloc_set_guess(c, w->tf, w->npoints, w->tau, w->x, w->u, err);
+    if (w->nx == e->nx) return hgv_colloc_set_guess(c, w->tf, w->npoints, w->tau, w->x, w->u, err);
+    return hgv_entry_guess_table(e, c, w->tf, w->npoints, w->tau, w->x, w->u, err); /* gains control states */
 }
 
 /* Transcribe and guess; *c owned by the caller. */
@@ -153,8 +199,9 @@ static hgv_status solve_nlp(const hgv_problem *p, const hgv_entry_options *o, co
 
 /* 1 when the free midpoint controls of Hermite-Simpson result r chatter
  * (entry.h, "Recovery"). */
-static int chatters(const hgv_problem *p, const hgv_colloc_result *r)
+static int chatters(const hgv_problem *p, const hgv_entry_solution *s)
 {
+    const hgv_colloc_result *r = &s->r;
     if (r->method != HGV_METHOD_HERMITE_SIMPSON || r->npoints < 3) return 0;
     const double range[HGV_NU] = {p->lift_max - p->lift_min, p->bank_max - p->bank_min};
     for (int j = 0; j < HGV_NU; j++) {
@@ -162,7 +209,7 @@ static int chatters(const hgv_problem *p, const hgv_colloc_result *r)
         int run = 0;
         double prev = 0.0;
         for (int k = 0; k + 2 < r->npoints; k += 2) {
-            const double *u = r->u + (size_t)k * HGV_NU;
+            const double *u = s->u + (size_t)k * HGV_NU;
             double dev = (u[HGV_NU + j] - 0.5 * (u[j] + u[2 * HGV_NU + j])) / range[j];
             run = fabs(dev) > 0.02 && dev * prev < 0.0 ? run + 1 : fabs(dev) > 0.02;
             prev = dev;
@@ -188,7 +235,7 @@ static hgv_status recover(const hgv_problem *p, const hgv_entry_options *o, hgv_
     size_t n = (size_t)snprintf(note, sizeof note, "recheck failed on N = %d", s->r.intervals);
     int max_n = o->mesh_max_intervals > s->r.intervals ? o->mesh_max_intervals : s->r.intervals;
     for (int step = 0; st == HGV_ERR_RECHECK && step <= HGV_ENTRY_RECOVER_DOUBLINGS; step++) {
-        int chatter = step == 0 && chatters(p, &s->r);
+        int chatter = step == 0 && chatters(p, s);
         if (!chatter && (step == 0 || 2 * s->r.intervals > max_n)) {
             if (step == 0) continue; /* no chatter: go on to refine */
             break;

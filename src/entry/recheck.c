@@ -9,19 +9,33 @@
 /* Speed floor of the re-flight [m/s]: the NLP's own safety bound (entry.c). */
 #define RECHECK_MIN_SPEED 1.0
 
-/* The control law of the re-flight: the transcription's interpolant. */
+/* What the re-flight flies: the solution and which of its controls are
+ * states (entry.h, "Rate limits"). */
+typedef struct {
+    const hgv_colloc_result *r;
+    int state_of[HGV_NU];
+} flown;
+
+/* The control law of the re-flight: the transcription's interpolant; a
+ * control flown as a state is its initial value plus the integral of its
+ * rate's interpolant, so the re-flight flies the rate history. */
 static int solution_law(void *ctx, const hgv_model *m, double t, const double x[HGV_NX], double u[HGV_NU])
 {
+    const flown *fl = ctx;
+    double v[HGV_JET_MAX], w[HGV_JET_MAX];
     (void)m;
     (void)x;
-    hgv_colloc_control_at((const hgv_colloc_result *)ctx, t, u);
+    hgv_colloc_control_at(fl->r, t, v);
+    if (fl->r->nx > HGV_NX) hgv_colloc_control_integral(fl->r, t, w);
+    for (int i = 0; i < HGV_NU; i++)
+        u[i] = fl->state_of[i] >= 0 ? fl->r->x[fl->state_of[i]] + w[i] : v[i];
     return !(isfinite(u[0]) && isfinite(u[1]));
 }
 
 /* Final-state errors and their normalisation (recheck.h). */
 static void compare_final(const hgv_problem *p, const hgv_colloc_result *r, hgv_recheck *rc)
 {
-    const double *x0 = r->x, *xc = r->x + (size_t)(r->npoints - 1) * HGV_NX, *xs = rc->final.x;
+    const double *x0 = r->x, *xc = r->x + (size_t)(r->npoints - 1) * r->nx, *xs = rc->final.x;
     double dc, cc, ds, cs;
     hgv_sim_range(&p->model, HGV_SIM_3DOF, x0, xc, &dc, &cc);
     hgv_sim_range(&p->model, HGV_SIM_3DOF, x0, xs, &ds, &cs);
@@ -56,11 +70,11 @@ static void compare_path(const hgv_problem *p, const hgv_sim_result *res, hgv_re
 /* Time of each path quantity's peak: a second flight that records every
  * step (the first keeps only the peaks), run when the recheck fails on a
  * path limit so that its message can say when. */
-static hgv_status locate_peaks(const hgv_problem *p, const hgv_colloc_result *r, const hgv_sim_options *o,
+static hgv_status locate_peaks(const hgv_problem *p, const flown *fl, const hgv_sim_options *o,
                                hgv_recheck *rc, hgv_error *err)
 {
     hgv_trajectory tr = {0, 0, NULL};
-    hgv_status st = hgv_sim_run(&p->model, o, r->x, solution_law, (void *)r, &tr, NULL, err);
+    hgv_status st = hgv_sim_run(&p->model, o, fl->r->x, solution_law, (void *)fl, &tr, NULL, err);
     for (int q = 0; q < HGV_NP && st == HGV_OK; q++) {
         double best = -INFINITY;
         for (int k = 0; k < tr.n; k++)
@@ -73,13 +87,17 @@ static hgv_status locate_peaks(const hgv_problem *p, const hgv_colloc_result *r,
 hgv_status hgv_recheck_run(const hgv_problem *p, const hgv_colloc_result *r, hgv_recheck *out,
                            hgv_trajectory *traj, hgv_error *err)
 {
-    if (!p || !r || !out || r->nx != HGV_NX || r->nu != HGV_NU || r->npoints < 2 || !(r->tf > 0.0))
+    flown fl = {r, {-1, -1}};
+    int nstates = p ? hgv_problem_control_states(p, fl.state_of) : 0;
+    if (!p || !r || !out || r->nx != HGV_NX + nstates || r->nu != HGV_NU || r->npoints < 2 || !(r->tf > 0.0))
         return hgv_error_set(err, HGV_ERR_INPUT, __func__,
-                             "need an entry solution (6 states, 2 controls, tf > 0)");
+                             "need an entry solution of this problem (%d states, 2 controls, tf > 0)",
+                             HGV_NX + nstates);
     memset(out, 0, sizeof *out);
-    hgv_sim_options o = {HGV_SIM_3DOF, p->recheck_step, r->tf, -INFINITY, RECHECK_MIN_SPEED, 1};
+    /* the solution's own controls, rate limits included: no simulator limiter */
+    hgv_sim_options o = {HGV_SIM_3DOF, p->recheck_step, r->tf, -INFINITY, RECHECK_MIN_SPEED, 1, {0.0, 0.0}};
     hgv_sim_result res;
-    hgv_status st = hgv_sim_run(&p->model, &o, r->x, solution_law, (void *)r, traj, &res, err);
+    hgv_status st = hgv_sim_run(&p->model, &o, r->x, solution_law, &fl, traj, &res, err);
     if (st != HGV_OK) return st;
     out->step = p->recheck_step;
     out->steps = res.steps;
@@ -87,11 +105,18 @@ hgv_status hgv_recheck_run(const hgv_problem *p, const hgv_colloc_result *r, hgv
     out->final = res.final;
     compare_final(p, r, out);
     compare_path(p, &res, out);
-    out->passed =
-        out->relative_error <= p->recheck_tolerance && out->max_path_violation <= p->recheck_path_tolerance;
+    double rate[HGV_NU];
+    hgv_problem_rate_limits(p, rate);
+    for (int i = 0; i < HGV_NU; i++) {
+        out->peak_rate[i] = res.peak_rate[i];
+        if (isfinite(rate[i])) out->rate_violation = fmax(out->rate_violation, res.peak_rate[i] / rate[i] - 1.0);
+    }
+    out->passed = out->relative_error <= p->recheck_tolerance &&
+                  out->max_path_violation <= p->recheck_path_tolerance &&
+                  out->rate_violation <= p->recheck_path_tolerance;
     for (int q = 0; q < HGV_NP; q++)
         out->peak_time[q] = NAN;
-    if (out->max_path_violation > p->recheck_path_tolerance) return locate_peaks(p, r, &o, out, err);
+    if (out->max_path_violation > p->recheck_path_tolerance) return locate_peaks(p, &fl, &o, out, err);
     return HGV_OK;
 }
 
@@ -121,6 +146,18 @@ void hgv_recheck_explain(const hgv_problem *p, const hgv_recheck *rc, char *buf,
             "in %s; tolerance %.3g): position %.1f m, altitude %.1f m, speed %.2f m/s",
             rc->final.t, rc->relative_error, worst_final(rc), p->recheck_tolerance,
             hypot(rc->downrange_error, rc->crossrange_error), rc->altitude_error, rc->velocity_error);
+        return;
+    }
+    if (rc->rate_violation > p->recheck_path_tolerance && rc->rate_violation >= rc->max_path_violation) {
+        double rate[HGV_NU];
+        hgv_problem_rate_limits(p, rate);
+        int i = isfinite(rate[HGV_U_BANK]) && rc->peak_rate[HGV_U_BANK] / rate[HGV_U_BANK] - 1.0 >= rc->rate_violation
+                    ? HGV_U_BANK : HGV_U_LIFT;
+        int deg = i == HGV_U_BANK || hgv_aero_control_is_alpha(&p->model.vehicle.aero);
+        snprintf(buf, size, "the re-flown %s rate reaches %.4g %s, above its limit %.4g %s by %.3g%% (tolerance %.3g%%)",
+                 i == HGV_U_BANK ? "bank" : "lift-control", rc->peak_rate[i] * (deg ? 180.0 / M_PI : 1.0),
+                 deg ? "deg/s" : "1/s", rate[i] * (deg ? 180.0 / M_PI : 1.0), deg ? "deg/s" : "1/s",
+                 100.0 * rc->rate_violation, 100.0 * p->recheck_path_tolerance);
         return;
     }
     int q = 0;

@@ -55,17 +55,20 @@ void hgv_sens_result_free(hgv_sens_result *res)
 
 /* ---- per-point summaries ------------------------------------------------------- */
 
-/* Physical dx, du per point from dz (HS-mean midpoints: mean of the nodes). */
-static void point_derivatives(const hgv_colloc *c, const double *dz, hgv_sens_param *sp)
+/* Physical dx, du per point from dz (HS-mean midpoints: mean of the nodes;
+ * a control flown as a state: its state's). */
+static void point_derivatives(const hgv_entry *e, const hgv_colloc *c, const double *dz, hgv_sens_param *sp)
 {
     const hgv_ocp *o = &c->ocp;
     for (int k = 0; k < c->P; k++) {
         for (int i = 0; i < HGV_NX; i++)
             sp->dx[k * HGV_NX + i] = o->x_scale[i] * dz[c->xcol[k] + i];
         for (int j = 0; j < HGV_NU; j++) {
-            double d = c->ucol[k] >= 0 ? dz[c->ucol[k] + j]
-                                       : 0.5 * (dz[c->ucol[k - 1] + j] + dz[c->ucol[k + 1] + j]);
-            sp->du[k * HGV_NU + j] = o->u_scale[j] * d;
+            int cs = e->control_state[j];
+            double d = cs >= 0 ? dz[c->xcol[k] + cs]
+                       : c->ucol[k] >= 0 ? dz[c->ucol[k] + j]
+                                         : 0.5 * (dz[c->ucol[k - 1] + j] + dz[c->ucol[k + 1] + j]);
+            sp->du[k * HGV_NU + j] = (cs >= 0 ? o->x_scale[cs] : o->u_scale[j]) * d;
         }
     }
     sp->dtf = o->t_scale * dz[c->tfcol];
@@ -78,8 +81,9 @@ static void path_derivatives(const sens_ctx *x, double step, hgv_sens_param *sp)
 {
     const hgv_colloc_result *r = x->r;
     for (int k = 0; k < r->npoints; k++) {
-        const double *xs = r->x + (size_t)k * HGV_NX, *us = r->u + (size_t)k * HGV_NU;
-        double xp[HGV_NX], xm[HGV_NX], up[HGV_NU], um[HGV_NU], f[HGV_NX], qp[HGV_NP], qm[HGV_NP];
+        const double *xs = r->x + (size_t)k * r->nx;
+        double xp[HGV_NX], xm[HGV_NX], us[HGV_NU], up[HGV_NU], um[HGV_NU], f[HGV_NX], qp[HGV_NP], qm[HGV_NP];
+        hgv_entry_controls(&x->base->e, xs, r->u + (size_t)k * HGV_NU, us);
         for (int i = 0; i < HGV_NX; i++)
             xp[i] = xs[i] + 0.5 * step * sp->dx[k * HGV_NX + i];
         for (int i = 0; i < HGV_NX; i++)
@@ -173,7 +177,7 @@ static void summarise(const sens_ctx *x, const hgv_sens_pdef *d, const hgv_kkt_d
         invalidate(x->r->npoints, sp);
         return;
     }
-    point_derivatives(x->base->c, x->dz, sp);
+    point_derivatives(&x->base->e, x->base->c, x->dz, sp);
     path_derivatives(x, step, sp);
     samples_and_peaks(x, sp);
 }

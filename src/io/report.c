@@ -43,6 +43,8 @@ void hgv_report_summarize(const hgv_problem *p, const hgv_case *c, const hgv_mod
     for (int i = 0; i < HGV_NP; i++)
         s->peak[i] = res->peak[i];
     s->heat_load = res->heat_load;
+    memcpy(s->peak_rate, res->peak_rate, sizeof s->peak_rate);
+    s->lift_is_alpha = hgv_aero_control_is_alpha(&m->vehicle.aero);
     memcpy(s->limit, p->limit, sizeof s->limit);
 }
 
@@ -132,6 +134,11 @@ static json_t *case_json(const hgv_case_summary *s)
                           hgv_stop_reason_str(s->reason), "steps", s->steps, "final", final_json(s), "peak",
                           peak_json(s), "limits", limits_json(s));
     if (o) json_object_set_new(o, "heat_load_J_m2", num(s->heat_load));
+    if (o) /* between consecutive RK4 steps */
+        json_object_set_new(o, "peak_rate",
+                            json_pack("{s:o, s:o}", s->lift_is_alpha ? "angle_of_attack_deg_s" : "lift_coefficient_1_s",
+                                      num(s->peak_rate[HGV_U_LIFT] * (s->lift_is_alpha ? 180.0 / M_PI : 1.0)),
+                                      "bank_deg_s", num(s->peak_rate[HGV_U_BANK] * 180.0 / M_PI)));
     if (o && s->csv[0]) json_object_set_new(o, "csv", json_string(s->csv));
     return o;
 }

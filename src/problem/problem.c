@@ -84,6 +84,8 @@ const key_def hgv_problem_keys[] = {
     NUM(SEC_VEHICLE, "lift_max", DIM_LIFT, C_ANY, lift_max, NAN),
     NUM(SEC_VEHICLE, "bank_min", HGV_DIM_ANGLE, C_ANY, bank_min, -90.0 * DEG),
     NUM(SEC_VEHICLE, "bank_max", HGV_DIM_ANGLE, C_ANY, bank_max, 90.0 * DEG),
+    NUM(SEC_VEHICLE, "lift_rate_max", DIM_LIFT_RATE, C_POS, lift_rate_max, INFINITY),
+    NUM(SEC_VEHICLE, "bank_rate_max", HGV_DIM_RATE, C_POS, bank_rate_max, INFINITY),
 
     ENUM(SEC_HEATING, "model", model.vehicle.heating.kind, heating_words, 0),
     NUM(SEC_HEATING, "k", HGV_DIM_NONE, C_POS, model.vehicle.heating.k, 1.83e-4),
@@ -140,6 +142,7 @@ const key_def hgv_problem_keys[] = {
     {SEC_SOLVE, "mesh_max_passes", K_INT, HGV_DIM_NONE, C_PASSES, P(mesh_max_passes), 0, 0, 8, NULL, NULL},
     {SEC_SOLVE, "mesh_max_intervals", K_INT, HGV_DIM_NONE, C_INTERVALS, P(mesh_max_intervals), 0, 0, 2000, NULL, NULL},
     {SEC_SOLVE, "coarse_intervals", K_INT, HGV_DIM_NONE, C_COARSE, P(coarse_intervals), 0, 0, 25, NULL, NULL},
+    NUM(SEC_SOLVE, "control_rate_weight", HGV_DIM_NONE, C_NONNEG, control_rate_weight, 0.0),
 };
 // clang-format on
 #define NKEYS ((int)(sizeof hgv_problem_keys / sizeof hgv_problem_keys[0]))
@@ -242,6 +245,14 @@ const char *hgv_problem_value_check(key_check c, double v)
 int hgv_problem_lift_dim(const hgv_problem *p)
 {
     return hgv_aero_control_is_alpha(&p->model.vehicle.aero) ? HGV_DIM_ANGLE : HGV_DIM_NONE;
+}
+
+int hgv_problem_key_dim(const hgv_problem *p, int dim)
+{
+    int alpha = hgv_problem_lift_dim(p) == HGV_DIM_ANGLE;
+    if (dim == DIM_LIFT) return alpha ? HGV_DIM_ANGLE : HGV_DIM_NONE;
+    if (dim == DIM_LIFT_RATE) return alpha ? HGV_DIM_RATE : HGV_DIM_PER_TIME;
+    return dim;
 }
 
 /* ---- names --------------------------------------------------------------- */

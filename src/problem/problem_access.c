@@ -90,7 +90,7 @@ hgv_status hgv_problem_parse_number(const hgv_problem *p, const char *key, const
         return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p ? p->file : "", 0, key ? key : "",
                                 "not a numeric problem key");
     char msg[200];
-    int dim = hgv_problem_keys[i].dim == DIM_LIFT ? hgv_problem_lift_dim(p) : hgv_problem_keys[i].dim;
+    int dim = hgv_problem_key_dim(p, hgv_problem_keys[i].dim);
     if (hgv_units_parse(text, (hgv_dim)dim, si, msg, sizeof msg))
         return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p->file, 0, key, "%s", msg);
     return HGV_OK;
@@ -100,5 +100,5 @@ const char *hgv_problem_key_unit(const hgv_problem *p, const char *key)
 {
     int i = p && key ? find_numeric(key) : -1;
     if (i < 0) return NULL;
-    return hgv_units_si((hgv_dim)(hgv_problem_keys[i].dim == DIM_LIFT ? hgv_problem_lift_dim(p) : hgv_problem_keys[i].dim));
+    return hgv_units_si((hgv_dim)hgv_problem_key_dim(p, hgv_problem_keys[i].dim));
 }

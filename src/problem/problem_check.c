@@ -29,7 +29,7 @@ hgv_status hgv_problem_cross_at(const hgv_problem *p, hgv_error *err, const int 
 /* "30000 m", "-90 deg", "0.6": a value of key d for messages. */
 const char *hgv_problem_show(const hgv_problem *p, const key_def *d, double v, char *buf, size_t size)
 {
-    int dim = d->dim == DIM_LIFT ? hgv_problem_lift_dim(p) : d->dim;
+    int dim = hgv_problem_key_dim(p, d->dim);
     if (dim == HGV_DIM_ANGLE)
         snprintf(buf, size, "%.9g deg", v / DEG);
     else

@@ -61,13 +61,14 @@ typedef enum {
 } key_check;
 
 #define DIM_LIFT HGV_DIM_COUNT /* C_L (no unit), or an angle of attack for aero = shuttle */
+#define DIM_LIFT_RATE (HGV_DIM_COUNT + 1) /* its rate: 1/s, or an angular rate */
 #define MAX_INTERVALS 100000
 
 typedef struct {
     int sec;
     const char *key;
     key_kind kind;
-    int dim; /* hgv_dim, or DIM_LIFT */
+    int dim; /* hgv_dim, DIM_LIFT or DIM_LIFT_RATE (known once aero is: hgv_problem_key_dim) */
     key_check check;
     size_t off;             /* into hgv_problem (hgv_case for SEC_CASE) */
     size_t size;            /* K_STR: buffer size */
@@ -110,6 +111,9 @@ void hgv_problem_defaults(hgv_problem *p);
 const char *hgv_problem_value_check(key_check c, double v);
 /* Dimension of the lift-control keys for p's aero model. */
 int hgv_problem_lift_dim(const hgv_problem *p);
+/* The hgv_dim of a key's dim field for problem p (DIM_LIFT and
+ * DIM_LIFT_RATE resolved by its aero model). */
+int hgv_problem_key_dim(const hgv_problem *p, int dim);
 
 /* ---- cross-checks (problem_check.c) --------------------------------------- */
 /* HGV_ERR_INPUT naming key i, at its line from lines (NULL: no line). */

@@ -148,7 +148,7 @@ typedef struct {
     hgv_case *cs;            /* current [case NAME], or NULL */
     int sec_line[SEC_COUNT]; /* header line of each section present (cases: the first) */
     int key_line[HGV_PROBLEM_MAX_KEYS];     /* line where each key was set, 0 if unset (case keys: current case) */
-    int deferred[HGV_PROBLEM_MAX_KEYS];     /* entry index + 1 of a DIM_LIFT key, applied once aero is known */
+    int deferred[HGV_PROBLEM_MAX_KEYS];     /* entry index + 1 of a DIM_LIFT(_RATE) key, applied once aero is known */
 } interp;
 
 static hgv_status bad_at(const interp *s, int line, const char *key, const char *fmt, ...)
@@ -194,7 +194,7 @@ static hgv_status apply_number(const interp *s, int i, const entry *e, void *bas
     const key_def *d = &hgv_problem_keys[i];
     char msg[400];
     double v;
-    int dim = d->dim == DIM_LIFT ? hgv_problem_lift_dim(s->p) : d->dim;
+    int dim = hgv_problem_key_dim(s->p, d->dim);
     if (hgv_units_parse(e->text, (hgv_dim)dim, &v, msg, sizeof msg)) return bad_at(s, e->line, fk, "%s", msg);
     const char *why = hgv_problem_value_check(d->check, v);
     if (why) return bad_at(s, e->line, fk, "%s, got '%s'", why, e->text);
@@ -328,7 +328,7 @@ static hgv_status on_entry_key(interp *s, int idx)
         return bad_at(s, e->line, fk, "duplicate key (first set at line %d)", s->key_line[i]);
     }
     s->key_line[i] = e->line;
-    if (hgv_problem_keys[i].dim == DIM_LIFT) {
+    if (hgv_problem_keys[i].dim == DIM_LIFT || hgv_problem_keys[i].dim == DIM_LIFT_RATE) {
         s->deferred[i] = idx + 1; /* its unit depends on aero, which may come later */
         return HGV_OK;
     }
@@ -338,7 +338,7 @@ static hgv_status on_entry_key(interp *s, int idx)
 /* What key d takes, for messages: "a mass: kg, lb", "one of polar, ...". */
 static void describe(const interp *s, const key_def *d, char *buf, size_t size)
 {
-    int dim = d->dim == DIM_LIFT ? hgv_problem_lift_dim(s->p) : d->dim;
+    int dim = hgv_problem_key_dim(s->p, d->dim);
     char list[300];
     switch (d->kind) {
     case K_NUM:
@@ -532,6 +532,8 @@ static hgv_status apply_lift(interp *s)
     hgv_status st = HGV_OK;
     if (s->deferred[lo]) st = apply_key(s, lo, &s->e[s->deferred[lo] - 1]);
     if (!st && s->deferred[hi]) st = apply_key(s, hi, &s->e[s->deferred[hi] - 1]);
+    int rate = hgv_problem_key_find(SEC_VEHICLE, "lift_rate_max");
+    if (!st && s->deferred[rate]) st = apply_key(s, rate, &s->e[s->deferred[rate] - 1]);
     for (int k = 0; k < 2 && !st && table; k++) { /* alpha bounds within the table's alpha range */
         double v = k ? s->p->lift_max : s->p->lift_min;
         if (v < t->alpha[0] - 1e-12 || v > t->alpha[t->na - 1] + 1e-12)
@@ -561,6 +563,11 @@ static hgv_status finish(interp *s)
     if ((st = check_models(s))) return st;
     if ((st = apply_lift(s))) return st;
     if ((st = check_fixed_final(s))) return st;
+    /* rates as controls: a free midpoint rate lets the re-flown rate overshoot its limit
+     * between the points (by up to 25 %), a linear one cannot (problems/README.md) */
+    int state_of[HGV_NU];
+    if (!s->key_line[hgv_problem_key_find(SEC_SOLVE, "method")] && hgv_problem_control_states(s->p, state_of))
+        s->p->method = HGV_METHOD_HERMITE_SIMPSON_MEAN;
     return hgv_problem_check_values(s->p, s->key_line, s->err);
 }
 

@@ -14,6 +14,7 @@ hgv_sim_options hgv_problem_sim_options(const hgv_problem *p)
     o.min_altitude = p->sim_min_altitude;
     o.min_velocity = p->sim_min_velocity;
     o.record_every = 1;
+    hgv_problem_rate_limits(p, o.rate_max);
     return o;
 }
 
@@ -54,6 +55,22 @@ hgv_law_context hgv_problem_law_context(const hgv_problem *p)
 {
     hgv_law_context c = {p->sim_model, p->lift_min, p->lift_max, p->bank_min, p->bank_max};
     return c;
+}
+
+void hgv_problem_rate_limits(const hgv_problem *p, double rate[HGV_NU])
+{
+    rate[HGV_U_LIFT] = p->lift_rate_max;
+    rate[HGV_U_BANK] = p->bank_rate_max;
+}
+
+int hgv_problem_control_states(const hgv_problem *p, int state_of[HGV_NU])
+{
+    double rate[HGV_NU];
+    hgv_problem_rate_limits(p, rate);
+    int n = 0;
+    for (int i = 0; i < HGV_NU; i++)
+        state_of[i] = isfinite(rate[i]) || p->control_rate_weight > 0.0 ? HGV_NX + n++ : -1;
+    return n;
 }
 
 hgv_status hgv_problem_fly_case(const hgv_problem *p, int icase, hgv_model *m, hgv_trajectory *tr,

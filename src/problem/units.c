@@ -56,31 +56,38 @@ static const unit_def units[] = {
     {"ft/s2", HGV_DIM_ACCEL, FT},
     {"rad/s", HGV_DIM_RATE, 1.0},
     {"deg/s", HGV_DIM_RATE, M_PI / 180.0},
+    {"1/s", HGV_DIM_PER_TIME, 1.0},
 };
 #define NUNITS (sizeof units / sizeof units[0])
 
-static const char *const dim_names[HGV_DIM_COUNT] = {
+static const char *const dim_names[] = {
     "a dimensionless number", "a length", "an angle", "a speed", "a mass",
     "an area", "a density", "a heat flux", "a pressure", "a load factor",
     "a time", "a gravitational parameter", "an acceleration", "an angular rate",
+    "a rate per second",
 };
 
-static const char *const dim_lists[HGV_DIM_COUNT] = {
+static const char *const dim_lists[] = {
     "no unit", "m, km, ft", "rad, deg", "m/s, km/s, ft/s", "kg, lb",
     "m2, ft2", "kg/m3, slug/ft3", "W/m2, kW/m2, MW/m2, BTU/ft2/s", "Pa, kPa, MPa, psf",
-    "g or no unit", "s, min", "m3/s2, ft3/s2", "m/s2, ft/s2", "rad/s, deg/s",
+    "g or no unit", "s, min", "m3/s2, ft3/s2", "m/s2, ft/s2", "rad/s, deg/s", "1/s",
 };
 
-static const char *const dim_si[HGV_DIM_COUNT] = {
-    "", "m", "rad", "m/s", "kg", "m2", "kg/m3", "W/m2", "Pa", "g", "s", "m3/s2", "m/s2", "rad/s",
+static const char *const dim_si[] = {
+    "", "m", "rad", "m/s", "kg", "m2", "kg/m3", "W/m2", "Pa", "g", "s", "m3/s2", "m/s2", "rad/s", "1/s",
 };
 
 /* The unit shown in the example of a "needs a unit" message: SI, but degrees for angles. */
-static const char *const example_unit[HGV_DIM_COUNT] = {
-    "", "m", "deg", "m/s", "kg", "m2", "kg/m3", "W/m2", "Pa", "g", "s", "m3/s2", "m/s2",
+static const char *const example_unit[] = {
+    "", "m", "deg", "m/s", "kg", "m2", "kg/m3", "W/m2", "Pa", "g", "s", "m3/s2", "m/s2", "deg/s", "1/s",
 };
 
 // clang-format on
+/* Every dimension has its name, units, SI unit and example unit. */
+#define PER_DIM(a) (sizeof a / sizeof a[0] == HGV_DIM_COUNT)
+_Static_assert(PER_DIM(dim_names) && PER_DIM(dim_lists) && PER_DIM(dim_si) && PER_DIM(example_unit),
+               "one entry per hgv_dim");
+
 const char *hgv_units_dim_name(hgv_dim dim)
 {
     return dim_names[dim];

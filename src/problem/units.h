@@ -23,6 +23,7 @@ typedef enum {
     HGV_DIM_MU,
     HGV_DIM_ACCEL,
     HGV_DIM_RATE, /* angular rate */
+    HGV_DIM_PER_TIME, /* rate of a dimensionless number (C_L per second) */
     HGV_DIM_COUNT
 } hgv_dim;
 

@@ -11,10 +11,15 @@
 
 #define BISECT_MAX 200 /* bisection halvings of the last step (needs ~53) */
 
+/* The flight: model, law and, when rates are limited, the rate limiter's
+ * ramp u_i(t) = c0_i + slope_i (t - t0) over the current step. */
 typedef struct {
     const hgv_model *m;
     hgv_control_fn law;
     void *ctx;
+    int limited;                      /* some rate_max is finite and positive */
+    double rmax[HGV_NU];              /* INFINITY where the control follows the law */
+    double c0[HGV_NU], slope[HGV_NU], t0;
 } sim_sys;
 
 const char *hgv_stop_reason_str(hgv_stop_reason r)
@@ -61,11 +66,38 @@ static int all_finite(const double *v, int n)
     return 1;
 }
 
-/* xdot = f(x, law(t, x)). Non-zero when the law fails or f is not finite. */
+/* The control flown at (t, x): the law's, with each rate-limited control
+ * on its ramp. Non-zero when the law fails. */
+static int control(const sim_sys *s, double t, const double x[HGV_NX], double u[HGV_NU])
+{
+    if (s->law(s->ctx, s->m, t, x, u)) return 1;
+    if (!s->limited) return 0;
+    for (int i = 0; i < HGV_NU; i++)
+        if (isfinite(s->rmax[i])) u[i] = s->c0[i] + s->slope[i] * (t - s->t0);
+    return 0;
+}
+
+/* Rate limiter at the start of a step of nominal length dt from (t, x):
+ * each limited control heads for the law's command at no more than its
+ * rate (sim.h: a guidance cycle per step). */
+static int limiter_step(sim_sys *s, double t, const double x[HGV_NX], double dt)
+{
+    double now[HGV_NU], cmd[HGV_NU];
+    if (!s->limited) return 0;
+    if (control(s, t, x, now) || s->law(s->ctx, s->m, t, x, cmd)) return 1;
+    for (int i = 0; i < HGV_NU; i++) {
+        s->c0[i] = now[i];
+        s->slope[i] = fmin(fmax((cmd[i] - now[i]) / dt, -s->rmax[i]), s->rmax[i]);
+    }
+    s->t0 = t;
+    return 0;
+}
+
+/* xdot = f(x, u(t, x)). Non-zero when the law fails or f is not finite. */
 static int rhs(const sim_sys *s, double t, const double x[HGV_NX], double xdot[HGV_NX])
 {
     double u[HGV_NU];
-    if (s->law(s->ctx, s->m, t, x, u)) return 1;
+    if (control(s, t, x, u)) return 1;
     hgv_dynamics_eval_d(s->m, x, u, xdot, NULL);
     return !all_finite(xdot, HGV_NX);
 }
@@ -90,7 +122,7 @@ static int make_sample(const sim_sys *s, double t, const double x[HGV_NX], hgv_s
     smp->t = t;
     for (int i = 0; i < HGV_NX; i++)
         smp->x[i] = x[i];
-    if (s->law(s->ctx, s->m, t, x, smp->u)) return 1;
+    if (control(s, t, x, smp->u)) return 1;
     hgv_dynamics_eval_d(s->m, x, smp->u, xdot, smp->path);
     return !all_finite(smp->path, HGV_NP);
 }
@@ -160,7 +192,7 @@ static hgv_status record(const sim_sys *s, const hgv_sim_options *o, long k, dou
     return hgv_sim_record_sample(traj, res, &smp, last || k % o->record_every == 0, err);
 }
 
-static hgv_status run_3dof(const sim_sys *s, const hgv_sim_options *o, const double x0[HGV_NX],
+static hgv_status run_3dof(sim_sys *s, const hgv_sim_options *o, const double x0[HGV_NX],
                            hgv_trajectory *traj, hgv_sim_result *res, hgv_error *err)
 {
     double x[HGV_NX], xn[HGV_NX], t = 0.0;
@@ -172,7 +204,7 @@ static hgv_status run_3dof(const sim_sys *s, const hgv_sim_options *o, const dou
     for (long k = 0; st == HGV_OK && why == HGV_STOP_NONE; k++) {
         int last;
         double dt = step_length(o, k, t, &last);
-        if (rk4_step(s, t, x, dt, xn)) return eval_error(err, t);
+        if (limiter_step(s, t, x, o->step) || rk4_step(s, t, x, dt, xn)) return eval_error(err, t);
         if (event_value(o, xn) <= 0.0) {
             if (land_on_event(s, o, t, x, &dt, xn)) return eval_error(err, t);
             why = event_reason(o, xn);
@@ -195,6 +227,11 @@ hgv_status hgv_sim_run_3dof(const hgv_model *m, const hgv_sim_options *o, const 
                             hgv_control_fn law, void *law_ctx, hgv_trajectory *traj, hgv_sim_result *res,
                             hgv_error *err)
 {
-    sim_sys s = {m, law, law_ctx};
+    sim_sys s = {m, law, law_ctx, 0, {0}, {0}, {0}, 0.0};
+    for (int i = 0; i < HGV_NU; i++) {
+        s.rmax[i] = o->rate_max[i] > 0.0 ? o->rate_max[i] : INFINITY;
+        s.limited |= isfinite(s.rmax[i]);
+    }
+    if (s.limited && law(law_ctx, m, 0.0, x0, s.c0)) return eval_error(err, 0.0); /* starts on the command */
     return run_3dof(&s, o, x0, traj, res, err);
 }

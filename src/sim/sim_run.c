@@ -25,6 +25,14 @@ static hgv_status check_args(const hgv_model *m, const hgv_sim_options *o, const
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run", "record_every must be >= 1");
     if (!all_finite(x0, HGV_NX))
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run", "the initial state is not finite");
+    for (int i = 0; i < HGV_NU; i++)
+        if (isnan(o->rate_max[i]) || o->rate_max[i] < 0.0)
+            return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run", "a rate limit must be positive (got %g)",
+                                 o->rate_max[i]);
+    for (int i = 0; i < HGV_NU; i++)
+        if (o->model == HGV_SIM_PAPER && o->rate_max[i] > 0.0 && isfinite(o->rate_max[i]))
+            return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run",
+                                 "rate limits are flown by the 3-DOF model only (simulate model = 3dof)");
     if (o->model == HGV_SIM_PAPER && m->vehicle.aero.kind != HGV_AERO_CONSTANT_LD)
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_sim_run", "paper mode needs a constant-L/D aero model");
     return HGV_OK;
@@ -43,6 +51,8 @@ hgv_status hgv_sim_run(const hgv_model *m, const hgv_sim_options *o, const doubl
     for (int i = 0; i < HGV_NP; i++)
         res->peak[i] = -INFINITY;
     res->heat_load = 0.0;
+    for (int i = 0; i < HGV_NU; i++)
+        res->peak_rate[i] = 0.0;
     res->final.t = NAN; /* no sample yet (hgv_sim_record_sample) */
     if (traj) hgv_trajectory_clear(traj);
     if (o->model == HGV_SIM_PAPER) return hgv_paper_run(m, o, x0, law, law_ctx, traj, res, err);

@@ -105,11 +105,11 @@ static void record_from_solution(const hgv_entry_solution *sol, hgv_study_record
     rec->downrange = sol->downrange;
     rec->crossrange = sol->crossrange;
     rec->final_time = r->tf;
-    const double *xf = r->x + (size_t)(r->npoints - 1) * HGV_NX;
+    const double *xf = r->x + (size_t)(r->npoints - 1) * r->nx;
     for (int k = 0; k < HGV_NX; k++) {
         rec->final_state[k] = xf[k];
         rec->dJ_dinitial[k] = r->x_bound_mult[k];
-        rec->dJ_dfinal[k] = r->x_bound_mult[(size_t)(r->npoints - 1) * HGV_NX + k];
+        rec->dJ_dfinal[k] = r->x_bound_mult[(size_t)(r->npoints - 1) * r->nx + k];
     }
     for (int q = 0; q < HGV_NP; q++) {
         rec->c[q].limit = sol->limit[q];
