@@ -180,7 +180,7 @@ static void test_sim_heat_load(void **state)
     hgv_model m = hgv_a1();
     double x0[HGV_NX] = {0};
     x0[HGV_X_H] = 80e3, x0[HGV_X_V] = 6500.0, x0[HGV_X_GAMMA] = -2.0 * M_PI / 180.0;
-    hgv_sim_options o = {HGV_SIM_3DOF, 0.5, 600.0, -1e9, 0.0, 1, {0.0, 0.0}};
+    hgv_sim_options o = {HGV_SIM_3DOF, 0.5, 600.0, -1e9, 0.0, 1, {0.0, 0.0}, {NAN, NAN}, 0};
     hgv_sim_result res;
     hgv_error err;
     assert_int_equal(hgv_sim_run(&m, &o, x0, lift_law, NULL, NULL, &res, &err), HGV_OK);

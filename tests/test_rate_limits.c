@@ -1,7 +1,9 @@
 /* Flyable controls (entry.h, "Rate limits"): the integral of the
  * transcription's control interpolant that the recheck flies, and Betts'
- * Shuttle with its bank and angle-of-attack rates limited — not binding at
- * 5 and 2 deg/s, binding at 0.02 deg/s — and with the rate penalty. */
+ * Shuttle with its bank and angle-of-attack rates limited — from a free
+ * start, not binding at 5 and 2 deg/s and binding at 0.02 deg/s; from
+ * wings level (the bundled file), binding in the first roll — and with
+ * the rate penalty. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -66,9 +68,18 @@ static void test_control_integral(void **state)
     }
 }
 
-static hgv_problem *rate_problem(void)
+/* The bundled rate-limited Shuttle; free_start: without its [initial] bank. */
+static hgv_problem *rate_problem_start(int free_start)
 {
-    return hgv_test_problem("shuttle-max-crossrange-rate.ini");
+    hgv_problem *p = hgv_test_problem("shuttle-max-crossrange-rate.ini");
+    if (free_start) p->u0[HGV_U_BANK] = NAN;
+    return p;
+}
+static hgv_problem *rate_problem(void) { return rate_problem_start(1); }
+
+static double final_latitude_deg(const hgv_entry_solution *s)
+{
+    return s->x[(size_t)(s->r.npoints - 1) * HGV_NX + HGV_X_PHI] / DEG;
 }
 
 static void solve(const hgv_problem *p, hgv_entry_solution *s)
@@ -103,8 +114,7 @@ static void test_shuttle_limits_not_binding(void **state)
     solve(p, &s);
     assert_non_null(s.rate);
     assert_int_equal(s.r.nx, HGV_NX + 2);
-    hgv_test_close("final latitude [deg]", s.x[(size_t)(s.r.npoints - 1) * HGV_NX + HGV_X_PHI] / DEG, 34.1412,
-                   0.0, 1e-4);
+    hgv_test_close("final latitude [deg]", final_latitude_deg(&s), 34.1412, 0.0, 1e-4);
     assert_true(peak_rate(&s, HGV_U_BANK) < 0.5 * DEG);
     assert_true(peak_rate(&s, HGV_U_LIFT) < 0.5 * DEG);
     assert_true(s.recheck.passed);
@@ -112,6 +122,54 @@ static void test_shuttle_limits_not_binding(void **state)
     assert_true(s.recheck.peak_rate[HGV_U_LIFT] <= p->lift_rate_max);
     hgv_entry_solution_free(&s);
     free(p);
+}
+
+/* The bundled file enters wings level: the first roll to the optimum's
+ * ~75 deg bank takes about 15 s at 5 deg/s. So the limit binds (the
+ * re-flown peak bank rate is the limit within 1 % below — the rate, linear
+ * between the nodes, touches its bound at nodes only, and the re-flight's
+ * difference quotients average it over 0.05 s steps — and rounding
+ * above), and the bank starts at 0 (1e-9 rad: a fixed bound).
+ * What the roll costs: on refined meshes (mesh_tolerance 1e-5, so that the
+ * roll is resolved), the final latitude lies below the free start's
+ * optimum (Betts' 34.1412 deg) by a loss that is first order in the roll's
+ * duration Delta sigma / rate (the vehicle flies short of the optimum's
+ * bank for about half of it), so doubling the rate halves it: the ratios
+ * of the losses at 5, 10 and 20 deg/s are 2 within 20 % (the next order,
+ * roll time over the ~100 s on which the optimum's bank changes). */
+static void test_shuttle_wings_level(void **state)
+{
+    (void)state;
+    const double rates[3] = {5.0, 10.0, 20.0};
+    double lat[3];
+    hgv_error err;
+    hgv_problem *f = rate_problem_start(1);
+    f->mesh_tolerance = 1e-5;
+    hgv_entry_solution s;
+    solve(f, &s);
+    double lat_free = final_latitude_deg(&s);
+    hgv_test_close("free-start latitude [deg]", lat_free, 34.1412, 0.0, 1e-4);
+    hgv_entry_solution_free(&s);
+    for (int i = 0; i < 3; i++) {
+        hgv_problem *p = rate_problem_start(0);
+        assert_true(p->u0[HGV_U_BANK] == 0.0);
+        p->mesh_tolerance = 1e-5;
+        assert_int_equal(hgv_problem_set_number(p, "vehicle.bank_rate_max", rates[i] * DEG, &err), HGV_OK);
+        solve(p, &s);
+        lat[i] = final_latitude_deg(&s);
+        print_message("  %g deg/s from wings level: final latitude %.5f deg (loss %.5f deg)\n", rates[i], lat[i],
+                      lat_free - lat[i]);
+        hgv_test_close("bank at t = 0", s.u[HGV_U_BANK], 0.0, 0.0, 1e-9);
+        assert_true(s.recheck.passed);
+        hgv_test_close("re-flown peak bank rate", s.recheck.peak_rate[HGV_U_BANK], p->bank_rate_max, 1e-2, 0.0);
+        assert_true(s.recheck.peak_rate[HGV_U_BANK] <= p->bank_rate_max * (1.0 + 1e-9));
+        assert_true(lat[i] < lat_free);
+        hgv_entry_solution_free(&s);
+        free(p);
+    }
+    hgv_test_close("loss at 5 / loss at 10 deg/s", (lat_free - lat[0]) / (lat_free - lat[1]), 2.0, 0.2, 0.0);
+    hgv_test_close("loss at 10 / loss at 20 deg/s", (lat_free - lat[1]) / (lat_free - lat[2]), 2.0, 0.2, 0.0);
+    free(f);
 }
 
 /* A bank rate of 0.02 deg/s binds: the bank cannot be swung from its entry
@@ -171,6 +229,7 @@ int main(void)
         cmocka_unit_test(test_control_integral),
         cmocka_unit_test(test_shuttle_limits_not_binding),
         cmocka_unit_test(test_shuttle_limit_binding),
+        cmocka_unit_test(test_shuttle_wings_level),
         cmocka_unit_test(test_rate_penalty),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -110,7 +110,7 @@ static void fly_inertial(const hgv_model *m, const double x0[HGV_NX], double tf,
 static void fly_earth_fixed(const hgv_model *m, const double x0[HGV_NX], double tf, double dt, double p[3],
                             double v[3])
 {
-    hgv_sim_options o = {HGV_SIM_3DOF, dt, tf, -1e9, 0.0, 1, {0.0, 0.0}};
+    hgv_sim_options o = {HGV_SIM_3DOF, dt, tf, -1e9, 0.0, 1, {0.0, 0.0}, {NAN, NAN}, 0};
     hgv_sim_result res;
     hgv_error err;
     assert_int_equal(hgv_sim_run(m, &o, x0, law, NULL, NULL, &res, &err), HGV_OK);

@@ -41,7 +41,7 @@ static int law_fails(void *ctx, const hgv_model *m, double t, const double x[HGV
 
 static hgv_sim_options opts(double step, double max_time, double min_h, double min_v)
 {
-    hgv_sim_options o = {HGV_SIM_3DOF, step, max_time, min_h, min_v, 1, {0.0, 0.0}};
+    hgv_sim_options o = {HGV_SIM_3DOF, step, max_time, min_h, min_v, 1, {0.0, 0.0}, {NAN, NAN}, 0};
     return o;
 }
 

@@ -63,6 +63,8 @@ typedef struct {
     double bank_rate_max;         /* |d(bank)/dt| [rad/s]; INFINITY = none */
 
     double x0[HGV_NX];            /* [initial] state */
+    double u0[HGV_NU];            /* [initial] lift, bank: the controls at t = 0 when rate-limited
+                                     (NAN = free) */
     hgv_bound xf[HGV_NX];         /* [final] conditions (free when unset) */
     hgv_bound xpath[HGV_NX];      /* [bounds] on the state along the path */
 

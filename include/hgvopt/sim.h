@@ -37,6 +37,9 @@ typedef struct {
     int record_every;    /* keep every k-th step in the trajectory (>= 1); the last is always kept */
     double rate_max[HGV_NU]; /* 3-DOF: limit on |du_i/dt| of the law's controls [1/s or rad/s]
                                 (hgv_sim_run, "Rate limits"); 0 or INFINITY = none */
+    double u0[HGV_NU];       /* with a rate limit: the control at t = 0, NAN (or has_u0 = 0):
+                                the law's first command */
+    int has_u0;
 } hgv_sim_options;
 
 typedef struct {
@@ -65,7 +68,7 @@ void hgv_sim_range(const hgv_model *m, hgv_sim_model mode, const double x0[HGV_N
  * stage. res may be NULL. No allocation happens inside an RK4 step; only
  * hgv_trajectory_push may grow traj between steps.
  * Rate limits (3-DOF only; o->rate_max): the vehicle starts on the law's
- * command; at the start of every step the law is asked for its command
+ * command, or on o->u0 where given; at the start of every step the law is asked for its command
  * and each rate-limited control ramps toward it, over the step, at no more
  * than its rate (a guidance cycle per step, as flight software runs it);
  * unlimited controls follow the law at every stage. */

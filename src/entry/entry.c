@@ -103,6 +103,7 @@ static void state_bounds(const hgv_problem *p, hgv_ocp *o)
         if (s < 0) continue;
         o->x_lo[s] = o->x0_lo[s] = o->xf_lo[s] = o->u_lo[i];
         o->x_hi[s] = o->x0_hi[s] = o->xf_hi[s] = o->u_hi[i];
+        if (isfinite(p->u0[i])) o->x0_lo[s] = o->x0_hi[s] = p->u0[i]; /* [initial] lift / bank */
         o->u_lo[i] = -rate[i];
         o->u_hi[i] = rate[i];
     }

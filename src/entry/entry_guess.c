@@ -86,7 +86,8 @@ hgv_status hgv_entry_guess_straight_line(const hgv_problem *p, const hgv_entry *
     u[HGV_U_BANK] = clip(0.0, p->bank_min, p->bank_max);
     for (int i = 0; i < HGV_NU; i++) /* a control state holds the control; its rate is 0 */
         if (e->control_state[i] >= 0) {
-            x0[e->control_state[i]] = xf[e->control_state[i]] = u[i];
+            x0[e->control_state[i]] = isfinite(p->u0[i]) ? p->u0[i] : u[i];
+            xf[e->control_state[i]] = u[i];
             u[i] = 0.0;
         }
     return hgv_colloc_guess_straight_line(c, tf, x0, xf, u, err);

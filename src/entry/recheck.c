@@ -95,7 +95,7 @@ hgv_status hgv_recheck_run(const hgv_problem *p, const hgv_colloc_result *r, hgv
                              HGV_NX + nstates);
     memset(out, 0, sizeof *out);
     /* the solution's own controls, rate limits included: no simulator limiter */
-    hgv_sim_options o = {HGV_SIM_3DOF, p->recheck_step, r->tf, -INFINITY, RECHECK_MIN_SPEED, 1, {0.0, 0.0}};
+    hgv_sim_options o = {HGV_SIM_3DOF, p->recheck_step, r->tf, -INFINITY, RECHECK_MIN_SPEED, 1, {0.0, 0.0}, {NAN, NAN}, 0};
     hgv_sim_result res;
     hgv_status st = hgv_sim_run(&p->model, &o, r->x, solution_law, &fl, traj, &res, err);
     if (st != HGV_OK) return st;

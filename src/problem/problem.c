@@ -109,6 +109,8 @@ const key_def hgv_problem_keys[] = {
     NUM(SEC_INITIAL, "heading", HGV_DIM_ANGLE, C_ANY, x0[HGV_X_PSI], 0.0),
     NUM(SEC_INITIAL, "latitude", HGV_DIM_ANGLE, C_BELOW_90, x0[HGV_X_PHI], 0.0),
     NUM(SEC_INITIAL, "longitude", HGV_DIM_ANGLE, C_ANY, x0[HGV_X_THETA], 0.0),
+    NUM(SEC_INITIAL, "lift", DIM_LIFT, C_ANY, u0[HGV_U_LIFT], NAN),
+    NUM(SEC_INITIAL, "bank", HGV_DIM_ANGLE, C_ANY, u0[HGV_U_BANK], NAN),
 
     STATES(FINAL),
     STATES(BOUND),

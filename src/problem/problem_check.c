@@ -66,7 +66,8 @@ static hgv_status check_in_bounds(const hgv_problem *p, const int *lines, hgv_er
 {
     for (int i = 0; i < hgv_problem_nkeys; i++) {
         const key_def *d = &hgv_problem_keys[i];
-        if (d->sec == SEC_INITIAL) {
+        int is_state = d->off >= offsetof(hgv_problem, x0) && d->off < offsetof(hgv_problem, x0) + sizeof p->x0;
+        if (d->sec == SEC_INITIAL && is_state) { /* not [initial] lift / bank (problem_read.c) */
             int x = (int)((d->off - offsetof(hgv_problem, x0)) / sizeof(double));
             const hgv_bound *b = &p->xpath[x];
             char v[64], lo[64], hi[64];

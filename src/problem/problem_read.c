@@ -532,8 +532,9 @@ static hgv_status apply_lift(interp *s)
     hgv_status st = HGV_OK;
     if (s->deferred[lo]) st = apply_key(s, lo, &s->e[s->deferred[lo] - 1]);
     if (!st && s->deferred[hi]) st = apply_key(s, hi, &s->e[s->deferred[hi] - 1]);
-    int rate = hgv_problem_key_find(SEC_VEHICLE, "lift_rate_max");
+    int rate = hgv_problem_key_find(SEC_VEHICLE, "lift_rate_max"), l0 = hgv_problem_key_find(SEC_INITIAL, "lift");
     if (!st && s->deferred[rate]) st = apply_key(s, rate, &s->e[s->deferred[rate] - 1]);
+    if (!st && s->deferred[l0]) st = apply_key(s, l0, &s->e[s->deferred[l0] - 1]);
     for (int k = 0; k < 2 && !st && table; k++) { /* alpha bounds within the table's alpha range */
         double v = k ? s->p->lift_max : s->p->lift_min;
         if (v < t->alpha[0] - 1e-12 || v > t->alpha[t->na - 1] + 1e-12)
@@ -554,6 +555,29 @@ static hgv_status check_required(const interp *s)
     return HGV_OK;
 }
 
+/* [initial] lift / bank: the start of a control flown as a state, within
+ * its bounds; a control without a rate limit can jump at t = 0. */
+static hgv_status check_initial_controls(const interp *s)
+{
+    static const char *const key[HGV_NU] = {"lift", "bank"}, *const limit[HGV_NU] = {"lift_rate_max", "bank_rate_max"};
+    const hgv_problem *p = s->p;
+    const double lo[HGV_NU] = {p->lift_min, p->bank_min}, hi[HGV_NU] = {p->lift_max, p->bank_max};
+    int state_of[HGV_NU];
+    hgv_problem_control_states(p, state_of);
+    for (int i = 0; i < HGV_NU; i++) {
+        int k = hgv_problem_key_find(SEC_INITIAL, key[i]);
+        if (!s->key_line[k]) continue;
+        if (state_of[i] < 0)
+            return hgv_problem_cross_at(p, s->err, s->key_line, k,
+                                        "needs vehicle.%s (or solve.control_rate_weight): without a rate "
+                                        "limit the control is free to jump at t = 0",
+                                        limit[i]);
+        if (p->u0[i] < lo[i] || p->u0[i] > hi[i])
+            return hgv_problem_cross_at(p, s->err, s->key_line, k, "lies outside the control's bounds");
+    }
+    return HGV_OK;
+}
+
 static hgv_status finish(interp *s)
 {
     hgv_status st;
@@ -568,6 +592,7 @@ static hgv_status finish(interp *s)
     int state_of[HGV_NU];
     if (!s->key_line[hgv_problem_key_find(SEC_SOLVE, "method")] && hgv_problem_control_states(s->p, state_of))
         s->p->method = HGV_METHOD_HERMITE_SIMPSON_MEAN;
+    if ((st = check_initial_controls(s))) return st;
     return hgv_problem_check_values(s->p, s->key_line, s->err);
 }
 

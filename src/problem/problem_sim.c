@@ -15,6 +15,8 @@ hgv_sim_options hgv_problem_sim_options(const hgv_problem *p)
     o.min_velocity = p->sim_min_velocity;
     o.record_every = 1;
     hgv_problem_rate_limits(p, o.rate_max);
+    o.u0[0] = p->u0[0], o.u0[1] = p->u0[1];
+    o.has_u0 = 1;
     return o;
 }
 

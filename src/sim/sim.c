@@ -233,5 +233,7 @@ hgv_status hgv_sim_run_3dof(const hgv_model *m, const hgv_sim_options *o, const 
         s.limited |= isfinite(s.rmax[i]);
     }
     if (s.limited && law(law_ctx, m, 0.0, x0, s.c0)) return eval_error(err, 0.0); /* starts on the command */
+    for (int i = 0; i < HGV_NU && o->has_u0; i++)
+        if (isfinite(s.rmax[i]) && isfinite(o->u0[i])) s.c0[i] = o->u0[i];
     return run_3dof(&s, o, x0, traj, res, err);
 }
