@@ -223,7 +223,9 @@ void hgv_entry_options_default(const hgv_problem *p, hgv_entry_options *o);
  * key whose relaxation works is reported in the file's own terms
  * ("limits.heat_flux must be at least 4.6 MW/m2 (binding near t = 120 s)",
  * "final.velocity cannot be below 2340 m/s"), the smallest relative change
- * first, and appended to the message. */
+ * first, and appended to the message. Not with rate limits (controls
+ * flown as states): their eight states, a slack and two rates would
+ * exceed the jets' HGV_JET_MAX variables, so no relaxation is sought. */
 typedef enum {
     HGV_DIAG_NONE,
     HGV_DIAG_PRECHECK,
