@@ -4,9 +4,14 @@
 #   usage: bash tests/e2e_failures.sh HGVOPT_BIN SOURCE_DIR
 # For each: the exit code of status.h, a diagnosis on stderr that names the
 # constraint (and where, and how much), nothing on stdout (no summary that
-# reads like a solution), the JSON written with its status, "diagnosis"
-# and null final / peak / objective_value, and the CSV not written — a file
-# already at its path removed, so no stale trajectory survives.
+# reads like a solution), the JSON written with its status and "diagnosis".
+# Without a solution (precheck, solve stages): null final / peak /
+# objective_value, has_solution false, and the CSV not written — a file
+# already at its path removed, so no stale trajectory survives. With one
+# (mesh, recheck stages: Ipopt converged, a later check failed; README
+# "Outputs"): the JSON keeps final / objective_value with has_solution true
+# and the reason, and this run's CSV replaces the stale one, its first line
+# the '#' mark with the status token.
 set -euo pipefail
 
 BIN=$1
@@ -28,22 +33,41 @@ check() {
     set -e
     [ "$got" -eq "$code" ] || { cat "$WORK/err" >&2; fail "$problem: exit $got, expected $code"; }
     grep -q -- "$pattern" "$WORK/err" || { cat "$WORK/err" >&2; fail "$problem: stderr does not say '$pattern'"; }
-    grep -q "trajectory CSV $WORK/t.csv was not written" "$WORK/err" || fail "$problem: CSV not reported as unwritten"
     [ ! -s "$WORK/out" ] || { cat "$WORK/out" >&2; fail "$problem: printed a summary on stdout"; }
-    [ ! -e "$WORK/t.csv" ] || fail "$problem: the stale CSV survived"
-    python3 - "$WORK/t.json" "$status" "$stage" "$constraint" <<'EOF' || fail "$problem: JSON"
-import json, sys
+    if [ "$stage" = mesh ] || [ "$stage" = recheck ]; then
+        grep -q "solution is kept, marked as failed: the trajectory CSV $WORK/t.csv" "$WORK/err" ||
+            fail "$problem: the kept CSV is not reported"
+        head -1 "$WORK/t.csv" | grep -q "^# hgvopt: $status: a converged solution that failed a later check: " ||
+            fail "$problem: the CSV is not this run's, marked: $(head -1 "$WORK/t.csv")"
+    else
+        grep -q "trajectory CSV $WORK/t.csv was not written" "$WORK/err" || fail "$problem: CSV not reported as unwritten"
+        [ ! -e "$WORK/t.csv" ] || fail "$problem: the stale CSV survived"
+    fi
+    python3 - "$WORK/t.json" "$status" "$stage" "$constraint" "$WORK/t.csv" <<'EOF' || fail "$problem: JSON"
+import csv, json, sys
 doc = json.load(open(sys.argv[1]))
 status, stage, constraint = sys.argv[2:5]
 assert doc["status"] == status, doc["status"]
 d = doc["diagnosis"]
 assert d["stage"] == stage and d["constraint"] == constraint, d
 assert d["message"] and d["message"] in open(sys.argv[1]).read()
-assert doc["final"] is None and doc["peak"] is None and doc["objective_value"] is None
-if stage == "precheck":
-    assert doc["ipopt_status"] == "Not_Run" and doc["last_iterate"] is None and doc["mesh"] == []
+assert doc["reason"] == d["message"], doc["reason"]
+if stage in ("mesh", "recheck"):  # a converged solution, kept and marked
+    assert doc["has_solution"] is True and "last_iterate" not in doc
+    assert doc["final"]["time_s"] > 0 and doc["objective_value"] is not None
+    assert doc["recheck_passed"] is (False if stage == "recheck" else None), doc["recheck_passed"]
+    assert doc["csv"] == "t.csv", doc["csv"]
+    lines = open(sys.argv[5]).read().splitlines()
+    rows = list(csv.DictReader(lines[1:]))  # after the mark
+    # the JSON's final time and the CSV's last row: one double, 12 significant digits in both
+    assert abs(float(rows[-1]["time_s"]) - doc["final"]["time_s"]) <= 1e-9 * doc["final"]["time_s"]
 else:
-    assert doc["last_iterate"]["final"]["time_s"] > 0, doc["last_iterate"]
+    assert doc["has_solution"] is False and doc["csv"] is None
+    assert doc["final"] is None and doc["peak"] is None and doc["objective_value"] is None
+    if stage == "precheck":
+        assert doc["ipopt_status"] == "Not_Run" and doc["last_iterate"] is None and doc["mesh"] == []
+    else:
+        assert doc["last_iterate"]["final"]["time_s"] > 0, doc["last_iterate"]
 EOF
 }
 

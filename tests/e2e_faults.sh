@@ -83,7 +83,7 @@ for cmd in sweep footprint compare; do
     extra=()
     [ $cmd = sweep ] && extra=(--vary "$VARY")
     run 2 "$BIN" $cmd "$P" "${extra[@]}" --guess no-such-law --intervals 20 --out "$WORK/guess-$cmd" --quiet
-    said "hgvopt $cmd: --guess takes straight-line or a law"
+    said "hgvopt $cmd: --guess takes straight-line, a law"
     [ ! -e "$WORK/guess-$cmd" ] || fail "$cmd with a bad --guess wrote $WORK/guess-$cmd"
 done
 
@@ -168,12 +168,13 @@ fi
 
 # ---- item 6: after a failure no earlier result stays at the paths named --------------
 if want 6; then
-    # an infeasible solve whose --json cannot be written: the old CSV goes anyway
+    # a --json that cannot be written is refused before the solve (exit 3, README "Commands"),
+    # and the old CSV at the other path goes anyway
     echo "stale trajectory" >"$WORK/s6.csv"
-    run 6 "$BIN" solve "$SRC/tests/data/fail/heat-at-entry.ini" --json "$WORK/no-such-dir/s6.json" \
+    run 3 "$BIN" solve "$SRC/tests/data/fail/heat-at-entry.ini" --json "$WORK/no-such-dir/s6.json" \
         --csv "$WORK/s6.csv" --quiet
-    said "cannot .*$WORK/no-such-dir/s6.json"
-    [ ! -e "$WORK/s6.csv" ] || fail "infeasible solve with an unwritable --json left the old CSV"
+    said "--json $WORK/no-such-dir/s6.json: cannot write .*(nothing was computed)"
+    [ ! -e "$WORK/s6.csv" ] || fail "a solve with an unwritable --json left the old CSV"
     # out of memory (exit 4) after a good run at the same paths: both earlier files go
     run 0 "$BIN" solve "$P" --intervals 100 --json "$WORK/s6.json" --csv "$WORK/s6.csv" --quiet
     [ -s "$WORK/s6.json" ] && [ -s "$WORK/s6.csv" ] || fail "the good run wrote no JSON / CSV"
@@ -185,10 +186,23 @@ if want 6; then
         [ ! -e "$WORK/s6.json" ] || fail "exit 4 left the earlier JSON (status ok)"
         [ ! -e "$WORK/s6.csv" ] || fail "exit 4 left the earlier CSV"
     fi
-    # a CSV that cannot be written after a good solve: no JSON claiming success is left
+    # a CSV that cannot be written: refused first, and no JSON claiming success is left
     run 0 "$BIN" solve "$P" --intervals 100 --json "$WORK/s6.json" --quiet
     run 3 "$BIN" solve "$P" --intervals 100 --json "$WORK/s6.json" --csv "$WORK/no-such-dir/s6.csv" --quiet
-    [ ! -e "$WORK/s6.json" ] || fail "a failed CSV write left the JSON"
+    [ ! -e "$WORK/s6.json" ] || fail "a refused CSV path left the JSON"
+    # a CSV write that fails after the solve (a full disk; root: tmpfs): nothing of either run stays
+    if mount_small; then
+        run 0 "$BIN" solve "$P" --intervals 100 --json "$MNT/s6.json" --csv "$MNT/s6.csv" --quiet
+        fill_to 20000 # the JSON (3 kB) fits, the CSV (60 kB) does not
+        run 3 "$BIN" solve "$P" --intervals 100 --json "$MNT/s6.json" --csv "$MNT/s6.csv" --quiet
+        said "cannot write $MNT/s6.csv"
+        [ ! -e "$MNT/s6.json" ] && [ ! -e "$MNT/s6.csv" ] || fail "a CSV write failing on a full disk left a result"
+        no_tmp "$MNT"
+        umount "$MNT"
+        MNT=""
+    else
+        echo "e2e_faults: skip item 6's full disk: needs root for a tmpfs mount"
+    fi
     # a device at the paths is written in place and never removed or replaced (root: mknod)
     if [ "$(id -u)" -eq 0 ] && mknod "$WORK/null" c 1 3 2>/dev/null; then
         run 0 "$BIN" simulate "$SRC/problems/hgv-a1-heuristics.ini" --json "$WORK/null" --quiet

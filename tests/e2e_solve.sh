@@ -10,8 +10,10 @@
 #   go to stderr (every 10 iterations when stderr is not a terminal);
 # - HGV-A1 on N = 25 converges but misses the recheck tolerance (its
 #   relative error is 3e-2, test_entry.c): exit 1, the reason printed, no
-#   summary, the JSON written with status "recheck-failed" and its
-#   diagnosis, the CSV not written (e2e_failures.sh has every failure class);
+#   summary, the JSON written with status "recheck-failed", its diagnosis
+#   and the solution (README "Outputs"), the CSV written, its first line
+#   the mark (e2e_failures.sh has every failure class, e2e_outputs.sh the
+#   rest of the outputs);
 # - the coarse start (mesh.h): the Shuttle's summary line and JSON show the
 #   25-interval solve it started from and the totals; --coarse 0 solves
 #   cold to the same optimum (latitude within 1e-6 deg: both are Ipopt's
@@ -97,8 +99,9 @@ expect_exit 1 "$BIN" solve "$SRC/problems/hgv-a1-max-range.ini" --intervals 25 -
 grep -q "re-flown final state at tf = " "$WORK/err" || fail "recheck failure does not say why"
 grep -q '"status": "recheck-failed"' "$WORK/h.json" || fail "JSON status of a failed recheck"
 grep -q '"stage": "recheck"' "$WORK/h.json" || fail "JSON diagnosis of a failed recheck"
+grep -q '"recheck_passed": false' "$WORK/h.json" || fail "JSON of a failed recheck: recheck_passed"
 [ ! -s "$WORK/out" ] || fail "a failed recheck printed a summary"
-[ ! -e "$WORK/h.csv" ] || fail "a failed recheck wrote its CSV"
+head -1 "$WORK/h.csv" | grep -q '^# hgvopt: recheck-failed: ' || fail "a failed recheck's CSV is not marked"
 
 # ---- coarse start -------------------------------------------------------------------
 grep -q "coarse     25 intervals: [0-9]* iterations, .* s; N = 100 started from its solution" "$WORK/s.out" ||

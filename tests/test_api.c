@@ -109,14 +109,24 @@ static void test_errors(void **state)
     assert_int_equal(hgv_api_set(a, "solve.method", "trapezoidal"), HGV_OK);
     expect_error(a, hgv_api_simulate(a), HGV_ERR_INPUT, "no [case NAME] section");
     /* HGV-A1 on N = 25 misses the 1e-3 recheck tolerance (test_entry.c): the
-     * diagnosis JSON is kept, the trajectory is not */
+     * diagnosis JSON is kept, and the converged solution's trajectory (README
+     * "Outputs": a failed recheck loses no solution), 2N + 1 Hermite-Simpson points */
     assert_int_equal(hgv_api_load(a, PROBLEM("hgv-a1-max-range.ini")), HGV_OK);
     assert_int_equal(hgv_api_set(a, "solve.intervals", "25"), HGV_OK);
     expect_error(a, hgv_api_solve(a), HGV_ERR_RECHECK, "differs from the optimiser");
     json_t *doc = summary(a);
     assert_string_equal(json_string_value(json_object_get(doc, "status")), "recheck-failed");
+    assert_true(json_is_true(json_object_get(doc, "has_solution")));
+    double tf = json_number_value(json_object_get(json_object_get(doc, "final"), "time_s"));
     json_decref(doc);
-    assert_int_equal(hgv_api_trajectory_count(a), 0);
+    assert_int_equal(hgv_api_trajectory_count(a), 1);
+    assert_int_equal(hgv_api_trajectory_rows(a, 0), 2 * 25 + 1);
+    int tcol = -1;
+    for (int j = 0; j < hgv_api_trajectory_columns(a, 0); j++)
+        if (!strcmp(hgv_api_column_name(a, 0, j), "time_s")) tcol = j;
+    assert_true(tcol >= 0);
+    /* the JSON's final time and the CSV's last row: one double, printed to 12 digits in both */
+    assert_float_equal(hgv_api_column(a, 0, tcol)[2 * 25], tf, 1e-11 * tf);
     assert_string_equal(hgv_api_status_name(HGV_ERR_RECHECK), "HGV_ERR_RECHECK");
     assert_string_equal(hgv_api_status_name(-1), "HGV_UNKNOWN");
     assert_string_equal(hgv_api_status_name(HGV_STATUS_COUNT), "HGV_UNKNOWN");

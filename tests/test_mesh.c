@@ -237,7 +237,7 @@ static hgv_status refine(const hgv_ocp *o, hgv_method m, int N, double tol, int 
     hgv_colloc *c = NULL;
     memset(r, 0, sizeof *r); /* freeable when create fails */
     hgv_status s = try_make(o, m, N, &c, err);
-    hgv_mesh_options mo = {tol, passes, max_n, 0};
+    hgv_mesh_options mo = {tol, passes, max_n, 0, 0};
     if (!s) s = hgv_mesh_solve(&c, &mo, NULL, 0, r, h, err);
     hgv_colloc_free(&c);
     return s;
@@ -379,7 +379,7 @@ static hgv_status coarse(int N, int n0, hgv_colloc_progress_fn stop, hgv_colloc_
     br_setup(&o);
     hgv_colloc *c = make(&o, HGV_METHOD_HERMITE_SIMPSON, N);
     if (stop) hgv_colloc_set_progress(c, stop, NULL);
-    hgv_mesh_options mo = {0.0, 1, N, n0};
+    hgv_mesh_options mo = {0.0, 1, N, n0, 0};
     memset(r, 0, sizeof *r);
     hgv_status s = hgv_mesh_solve(&c, &mo, NULL, 0, r, h, err);
     hgv_colloc_free(&c);
@@ -472,7 +472,7 @@ static void test_coarse_start_not_warm(void **state)
     hgv_colloc *c = make(&o, HGV_METHOD_HERMITE_SIMPSON, 40);
     solve_ok(c, &r0);
     assert_int_equal(hgv_colloc_set_guess_result(c, &r0, 1, &err), HGV_OK);
-    hgv_mesh_options mo = {0.0, 1, 40, 10};
+    hgv_mesh_options mo = {0.0, 1, 40, 10, 0};
     assert_int_equal(hgv_mesh_solve(&c, &mo, NULL, 0, &r, &h, &err), HGV_OK);
     assert_int_equal(h.nstages, 0);
     assert_true(fabs(r.tf - r0.tf) < 1e-9 * r0.tf);

@@ -40,9 +40,10 @@ hgv_status hgv_api_set_number(hgv_api *r, const char *key, double si);
 
 /* Solve the [solve] section (hgv_entry_solve with the problem's options)
  * and keep its summary JSON and trajectory. The status of the solve; on a
- * diagnosed failure (not converged, recheck missed, infeasible, ...) the
- * summary JSON is kept too (status, diagnosis, null final), with no
- * trajectory. */
+ * diagnosed failure the summary JSON is kept too (status, diagnosis), and
+ * when it has a solution (hgv_entry_has_solution: the recheck or the mesh
+ * tolerance missed) its trajectory as well; without one (not converged,
+ * infeasible, ...) final is null and there is no trajectory. */
 hgv_status hgv_api_solve(hgv_api *r);
 
 /* Fly every [case] (hgvopt simulate) and keep the summary JSON and one

@@ -1,7 +1,9 @@
 /* hgvopt — reading back hgvopt's own CSV files (report.h, entry.h): a
  * header row of unit-suffixed column names, then rows of numbers. Columns
  * are found by name, so a reader does not depend on column order, and the
- * extra columns of a solve (node, multipliers, costates) are simply there. */
+ * extra columns of a solve (node, multipliers, costates) are simply there.
+ * Blank lines and comment lines (first non-blank character '#', such as
+ * the mark of a failed solve's CSV, README "Outputs") are skipped. */
 #ifndef HGVOPT_CSVREAD_H
 #define HGVOPT_CSVREAD_H
 
@@ -18,6 +20,7 @@ typedef struct {
     int ncols, nrows;
     char **names; /* [ncols] column names, NUL-terminated */
     double *data; /* [nrows * ncols]: row i, column j at data[i * ncols + j] */
+    int *line;    /* [nrows] the file line (1-based) of each row, for messages */
 } hgv_csv_table;
 
 /* Read the CSV file at path into t (overwritten; free with hgv_csv_free,
@@ -56,6 +59,10 @@ typedef struct {
  * naming the first missing column. */
 hgv_status hgv_csv_to_trajectory(const hgv_csv_table *t, const char *name, hgv_trajectory *tr,
                                  hgv_csv_trajectory_info *info, hgv_error *err);
+/* The same with the three path-quantity columns optional (0 when absent):
+ * time, states and controls are what a guess needs (entry.h). */
+hgv_status hgv_csv_to_trajectory_states(const hgv_csv_table *t, const char *name, hgv_trajectory *tr,
+                                        hgv_csv_trajectory_info *info, hgv_error *err);
 
 #ifdef __cplusplus
 }

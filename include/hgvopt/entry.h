@@ -24,6 +24,8 @@
 #include "hgvopt/problem.h"
 #include "hgvopt/recheck.h"
 
+#include <stddef.h>
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -104,7 +106,37 @@ hgv_status hgv_entry_guess_table(const hgv_entry *e, hgv_colloc *c, double tf, i
  * or a guidance law (laws.h). */
 int hgv_entry_guess_known(const char *guess);
 
-/* The guess the problem names: "straight-line" or a law. */
+/* ---- a guess from an earlier result (entry_guess_file.c) ----
+ * A guess that ends in ".csv" names a trajectory CSV of an earlier solve
+ * (or a 3-DOF simulate), one that ends in ".json" a solve's summary JSON,
+ * whose "csv" names its trajectory CSV (relative to the JSON's directory
+ * unless absolute). The rows' time_s, the six states and the two controls
+ * (lift_coefficient or angle_of_attack_deg, as p's aerodynamics take;
+ * bank_deg) become a guess table at tau = (t - t0) / (t_end - t0) with
+ * tf = t_end - t0, interpolated onto any mesh and method by
+ * hgv_entry_guess_table. Blank and '#' lines are skipped (a failed solve's
+ * marked CSV is a valid start). Errors: HGV_ERR_INPUT naming the file (and
+ * line and column where one is wrong) for a file that does not exist, a
+ * JSON without a CSV, a missing column, the other lift control, a
+ * paper-mode CSV, fewer than 2 rows, time not increasing, a value that is
+ * not finite; HGV_ERR_IO for a file that exists but cannot be read. */
+
+/* 1 when guess names a file: it ends in ".csv" or ".json". */
+int hgv_entry_guess_is_file(const char *guess);
+
+/* The trajectory CSV the guess file at path stands for: path itself, or
+ * the CSV its JSON names, into csv[size]. */
+hgv_status hgv_entry_guess_file_csv(const char *path, char *csv, size_t size, hgv_error *err);
+
+/* Read and check the guess file at path against p, without a transcription
+ * (what the command line does before any solve). */
+hgv_status hgv_entry_guess_file_check(const hgv_problem *p, const char *path, hgv_error *err);
+
+/* The guess of the file at path, into c. */
+hgv_status hgv_entry_guess_file(const hgv_problem *p, const hgv_entry *e, const char *path, hgv_colloc *c,
+                                hgv_error *err);
+
+/* The guess the problem names: "straight-line", a law or a file (above). */
 hgv_status hgv_entry_guess(const hgv_problem *p, const hgv_entry *e, const char *guess, hgv_colloc *c,
                            hgv_error *err);
 
@@ -114,7 +146,8 @@ typedef struct {
     hgv_method method;               /* default p->method */
     int intervals;                   /* default p->intervals */
     hgv_entry_scaling scaling;       /* default HGV_ENTRY_SCALE_VARIABLE */
-    const char *guess;               /* default p->guess */
+    const char *guess;               /* default p->guess; a file (hgv_entry_guess_is_file) is a warm
+                                        start: no coarse start */
     int recheck;                     /* 1 (default): re-fly and compare */
     hgv_colloc_progress_fn progress; /* NULL: none */
     void *progress_ctx;
@@ -273,6 +306,13 @@ typedef struct {
  * input or an I/O or memory error: its JSON is worth writing. */
 int hgv_entry_diagnosed(hgv_status st);
 
+/* 1 when s holds a solution worth keeping: the last Ipopt solve converged
+ * (solve_status HGV_OK) and s->status is HGV_OK or a diagnosed failure of
+ * a later check (the recheck, the mesh tolerance). Its JSON keeps final,
+ * peak and objective_value and its CSVs are written, marked (README,
+ * "Outputs"); without one there is only the diagnosis. */
+int hgv_entry_has_solution(const hgv_entry_solution *s);
+
 /* Set up, precheck, guess, solve (refining the mesh when
  * mesh_tolerance > 0), recheck. s is overwritten and owned by the caller
  * (hgv_entry_solution_free) whenever Ipopt ran, also on failure.
@@ -293,15 +333,32 @@ const char *hgv_entry_objective_unit(hgv_objective o);
 /* ---- output (entry_report.c) ------------------------------------------------- */
 
 /* Summary JSON (README, "hgvopt solve"): problem, file, objective, method,
- * intervals, status, ipopt_status, iterations, objective_value, final{},
- * peak{}, limits{}, recheck{}, timing{}. Written atomically. */
+ * intervals, status, has_solution, recheck_passed, reason, csv, flown_csv,
+ * ipopt_status, iterations, objective_value, final{}, peak{}, limits{},
+ * recheck{}, timing{}. Written atomically. */
 hgv_status hgv_entry_write_json(const char *path, const hgv_problem *p, const hgv_entry_solution *s,
                                 hgv_error *err);
+/* The CSVs written beside a summary JSON: paths as given to their writers,
+ * NULL when not written. */
+typedef struct {
+    const char *csv, *flown;
+} hgv_entry_files;
+/* The same, naming files->csv and files->flown ("csv", "flown_csv":
+ * relative to the JSON's directory when below it, else absolute; null
+ * when NULL). files may be NULL. */
+hgv_status hgv_entry_write_json_files(const char *path, const hgv_problem *p, const hgv_entry_solution *s,
+                                      const hgv_entry_files *files, hgv_error *err);
 /* Trajectory CSV, one row per collocation point: time, states, controls,
- * path quantities, path-constraint multipliers, costates. Written
- * atomically. */
+ * path quantities, path-constraint multipliers, costates (units: README
+ * "Outputs"). When s->status is not HGV_OK the first line is a '#'
+ * comment with the status token and the reason. Written atomically. */
 hgv_status hgv_entry_write_csv(const char *path, const hgv_problem *p, const hgv_entry_solution *s,
                                hgv_error *err);
+/* The RK4 re-flight of the recheck (hgv_recheck_run on s->r), every step,
+ * as a trajectory CSV (report.h: time, states, controls, path quantities,
+ * downrange, cross-range), marked as hgv_entry_write_csv marks. */
+hgv_status hgv_entry_write_flown_csv(const char *path, const hgv_problem *p, const hgv_entry_solution *s,
+                                     hgv_error *err);
 
 #ifdef __cplusplus
 }

@@ -32,7 +32,9 @@
  *
  * Warm start. Each refined pass starts from the previous solution's
  * interpolant with hgv_nlp_settings.start_push = 1e-8 (the caller's
- * options override it), so the start is not pushed off its active bounds.
+ * options override it), so the start is not pushed off its active bounds;
+ * so does the first mesh when hgv_mesh_options.warm_first says its guess
+ * is an earlier solution (a guess read from a result file, entry.h).
  *
  * Coarse start (mesh continuation). With coarse_intervals = n0 >= 2 the
  * first mesh of N intervals is preceded by solves on uniform meshes of n0,
@@ -69,6 +71,8 @@ typedef struct {
     int max_passes;    /* solves, 1 .. HGV_MESH_MAX_PASSES (the first one included) */
     int max_intervals; /* the mesh never grows beyond this (>= the first mesh) */
     int coarse_intervals; /* coarse start (above): n0 >= 2, or 0 (also 1) for none */
+    int warm_first;       /* 1: the first mesh's guess is an earlier solution (not from multipliers):
+                             it starts with the refined passes' start_push, as they do */
 } hgv_mesh_options;
 
 /* One pass: a solve on a mesh, then the estimate on it; or one

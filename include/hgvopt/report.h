@@ -59,6 +59,10 @@ hgv_status hgv_report_write_simulate_json(const char *path, const hgv_problem *p
  * In paper mode the position columns are theta_deg / phi_deg. */
 hgv_status hgv_report_write_csv(const char *path, const hgv_trajectory *tr, const hgv_model *m,
                                 hgv_sim_model mode, hgv_error *err);
+/* The same with mark (NULL or "": none), a comment line starting with '#',
+ * written first (the mark of a failed solve's CSV, README "Outputs"). */
+hgv_status hgv_report_write_csv_marked(const char *path, const hgv_trajectory *tr, const hgv_model *m,
+                                       hgv_sim_model mode, const char *mark, hgv_error *err);
 
 /* Create directory dir and any missing parents (mkdir -p). HGV_ERR_IO
  * naming the path when one cannot be created or is not a directory. */

@@ -50,6 +50,7 @@ extern "C" {
 #define HGV_STUDY_LABEL_LEN 64
 #define HGV_STUDY_HASH_LEN 17     /* 16 hex digits + NUL */
 #define HGV_STUDY_CHAIN_DEFAULT 8 /* points per chain unless the study says otherwise */
+#define HGV_STUDY_GUESS_LEN 1024  /* a guess name, or the absolute path of a guess file (entry.h) */
 
 typedef struct {
     char key[HGV_STUDY_KEY_LEN]; /* "section.key", as hgv_problem_set_number takes it */
@@ -83,7 +84,8 @@ typedef struct {
     char problem_hash[HGV_STUDY_HASH_LEN]; /* of the file's bytes */
     hgv_method method;
     int intervals;
-    char guess[HGV_NAME_LEN];
+    char guess[HGV_STUDY_GUESS_LEN];     /* each chain's first start: a name, or a trajectory CSV */
+    char guess_hash[HGV_STUDY_HASH_LEN]; /* of that CSV's bytes; "" for a name */
     int recheck;          /* 1: re-fly every solution (entry.h) */
     int warm_multipliers; /* 1: warm starts also take the multipliers (entry.h) */
     int npoints, cap;
@@ -97,6 +99,13 @@ typedef struct {
  * the file cannot be read again. */
 hgv_status hgv_study_init(hgv_study *s, const char *kind, const hgv_problem *p, hgv_error *err);
 void hgv_study_free(hgv_study *s);
+/* The guess of each chain's first point: "straight-line", a law, or an
+ * earlier result (entry.h, hgv_entry_guess_is_file), kept as the absolute
+ * path of the trajectory CSV it stands for, whose bytes are hashed into
+ * every point's hash (a new result there makes another study, as an
+ * edited problem file does). HGV_ERR_INPUT / HGV_ERR_IO when the file
+ * cannot be found or read. */
+hgv_status hgv_study_set_guess(hgv_study *s, const char *guess, hgv_error *err);
 /* Append a copy of pt (index = s->npoints before the call). */
 hgv_status hgv_study_add(hgv_study *s, const hgv_study_point *pt, hgv_error *err);
 /* A point with one override key = value (SI), action SOLVE. */
@@ -148,6 +157,8 @@ typedef struct {
     int minimise;           /* 1: the objective is minimised (min-heat-load, min-time) */
     double objective_value; /* in its natural sign (entry.h); for HGV_STUDY_FLY the downrange */
     double downrange, crossrange, final_time;
+    double heat_load; /* integral of q dt [J/m^2]: the solve's (entry.h) or the flight's (every RK4
+                         step); NAN when none */
     double final_state[HGV_NX];
     hgv_study_constraint c[HGV_NP];
     double dJ_dinitial[HGV_NX]; /* dJopt/dx(0) (costate; J minimised), NAN for flights */

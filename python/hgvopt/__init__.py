@@ -28,14 +28,18 @@ __all__ = ["Error", "Result", "Trajectory", "solve", "simulate", "status_name"]
 
 class Error(Exception):
     """A library call failed: .status (hgv_status number), .name
-    ("HGV_ERR_INPUT", ...), .message (file:line: key: sentence) and
-    .summary (the summary JSON of a diagnosed failed solve, else None)."""
+    ("HGV_ERR_INPUT", ...), .message (file:line: key: sentence),
+    .summary (the summary JSON of a diagnosed failed solve, else None) and
+    .trajectory (the solution of a solve that converged but failed a later
+    check, the recheck or the mesh tolerance: summary["has_solution"]; else
+    None)."""
 
-    def __init__(self, status, message, summary=None):
+    def __init__(self, status, message, summary=None, trajectory=None):
         self.status = status
         self.name = status_name(status)
         self.message = message
         self.summary = summary
+        self.trajectory = trajectory
         super().__init__(f"{self.name}: {message}")
 
 
@@ -126,7 +130,8 @@ class _Session:
     def check(self, status, with_summary=False):
         if status != 0:
             summary = self.summary() if with_summary else None
-            raise Error(status, _lib.hgv_api_message(self.h).decode(), summary)
+            kept = list(self.trajectories().values()) if with_summary else []
+            raise Error(status, _lib.hgv_api_message(self.h).decode(), summary, kept[0] if kept else None)
 
     def summary(self):
         text = _lib.hgv_api_summary_json(self.h)

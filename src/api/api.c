@@ -249,10 +249,11 @@ static hgv_status solve_outputs(hgv_api *r, const hgv_entry_solution *s, hgv_sta
     if (st != HGV_OK) return st;
     st = hgv_entry_write_json(scratch_path(&sc, "summary.json", path, sizeof path), r->p, s, err);
     if (st == HGV_OK) st = read_text(path, &r->json, err);
-    if (st == HGV_OK && solved == HGV_OK)
+    int keep = solved == HGV_OK || hgv_entry_has_solution(s); /* a failed recheck's solution too */
+    if (st == HGV_OK && keep)
         st = hgv_entry_write_csv(scratch_path(&sc, "trajectory.csv", path, sizeof path), r->p, s, err);
-    if (st == HGV_OK && solved == HGV_OK) st = alloc_traj(r, 1);
-    if (st == HGV_OK && solved == HGV_OK) st = read_traj(path, r->p->name, &r->traj[0], err);
+    if (st == HGV_OK && keep) st = alloc_traj(r, 1);
+    if (st == HGV_OK && keep) st = read_traj(path, r->p->name, &r->traj[0], err);
     scratch_close(&sc);
     return st;
 }

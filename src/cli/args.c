@@ -270,6 +270,20 @@ int hgv_cli_run_problem(const char *cmd, const char *path, const hgv_cli_overrid
     return rc;
 }
 
+/* ---- outputs ----------------------------------------------------------------- */
+
+int hgv_cli_check_outputs(const char *cmd, const hgv_cli_output *outs, int n)
+{
+    for (int k = 0; k < n; k++) {
+        hgv_error err;
+        if (!outs[k].path || hgv_path_check_output(outs[k].path, outs[k].kind, &err) == HGV_OK) continue;
+        fprintf(stderr, "hgvopt %s: %s %s: %s (nothing was computed)\n", cmd, outs[k].option, outs[k].path,
+                err.message);
+        return hgv_status_exit_code(err.status);
+    }
+    return -1;
+}
+
 /* ---- errors ------------------------------------------------------------------ */
 
 int hgv_cli_fail(const char *cmd, const hgv_error *err)

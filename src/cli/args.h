@@ -25,6 +25,7 @@
 #ifndef HGV_CLI_ARGS_H
 #define HGV_CLI_ARGS_H
 
+#include "base/path.h"
 #include "hgvopt/problem.h"
 #include "hgvopt/status.h"
 
@@ -118,6 +119,21 @@ hgv_status hgv_cli_read_problem(const char *path, const hgv_cli_overrides *ov, h
  * run(args, p), or report why it cannot be read. The exit code. */
 int hgv_cli_run_problem(const char *cmd, const char *path, const hgv_cli_overrides *ov,
                         int (*run)(const void *args, const hgv_problem *p), const void *args);
+
+/* ---- outputs ----------------------------------------------------------------- */
+
+/* An output a command was asked for: the option that named it, its path
+ * (NULL: not asked for) and whether it is a file or a directory. */
+typedef struct {
+    const char *option; /* "--json", "--out", ... */
+    const char *path;
+    hgv_path_kind kind;
+} hgv_cli_output;
+
+/* Before anything is read or computed: can every output of outs[n] be
+ * written (path.h, hgv_path_check_output)? -1 when so; else prints
+ * "hgvopt CMD: OPTION PATH: why" and returns 3 (README, exit codes). */
+int hgv_cli_check_outputs(const char *cmd, const hgv_cli_output *outs, int n);
 
 /* ---- errors ----------------------------------------------------------------- */
 

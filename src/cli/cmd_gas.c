@@ -197,6 +197,8 @@ int hgv_cmd_gas(int argc, char **argv)
     hgv_args g;
     hgv_args_parse(&g, "gas", argc, argv, usage, one, &a);
     int rc = hgv_args_end(&g, !a.problem);
+    hgv_cli_output out = {"--csv", a.csv, HGV_PATH_FILE};
+    if (rc < 0) rc = hgv_cli_check_outputs("gas", &out, 1);
     if (rc >= 0) return rc;
     static const hgv_cli_overrides none = {0};
     return hgv_cli_run_problem("gas", a.problem, &none, run_problem, &a);

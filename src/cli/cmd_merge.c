@@ -39,6 +39,8 @@ int hgv_cmd_merge(int argc, char **argv)
                hgv_args_flag(&g, "--no-plots", NULL, &no_plots) ||
                hgv_args_positional_list(&g, dirs, &ndirs));
     int rc = hgv_args_end(&g, !out || ndirs < 1);
+    hgv_cli_output o = {"--out", out, HGV_PATH_DIR};
+    if (rc < 0) rc = hgv_cli_check_outputs("merge", &o, 1);
     if (rc >= 0) {
         free(dirs);
         return rc;

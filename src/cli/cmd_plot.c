@@ -351,6 +351,8 @@ int hgv_cmd_plot(int argc, char **argv)
 {
     plot_args a;
     int code = parse_args(argc, argv, &a);
+    hgv_cli_output out = {"--out", a.out, HGV_PATH_DIR};
+    if (code < 0) code = hgv_cli_check_outputs("plot", &out, 1);
     if (code >= 0) {
         free(a.results);
         return code;

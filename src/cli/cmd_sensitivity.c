@@ -397,5 +397,7 @@ int hgv_cmd_sensitivity(int argc, char **argv)
 {
     sens_args a;
     int rc = parse_args(argc, argv, &a);
+    hgv_cli_output out = {"--out", a.out, HGV_PATH_DIR};
+    if (rc < 0) rc = hgv_cli_check_outputs("sensitivity", &out, 1);
     return rc >= 0 ? rc : hgv_cli_run_problem("sensitivity", a.problem, &a.overrides, run, &a);
 }

@@ -160,21 +160,6 @@ static void print_table(const hgv_problem *p, const hgv_case_summary *s, int n)
 
 /* ---- files ---------------------------------------------------------------- */
 
-/* The path of an existing CSV file as the summary JSON names it: relative
- * to the JSON's directory when the CSV lies below it, else absolute. */
-static void csv_path_for_json(const char *json, const char *csv, char *out, size_t size)
-{
-    const char *slash = json ? strrchr(json, '/') : NULL;
-    size_t n = slash ? (size_t)(slash - json) : 0;
-    char abs[4096];
-    if (!slash && csv[0] != '/')
-        snprintf(out, size, "%s", csv); /* both relative to "." */
-    else if (slash && !strncmp(csv, json, n) && csv[n] == '/')
-        snprintf(out, size, "%s", csv + n + 1);
-    else if (!realpath(csv, abs) || snprintf(out, size, "%s", abs) >= (int)size)
-        snprintf(out, size, "%s", csv); /* cannot make it absolute: as given */
-}
-
 static hgv_status write_csvs(const sim_args *a, const hgv_problem *p, const hgv_trajectory *tr,
                              hgv_case_summary *s, hgv_error *err)
 {
@@ -185,7 +170,7 @@ static hgv_status write_csvs(const sim_args *a, const hgv_problem *p, const hgv_
         snprintf(path, sizeof path, "%s/%s.csv", a->csv, p->cases[i].name);
         st = hgv_problem_case_model(p, i, &m, err);
         if (st == HGV_OK) st = hgv_report_write_csv(path, &tr[i], &m, p->sim_model, err);
-        if (st == HGV_OK) csv_path_for_json(a->json, path, s[i].csv, sizeof s[i].csv);
+        if (st == HGV_OK) hgv_path_name_from(a->json, path, s[i].csv, sizeof s[i].csv);
         if (st == HGV_OK && !a->quiet) printf("wrote %s\n", path);
     }
     return st;
@@ -260,6 +245,9 @@ int hgv_cmd_simulate(int argc, char **argv)
 {
     sim_args a;
     int code = parse_args(argc, argv, &a);
+    hgv_cli_output out[3] = {
+        {"--json", a.json, HGV_PATH_FILE}, {"--csv", a.csv, HGV_PATH_DIR}, {"--plot", a.plot, HGV_PATH_DIR}};
+    if (code < 0 && !a.list_laws) code = hgv_cli_check_outputs("simulate", out, 3);
     if (code >= 0) return code;
     if (a.list_laws) {
         list_laws();

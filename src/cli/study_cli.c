@@ -66,7 +66,8 @@ void hgv_study_cli_help(FILE *out)
         "                   problem's guess, so results do not depend on -j or --shard\n"
         "  --intervals N    mesh intervals (overrides solve.intervals)\n"
         "  --method M       trapezoidal | hermite-simpson | hermite-simpson-mean\n"
-        "  --guess G        straight-line or a law: the guess of each chain's first point\n"
+        "  --guess G        straight-line, a law, or an earlier result (a solve's CSV, or its JSON):\n"
+        "                   the guess of each chain's first point\n"
         "  --warm-multipliers  warm starts also take the multipliers (only when the varied key does\n"
         "                   not enter the NLP scales)\n"
         "  --no-recheck     do not re-fly the solutions\n"
@@ -80,15 +81,18 @@ void hgv_study_cli_help(FILE *out)
         "included), others per 'hgvopt --help'.\n");
 }
 
-int hgv_study_cli_apply(const hgv_study_cli *a, hgv_study *s)
+int hgv_study_cli_apply(const hgv_study_cli *a, hgv_study *s, const hgv_problem *p)
 {
-    if (a->guess && !hgv_entry_guess_known(a->guess)) /* as solve: before any output */
+    hgv_error err;
+    int file = hgv_entry_guess_is_file(a->guess);
+    if (a->guess && !file && !hgv_entry_guess_known(a->guess)) /* as solve: before any output */
         return fprintf(stderr,
-                       "hgvopt %s: --guess takes straight-line or a law (hgvopt simulate --list-laws), not "
-                       "'%s' (see hgvopt %s --help)\n",
+                       "hgvopt %s: --guess takes straight-line, a law (hgvopt simulate --list-laws) or an "
+                       "earlier result's FILE.csv or FILE.json, not '%s' (see hgvopt %s --help)\n",
                        a->cmd, a->guess, a->cmd),
                2;
-    if (a->guess) snprintf(s->guess, sizeof s->guess, "%s", a->guess);
+    if (file && hgv_entry_guess_file_check(p, a->guess, &err)) return hgv_cli_fail(a->cmd, &err);
+    if (a->guess && hgv_study_set_guess(s, a->guess, &err)) return hgv_cli_fail(a->cmd, &err);
     s->recheck = !a->no_recheck;
     s->warm_multipliers = a->warm_multipliers;
     if (!a->method || hgv_method_parse(a->method, &s->method)) return -1;
@@ -116,7 +120,7 @@ static int run_study(const void *args, const hgv_problem *p)
                               "the problem has no [solve] section%s", m->need_solve);
     if (st == HGV_OK) st = m->build(&s, p, m->a, m->ctx, &err);
     if (st) return hgv_cli_fail(m->a->cmd, &err);
-    int rc = hgv_study_cli_apply(m->a, &s);
+    int rc = hgv_study_cli_apply(m->a, &s, p);
     if (rc < 0) rc = hgv_study_cli_run(m->a, &s, p);
     hgv_study_free(&s);
     return rc;
@@ -125,6 +129,9 @@ static int run_study(const void *args, const hgv_problem *p)
 int hgv_study_cli_main(const hgv_study_cli *a, const char *need_solve, hgv_study_cli_build build, void *ctx)
 {
     study_main m = {a, need_solve, build, ctx};
+    hgv_cli_output out = {"--out", a->out, HGV_PATH_DIR};
+    int rc = hgv_cli_check_outputs(a->cmd, &out, 1);
+    if (rc >= 0) return rc;
     return hgv_cli_run_problem(a->cmd, a->problem, &a->overrides, run_study, &m);
 }
 

@@ -49,8 +49,11 @@ typedef hgv_status (*hgv_study_cli_build)(hgv_study *s, const hgv_problem *p, co
  * common options and run it (hgv_study_cli_run). Returns the exit code. */
 int hgv_study_cli_main(const hgv_study_cli *a, const char *need_solve, hgv_study_cli_build build, void *ctx);
 
-/* Apply --method / --guess / --no-recheck / --warm-multipliers. 2 on a bad value, -1 ok. */
-int hgv_study_cli_apply(const hgv_study_cli *a, hgv_study *s);
+/* Apply --method / --guess / --no-recheck / --warm-multipliers to s of
+ * problem p (a guess file is read and checked against p here, before
+ * anything is written). The exit code of a bad value (2; 3 for a guess
+ * file that cannot be read), -1 ok. */
+int hgv_study_cli_apply(const hgv_study_cli *a, hgv_study *s, const hgv_problem *p);
 
 /* Run s (shard, jobs, resume) into a->out with a progress line on stderr,
  * then write the outputs from every record in a->out. Returns the exit

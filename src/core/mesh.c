@@ -458,7 +458,8 @@ hgv_status hgv_mesh_solve(hgv_colloc **c, const hgv_mesh_options *o, const hgv_s
         double t0 = hgv_clock_s(), *e = NULL, *mesh = NULL;
         hgv_mesh_pass *ps = &hist->pass[hist->npasses++];
         ps->pass = hist->npasses;
-        s = one_pass(*c, opts, nopts, ps->pass > 1 || hist->stages_used, res, ps, hist, &e, err);
+        s = one_pass(*c, opts, nopts, ps->pass > 1 || hist->stages_used || o->warm_first, res, ps, hist, &e,
+                     err);
         int N = (*c)->N;
         if (!s && o->tolerance > 0.0 && ps->max_error > o->tolerance && hist->npasses < o->max_passes)
             s = hgv_mesh_refine(res, e, o->tolerance, o->max_intervals, &mesh, &N, err);

@@ -158,6 +158,7 @@ hgv_status hgv_entry_guess(const hgv_problem *p, const hgv_entry *e, const char 
 {
     if (!guess || !guess[0] || !strcmp(guess, "straight-line"))
         return hgv_entry_guess_straight_line(p, e, c, err);
+    if (hgv_entry_guess_is_file(guess)) return hgv_entry_guess_file(p, e, guess, c, err);
     return hgv_entry_guess_law(p, e, guess, c, err);
 }
 

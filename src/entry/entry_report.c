@@ -1,11 +1,12 @@
-/* Output of a re-entry solve (entry.h): the summary JSON and the
- * trajectory CSV, one row per collocation point. Keys and columns carry
- * their unit as a suffix; files are written atomically through
- * base/atomic.h. */
+/* Output of a re-entry solve (entry.h): the summary JSON, the trajectory
+ * CSV (one row per collocation point) and the re-flown trajectory CSV
+ * (every RK4 step of the recheck's flight). Keys and columns carry their
+ * unit as a suffix; files are written atomically through base/atomic.h. */
 #include "hgvopt/entry.h"
 #include "hgvopt/report.h"
 #include "base/alloc.h"
 #include "base/atomic.h"
+#include "base/path.h"
 
 #include <jansson.h>
 #include <math.h>
@@ -174,12 +175,39 @@ static json_t *last_iterate_json(const hgv_entry_solution *s)
     return o;
 }
 
-/* A solution's keys; on failure (entry.h "Failure diagnosis") final, peak
- * and objective_value are null and the point Ipopt stopped at, if any, is
- * under last_iterate. */
-static json_t *summary_json(const hgv_problem *p, const hgv_entry_solution *s)
+int hgv_entry_has_solution(const hgv_entry_solution *s)
 {
-    int ran = s->r.npoints > 0, ok = s->status == HGV_OK && ran;
+    return s && s->r.npoints > 0 && s->path && s->solve_status == HGV_OK &&
+           (s->status == HGV_OK || hgv_entry_diagnosed(s->status));
+}
+
+/* Why the solve failed, one sentence; NULL on success. */
+static const char *failure_reason(const hgv_entry_solution *s)
+{
+    if (s->status == HGV_OK) return NULL;
+    return s->diagnosis.message[0] ? s->diagnosis.message : hgv_status_str(s->status);
+}
+
+/* The name the JSON at path gives a file written beside it, or null. */
+static json_t *file_name(const char *path, const char *file)
+{
+    if (!file) return json_null();
+    char name[4200];
+    hgv_path_name_from(path, file, name, sizeof name);
+    return json_string(name);
+}
+
+/* A solution's keys. Without a solution (entry.h "Failure diagnosis":
+ * Ipopt did not converge, or the precheck stopped it) final, peak and
+ * objective_value are null and the point Ipopt stopped at, if any, is
+ * under last_iterate; a solution that failed a later check (recheck, mesh
+ * tolerance) keeps them, with has_solution true and the status and reason
+ * saying what failed. */
+static json_t *summary_json(const char *path, const hgv_problem *p, const hgv_entry_solution *s,
+                            const hgv_entry_files *files)
+{
+    int ran = s->r.npoints > 0, ok = hgv_entry_has_solution(s);
+    const char *reason = failure_reason(s);
     json_t *o =
         json_pack("{s:s, s:s, s:s, s:o, s:o, s:s, s:s, s:s, s:i}", "problem", p->name, "file", p->file,
                   "objective", hgv_objective_name(s->objective), "method",
@@ -188,6 +216,11 @@ static json_t *summary_json(const hgv_problem *p, const hgv_entry_solution *s)
                   "status_message", hgv_status_str(s->status), "ipopt_status",
                   s->r.ipopt_status_name ? s->r.ipopt_status_name : "Not_Run", "iterations", s->r.iterations);
     if (!o) return NULL;
+    json_object_set_new(o, "has_solution", json_boolean(ok));
+    json_object_set_new(o, "recheck_passed", s->has_recheck ? json_boolean(s->recheck.passed) : json_null());
+    json_object_set_new(o, "reason", reason ? json_string(reason) : json_null());
+    json_object_set_new(o, "csv", file_name(path, files ? files->csv : NULL));
+    json_object_set_new(o, "flown_csv", file_name(path, files ? files->flown : NULL));
     json_object_set_new(o, "diagnosis", diagnosis_json(&s->diagnosis));
     json_object_set_new(o, "objective_value", ok ? num(s->objective_value) : json_null());
     json_object_set_new(o, "objective_unit", json_string(hgv_entry_objective_unit(s->objective)));
@@ -211,16 +244,22 @@ static json_t *summary_json(const hgv_problem *p, const hgv_entry_solution *s)
     return o;
 }
 
-hgv_status hgv_entry_write_json(const char *path, const hgv_problem *p, const hgv_entry_solution *s,
-                                hgv_error *err)
+hgv_status hgv_entry_write_json_files(const char *path, const hgv_problem *p, const hgv_entry_solution *s,
+                                      const hgv_entry_files *files, hgv_error *err)
 {
     if (!path || !p || !s || (s->r.npoints < 1 && s->status == HGV_OK))
         return hgv_error_set(err, HGV_ERR_INPUT, __func__, "no solution to write");
-    json_t *root = summary_json(p, s);
+    json_t *root = summary_json(path, p, s, files);
     if (!root) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the summary JSON");
     hgv_status st = hgv_atomic_write_json(path, root, 12, err);
     json_decref(root);
     return st;
+}
+
+hgv_status hgv_entry_write_json(const char *path, const hgv_problem *p, const hgv_entry_solution *s,
+                                hgv_error *err)
+{
+    return hgv_entry_write_json_files(path, p, s, NULL, err);
 }
 
 /* ---- CSV ------------------------------------------------------------------------ */
@@ -270,17 +309,49 @@ static void csv_row(FILE *f, const hgv_problem *p, const hgv_entry_solution *s, 
     fputc('\n', f);
 }
 
+/* The first line of the CSV of a failed solve (README "Outputs"): '#',
+ * the status token and why, on one line; "" after a success. */
+static void csv_mark(const hgv_entry_solution *s, char *buf, size_t size)
+{
+    const char *reason = failure_reason(s);
+    buf[0] = '\0';
+    if (!reason) return;
+    snprintf(buf, size, "# hgvopt: %s: %s: %s", status_token(s->status),
+             hgv_entry_has_solution(s) ? "a converged solution that failed a later check"
+                                       : "not a solution (where the optimiser stopped)",
+             reason);
+    for (char *c = buf; *c; c++)
+        if (*c == '\n' || *c == '\r') *c = ' '; /* one line */
+}
+
 hgv_status hgv_entry_write_csv(const char *path, const hgv_problem *p, const hgv_entry_solution *s,
                                hgv_error *err)
 {
     if (!path || !p || !s || s->r.npoints < 1 || !s->path)
         return hgv_error_set(err, HGV_ERR_INPUT, __func__, "no solution to write");
-    char *buf = NULL;
+    char *buf = NULL, mark[700];
     size_t len = 0;
     FILE *f = open_memstream(&buf, &len);
     if (!f) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the trajectory CSV");
+    csv_mark(s, mark, sizeof mark);
+    if (mark[0]) fprintf(f, "%s\n", mark);
     csv_header(f, p);
     for (int k = 0; k < s->r.npoints; k++)
         csv_row(f, p, s, k);
     return hgv_atomic_write_stream(f, &buf, &len, path, err);
+}
+
+hgv_status hgv_entry_write_flown_csv(const char *path, const hgv_problem *p, const hgv_entry_solution *s,
+                                     hgv_error *err)
+{
+    if (!path || !p || !s || s->r.npoints < 2)
+        return hgv_error_set(err, HGV_ERR_INPUT, __func__, "no solution to re-fly");
+    hgv_trajectory tr = {0, 0, NULL};
+    hgv_recheck rc;
+    char mark[700];
+    hgv_status st = hgv_recheck_run(p, &s->r, &rc, &tr, err); /* the recheck's own flight, every step */
+    csv_mark(s, mark, sizeof mark);
+    if (st == HGV_OK) st = hgv_report_write_csv_marked(path, &tr, &p->model, HGV_SIM_3DOF, mark, err);
+    hgv_trajectory_free(&tr);
+    return st;
 }

@@ -131,9 +131,12 @@ static hgv_status solve_nlp(const hgv_problem *p, const hgv_entry_options *o, co
 {
     hgv_colloc_sizes sz;
     hgv_colloc_get_sizes(*c, &sz);
+    int from_file = !o->warm && hgv_entry_guess_is_file(o->guess); /* an earlier solution (entry.h) */
     hgv_mesh_options mo = {o->mesh_tolerance, o->mesh_max_passes >= 1 ? o->mesh_max_passes : 1,
                            o->mesh_max_intervals > sz.intervals ? o->mesh_max_intervals : sz.intervals,
-                           o->warm || o->coarse_intervals < 0 ? 0 : o->coarse_intervals};
+                           /* a warm start or an earlier result needs no coarse start (mesh.h) */
+                           o->warm || from_file || o->coarse_intervals < 0 ? 0 : o->coarse_intervals,
+                           from_file};
     hgv_status st = hgv_mesh_solve(c, &mo, p->solver_options, p->nsolver_options, &s->r, &s->mesh, err);
     const hgv_mesh_pass *last = s->mesh.npasses > 0 ? &s->mesh.pass[s->mesh.npasses - 1] : NULL;
     s->solve_status = last ? last->status : st;

@@ -1,5 +1,6 @@
 /* Reading back hgvopt's CSV files (csvread.h): one header row of names,
- * then rows of numbers, comma-separated, no quoting (hgvopt writes none). */
+ * then rows of numbers, comma-separated, no quoting (hgvopt writes none);
+ * blank and '#' comment lines skipped. */
 #include "hgvopt/csvread.h"
 #include "base/alloc.h"
 
@@ -20,6 +21,7 @@ void hgv_csv_free(hgv_csv_table *t)
         hgv_free(t->names[j]);
     hgv_free(t->names);
     hgv_free(t->data);
+    hgv_free(t->line);
     memset(t, 0, sizeof *t);
 }
 
@@ -101,8 +103,10 @@ static hgv_status grow_rows(hgv_csv_table *t, parse_state *ps, hgv_error *err)
     if (t->nrows < ps->cap) return HGV_OK;
     int cap = ps->cap ? 2 * ps->cap : 256;
     double *d = hgv_realloc(t->data, sizeof *d * (size_t)cap * (size_t)t->ncols);
-    if (!d) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_csv_read", "no memory for %d rows", cap);
-    t->data = d;
+    if (d) t->data = d;
+    int *l = d ? hgv_realloc(t->line, sizeof *l * (size_t)cap) : NULL;
+    if (!l) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_csv_read", "no memory for %d rows", cap);
+    t->line = l;
     ps->cap = cap;
     return HGV_OK;
 }
@@ -125,7 +129,7 @@ static hgv_status parse_row(const char *line, const char *end, hgv_csv_table *t,
                                     "'%.*s' is not a number", (int)(e - line > 40 ? 40 : e - line), line);
         line = e + 1;
     }
-    t->nrows++;
+    t->line[t->nrows++] = ps->line;
     return HGV_OK;
 }
 
@@ -139,6 +143,10 @@ hgv_status hgv_csv_parse(const char *text, const char *name, hgv_csv_table *t, h
         const char *next = nl ? nl + 1 : end;
         ps.line++;
         if (end > line && end[-1] == '\r') end--; /* CRLF */
+        const char *first = line;
+        while (first < end && (*first == ' ' || *first == '\t'))
+            first++;
+        if (first < end && *first == '#') end = line; /* a comment: skipped like a blank line */
         if (end > line)
             st = t->names ? parse_row(line, end, t, &ps, err) : parse_header(line, end, t, &ps, err);
         line = next;
@@ -216,7 +224,7 @@ static int find_any(const hgv_csv_table *t, const char *const *names, int *which
 /* map[0] time, [1 .. HGV_NX] state, then HGV_NU controls, then HGV_NP path. */
 enum { MAP_T, MAP_X, MAP_U = MAP_X + HGV_NX, MAP_P = MAP_U + HGV_NU, MAP_N = MAP_P + HGV_NP };
 
-static hgv_status build_map(const hgv_csv_table *t, const char *name, column_map map[MAP_N],
+static hgv_status build_map(const hgv_csv_table *t, const char *name, int need_path, column_map map[MAP_N],
                             hgv_csv_trajectory_info *info, hgv_error *err)
 {
     /* alternatives per field: 3-DOF / solve name first, then the paper-mode or alpha name */
@@ -242,8 +250,8 @@ static hgv_status build_map(const hgv_csv_table *t, const char *name, column_map
             info->lift_is_alpha = 1;
             map[k].scale = DEG;
         }
-        /* paper-mode CSVs have no heading: it is 0 there */
-        if (map[k].col < 0 && !(k == MAP_X + HGV_X_PSI && info->paper))
+        /* paper-mode CSVs have no heading: it is 0 there; path columns may be optional */
+        if (map[k].col < 0 && !(k == MAP_X + HGV_X_PSI && info->paper) && (need_path || k < MAP_P))
             return hgv_error_set_at(err, HGV_ERR_INPUT, "hgv_csv_to_trajectory", name, 1, cols[k][0],
                                     "not an hgvopt trajectory CSV: no column %s%s%s", cols[k][0],
                                     cols[k][1] ? " or " : "", cols[k][1] ? cols[k][1] : "");
@@ -256,13 +264,13 @@ static double mapped(const hgv_csv_table *t, int i, column_map c)
     return c.col < 0 ? 0.0 : hgv_csv_value(t, i, c.col) * c.scale;
 }
 
-hgv_status hgv_csv_to_trajectory(const hgv_csv_table *t, const char *name, hgv_trajectory *tr,
-                                 hgv_csv_trajectory_info *info, hgv_error *err)
+static hgv_status to_trajectory(const hgv_csv_table *t, const char *name, int need_path, hgv_trajectory *tr,
+                                hgv_csv_trajectory_info *info, hgv_error *err)
 {
     column_map map[MAP_N];
     hgv_csv_trajectory_info local = {0, 0};
     memset(tr, 0, sizeof *tr);
-    hgv_status st = build_map(t, name ? name : "", map, &local, err);
+    hgv_status st = build_map(t, name ? name : "", need_path, map, &local, err);
     if (st == HGV_OK && t->nrows < 1)
         st = hgv_error_set_at(err, HGV_ERR_INPUT, "hgv_csv_to_trajectory", name ? name : "", 0, "",
                               "the trajectory has no rows");
@@ -280,4 +288,16 @@ hgv_status hgv_csv_to_trajectory(const hgv_csv_table *t, const char *name, hgv_t
     }
     if (info) *info = local;
     return st;
+}
+
+hgv_status hgv_csv_to_trajectory(const hgv_csv_table *t, const char *name, hgv_trajectory *tr,
+                                 hgv_csv_trajectory_info *info, hgv_error *err)
+{
+    return to_trajectory(t, name, 1, tr, info, err);
+}
+
+hgv_status hgv_csv_to_trajectory_states(const hgv_csv_table *t, const char *name, hgv_trajectory *tr,
+                                        hgv_csv_trajectory_info *info, hgv_error *err)
+{
+    return to_trajectory(t, name, 0, tr, info, err);
 }

@@ -184,18 +184,27 @@ static void csv_row(FILE *f, const hgv_sample *s, const hgv_model *m, hgv_sim_mo
             s->path[HGV_P_HEAT], s->path[HGV_P_QBAR], s->path[HGV_P_LOAD], down, cross);
 }
 
-hgv_status hgv_report_write_csv(const char *path, const hgv_trajectory *tr, const hgv_model *m,
-                                hgv_sim_model mode, hgv_error *err)
+hgv_status hgv_report_write_csv_marked(const char *path, const hgv_trajectory *tr, const hgv_model *m,
+                                       hgv_sim_model mode, const char *mark, hgv_error *err)
 {
     if (!tr || !m) return hgv_error_set(err, HGV_ERR_INPUT, __func__, "trajectory and model are required");
+    if (mark && mark[0] && mark[0] != '#')
+        return hgv_error_set(err, HGV_ERR_INPUT, __func__, "a CSV mark is a comment line starting with '#'");
     char *buf = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&buf, &len);
     if (!f) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "cannot build the trajectory CSV");
+    if (mark && mark[0]) fprintf(f, "%s\n", mark);
     csv_header(f, m, mode);
     for (int i = 0; i < tr->n; i++)
         csv_row(f, &tr->s[i], m, mode, tr->s[0].x);
     return hgv_atomic_write_stream(f, &buf, &len, path, err);
+}
+
+hgv_status hgv_report_write_csv(const char *path, const hgv_trajectory *tr, const hgv_model *m,
+                                hgv_sim_model mode, hgv_error *err)
+{
+    return hgv_report_write_csv_marked(path, tr, m, mode, NULL, err);
 }
 
 /* mkdir of one path component, accepting an existing directory. */

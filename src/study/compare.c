@@ -197,6 +197,7 @@ static json_t *case_json(const hgv_study *s, const final_bounds *p, const hgv_st
                           hgv_study_json_num(r->final_state[HGV_X_V]), "peak", peak, "excess", exc,
                           "violates", viol, "misses_final", end);
     json_object_set_new(o, "limits", lim);
+    json_object_set_new(o, "heat_load_J_m2", hgv_study_json_num(r->heat_load));
     if (pt->action != HGV_STUDY_FLY)
         json_object_set_new(o, "collocation_peak", coll);
     else

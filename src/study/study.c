@@ -9,6 +9,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <jansson.h>
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -83,6 +84,8 @@ static uint64_t point_settings_hash(const hgv_study *s, int i)
     h = fnv_str(h, hgv_method_name(s->method));
     h = fnv_num(h, s->intervals);
     h = fnv_str(h, s->guess);
+    if (s->guess_hash[0])
+        h = fnv_str(h, s->guess_hash); /* a guess file's content (absent before there were any) */
     h = fnv_num(h, s->recheck);
     h = fnv_num(h, s->warm_multipliers);
     h = fnv_str(h, hgv_study_action_name(pt->action));
@@ -155,6 +158,25 @@ hgv_status hgv_study_init(hgv_study *s, const char *kind, const hgv_problem *p, 
     snprintf(s->guess, sizeof s->guess, "%s", p->guess);
     s->recheck = 1;
     return hash_file(p->file, s->problem_hash, err);
+}
+
+hgv_status hgv_study_set_guess(hgv_study *s, const char *guess, hgv_error *err)
+{
+    char csv[4200], abs[PATH_MAX];
+    s->guess_hash[0] = '\0';
+    if (!hgv_entry_guess_is_file(guess)) {
+        if (strlen(guess) >= sizeof s->guess)
+            return hgv_error_set(err, HGV_ERR_INPUT, __func__, "guess name too long: %s", guess);
+        snprintf(s->guess, sizeof s->guess, "%s", guess);
+        return HGV_OK;
+    }
+    hgv_status st = hgv_entry_guess_file_csv(guess, csv, sizeof csv, err);
+    if (st) return st;
+    if (!realpath(csv, abs) || strlen(abs) >= sizeof s->guess) /* the workers may run elsewhere */
+        return hgv_error_set(err, HGV_ERR_IO, __func__, "cannot name the guess %s absolutely: %s", csv,
+                             strerror(errno));
+    snprintf(s->guess, sizeof s->guess, "%s", abs);
+    return hash_file(abs, s->guess_hash, err);
 }
 
 void hgv_study_free(hgv_study *s)
@@ -303,12 +325,15 @@ static json_t *manifest_json(const hgv_study *s)
     json_t *pts = json_array();
     for (int i = 0; i < s->npoints; i++)
         json_array_append_new(pts, point_json(s, i));
-    return json_pack("{s:i, s:s, s:s, s:s, s:s, s:{s:s, s:i, s:s, s:b, s:b}, s:i, s:i, s:o, s:o}", "version",
-                     MANIFEST_VERSION, "kind", s->kind, "study_hash", h, "problem_file", s->problem_file,
-                     "problem_hash", s->problem_hash, "solve", "method", hgv_method_name(s->method),
-                     "intervals", s->intervals, "guess", s->guess, "recheck", s->recheck, "warm_multipliers",
-                     s->warm_multipliers, "npoints", s->npoints, "nchains", hgv_study_nchains(s), "meta",
-                     meta, "points", pts);
+    json_t *root = json_pack("{s:i, s:s, s:s, s:s, s:s, s:{s:s, s:i, s:s, s:b, s:b}, s:i, s:i, s:o, s:o}",
+                             "version", MANIFEST_VERSION, "kind", s->kind, "study_hash", h, "problem_file",
+                             s->problem_file, "problem_hash", s->problem_hash, "solve", "method",
+                             hgv_method_name(s->method), "intervals", s->intervals, "guess", s->guess,
+                             "recheck", s->recheck, "warm_multipliers", s->warm_multipliers, "npoints",
+                             s->npoints, "nchains", hgv_study_nchains(s), "meta", meta, "points", pts);
+    if (root && s->guess_hash[0]) /* only with a guess file: older manifests stay as they were */
+        json_object_set_new(json_object_get(root, "solve"), "guess_hash", json_string(s->guess_hash));
+    return root;
 }
 
 hgv_status hgv_study_write_manifest(const hgv_study *s, const char *out, hgv_error *err)
@@ -361,6 +386,8 @@ static hgv_status study_fields_from_json(json_t *root, hgv_study *s, const char 
     snprintf(s->problem_file, sizeof s->problem_file, "%s", file);
     snprintf(s->problem_hash, sizeof s->problem_hash, "%s", phash);
     snprintf(s->guess, sizeof s->guess, "%s", guess);
+    const char *gh = json_string_value(json_object_get(json_object_get(root, "solve"), "guess_hash"));
+    snprintf(s->guess_hash, sizeof s->guess_hash, "%s", gh ? gh : "");
     s->recheck = recheck;
     s->warm_multipliers = warm;
     json_t *meta = json_object_get(root, "meta");

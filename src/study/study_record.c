@@ -62,7 +62,7 @@ void hgv_study_record_missing(const hgv_study *s, int i, hgv_study_record *rec)
     hgv_study_point_hash(s, i, rec->hash);
     rec->status = HGV_ERR_INTERNAL;
     rec->warm_from = -1;
-    rec->objective_value = rec->downrange = rec->crossrange = rec->final_time = NAN;
+    rec->objective_value = rec->downrange = rec->crossrange = rec->final_time = rec->heat_load = NAN;
     rec->recheck_error = rec->recheck_path_excess = NAN;
     for (int k = 0; k < HGV_NX; k++)
         rec->final_state[k] = rec->dJ_dinitial[k] = rec->dJ_dfinal[k] = NAN;
@@ -105,6 +105,7 @@ static void record_from_solution(const hgv_entry_solution *sol, hgv_study_record
     rec->downrange = sol->downrange;
     rec->crossrange = sol->crossrange;
     rec->final_time = r->tf;
+    rec->heat_load = sol->heat_load;
     const double *xf = r->x + (size_t)(r->npoints - 1) * HGV_NX;
     for (int k = 0; k < HGV_NX; k++) {
         rec->final_state[k] = xf[k];
@@ -233,6 +234,7 @@ static hgv_status fly_point(const hgv_study_point *pt, hgv_problem *q, hgv_study
     snprintf(rec->stop_reason, sizeof rec->stop_reason, "%s", stop_token(res.reason));
     hgv_sim_range(&q->model, HGV_SIM_3DOF, q->x0, res.final.x, &rec->downrange, &rec->crossrange);
     rec->final_time = res.final.t;
+    rec->heat_load = res.heat_load;
     for (int k = 0; k < HGV_NX; k++)
         rec->final_state[k] = res.final.x[k];
     for (int k = 0; k < HGV_NP; k++) {
@@ -321,6 +323,7 @@ static json_t *record_json(const hgv_study *s, const hgv_study_record *r)
     json_object_set_new(o, "downrange_m", NUM(r->downrange));
     json_object_set_new(o, "crossrange_m", NUM(r->crossrange));
     json_object_set_new(o, "final_time_s", NUM(r->final_time));
+    json_object_set_new(o, "heat_load_J_m2", NUM(r->heat_load));
     json_object_set_new(o, "stop_reason", json_string(r->stop_reason));
     json_object_set_new(o, "final", states_json(r->final_state));
     json_object_set_new(o, "constraints", constraints_json(r));
@@ -428,6 +431,7 @@ static void record_from_json(json_t *o, hgv_study_record *r)
     r->downrange = get_num(o, "downrange_m");
     r->crossrange = get_num(o, "crossrange_m");
     r->final_time = get_num(o, "final_time_s");
+    r->heat_load = get_num(o, "heat_load_J_m2"); /* NAN in records written before it was kept */
     states_from(json_object_get(o, "final"), r->final_state);
     states_from(json_object_get(o, "dJ_dinitial"), r->dJ_dinitial);
     states_from(json_object_get(o, "dJ_dfinal"), r->dJ_dfinal);

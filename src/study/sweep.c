@@ -415,6 +415,7 @@ static json_t *point_summary(const hgv_study *s, const sweep_meta *m, const hgv_
                           r->present ? hgv_study_status_token(r->status) : "missing", "objective_value",
                           hgv_study_json_num(r->objective_value), "iterations", r->iterations, "warm_from",
                           r->warm_from);
+    json_object_set_new(o, "heat_load_J_m2", hgv_study_json_num(r->heat_load));
     if (r->message[0]) json_object_set_new(o, "message", json_string(r->message));
     json_object_set_new(o, "recheck",
                         json_pack("{s:b, s:o, s:o}", "passed", r->recheck_passed, "relative_error",

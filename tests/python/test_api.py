@@ -41,6 +41,7 @@ def cli(*args):
             doc = json.load(f)
         if cmd == "solve":
             tables = {doc["problem"]: read_csv(os.path.join(tmp, "t.csv"))}
+            doc["csv"] = None  # names the CLI's own file; the API names none
         else:
             tables = {c["name"]: read_csv(os.path.join(tmp, "csv", c["name"] + ".csv")) for c in doc["cases"]}
             for c in doc["cases"]:
@@ -132,6 +133,11 @@ class Errors(unittest.TestCase):
                              solve__intervals=25)
         self.assertEqual(e.summary["status"], "recheck-failed")
         self.assertEqual(e.summary["diagnosis"]["stage"], "recheck")
+        # the converged solution is kept (README "Outputs"): 2N + 1 Hermite-Simpson points,
+        # its last row the JSON's final state (one double, 12 digits in both)
+        self.assertIs(e.summary["has_solution"], True)
+        self.assertEqual(len(e.trajectory["time_s"]), 2 * 25 + 1)
+        self.assertAlmostEqual(e.trajectory["time_s"][-1], e.summary["final"]["time_s"], delta=1e-8)
 
 
 if __name__ == "__main__":
