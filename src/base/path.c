@@ -20,8 +20,7 @@ static hgv_status cannot(hgv_error *err, const char *path, const char *fmt, cons
                          e ? strerror(e) : "");
 }
 
-/* Directory part of path ("." when none, "/" for a file at the root). */
-static void dir_of(const char *path, char *dir, size_t size)
+void hgv_path_dir(const char *path, char *dir, size_t size)
 {
     const char *slash = strrchr(path, '/');
     if (!slash)
@@ -53,7 +52,7 @@ static hgv_status check_file(const char *path, hgv_error *err)
             return access(path, W_OK) == 0 ? HGV_OK : cannot(err, path, "%s", "not writable", errno);
     }
     char dir[4200], tmp[4200];
-    dir_of(path, dir, sizeof dir);
+    hgv_path_dir(path, dir, sizeof dir);
     if (stat(dir, &sb) != 0)
         return errno == ENOENT ? cannot(err, path, "directory %s does not exist", dir, 0)
                                : cannot(err, path, "cannot reach directory %s", dir, errno);
@@ -75,7 +74,7 @@ static hgv_status check_dir(const char *path, hgv_error *err)
     while (!(exists = stat(dir, &sb) == 0)) {
         if (errno != ENOENT && errno != ENOTDIR) return cannot(err, path, "cannot reach %s", dir, errno);
         char up[4200];
-        dir_of(dir, up, sizeof up);
+        hgv_path_dir(dir, up, sizeof up);
         if (!strcmp(up, dir)) break;
         snprintf(dir, sizeof dir, "%s", up);
     }

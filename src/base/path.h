@@ -24,6 +24,10 @@ typedef enum {
  * file system). Nothing is left behind. */
 hgv_status hgv_path_check_output(const char *path, hgv_path_kind kind, hgv_error *err);
 
+/* Directory part of path into dir[size]: "." when it has none, "/" for a
+ * file at the root. */
+void hgv_path_dir(const char *path, char *dir, size_t size);
+
 /* The name under which the file `from` (a summary JSON) refers to the
  * existing file `target` (a CSV written beside it): relative to from's
  * directory when target lies below it, else absolute (realpath; as given

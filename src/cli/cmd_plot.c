@@ -10,6 +10,7 @@
  * model: --problem, else the problem file a JSON names, when it is there.
  * Also home of hgv_cli_plot_standard, which `hgvopt simulate --plot` uses. */
 #include "args.h"
+#include "base/path.h"
 #include "commands.h"
 #include "hgvopt/hgvopt.h"
 
@@ -116,18 +117,6 @@ typedef struct {
     char problem_name[128];
 } inputs;
 
-/* Directory part of path ("." when none) into dir. */
-static void dir_of(const char *path, char *dir, size_t size)
-{
-    const char *slash = strrchr(path, '/');
-    if (!slash)
-        snprintf(dir, size, ".");
-    else if (slash == path)
-        snprintf(dir, size, "/");
-    else
-        snprintf(dir, size, "%.*s", (int)(slash - path), path);
-}
-
 /* File name of path without directory and extension. */
 static void stem_of(const char *path, char *stem, size_t size)
 {
@@ -171,7 +160,7 @@ static hgv_status add_csv(inputs *in, const char *path, const char *label, hgv_e
 static hgv_status resolve(const char *json_path, const char *rel, char *out, size_t size, hgv_error *err)
 {
     char dir[1024];
-    dir_of(json_path, dir, sizeof dir);
+    hgv_path_dir(json_path, dir, sizeof dir);
     int n = rel[0] == '/' || !strcmp(dir, ".") ? snprintf(out, size, "%s", rel)
                                                : snprintf(out, size, "%s/%s", dir, rel);
     if (n < 0 || (size_t)n >= size)
