@@ -213,11 +213,18 @@ typedef struct {
  * 2 % of the control's range, on HGV_ENTRY_CHATTER_RUN intervals in a row)
  * is solved again with hermite-simpson-mean, warm-started; then, while the
  * recheck still fails, the mesh is doubled (warm-started) at most
- * HGV_ENTRY_RECOVER_DOUBLINGS times, never beyond mesh_max_intervals. The
- * solution's `recovery` says what was done. A solve that passes its
- * recheck at once is never touched. */
+ * HGV_ENTRY_RECOVER_DOUBLINGS times, never beyond mesh_max_intervals. If
+ * the recheck still fails and the problem has no rate limit and no control_rate_weight, the
+ * controls swing between the points (a singular or constraint arc): the
+ * problem is solved again with control_rate_weight =
+ * HGV_ENTRY_RECOVER_RATE_WEIGHT ("Rate limits") and hermite-simpson-mean,
+ * from `intervals`, warm-started from the best solution so far, doubling
+ * again while the recheck fails; objective_value excludes the penalty and
+ * rate_penalty has it. The solution's `recovery` says what was done. A
+ * solve that passes its recheck at once is never touched. */
 #define HGV_ENTRY_CHATTER_RUN 3
 #define HGV_ENTRY_RECOVER_DOUBLINGS 3
+#define HGV_ENTRY_RECOVER_RATE_WEIGHT 1e-5
 
 /* Defaults from p. */
 void hgv_entry_options_default(const hgv_problem *p, hgv_entry_options *o);
@@ -330,7 +337,7 @@ typedef struct {
     hgv_mesh_history mesh; /* every solve: coarse-start stages, then one pass per mesh (mesh.h); its
                              totals are the solution's iterations and times */
     hgv_entry_diagnosis diagnosis; /* stage HGV_DIAG_NONE when status is HGV_OK */
-    char recovery[256]; /* what recovery did (above), "" when nothing */
+    char recovery[512]; /* what recovery did (above), "" when nothing */
 } hgv_entry_solution;
 
 /* 1 for a failure the library diagnosed (not converged, recheck failed,

@@ -227,24 +227,28 @@ static hgv_status solve_once(const hgv_problem *p, const hgv_entry_options *o, h
 
 /* The recheck of s failed: the default rules of entry.h "Recovery". s is
  * replaced by each new attempt; the last one's status is returned. */
-static hgv_status recover(const hgv_problem *p, const hgv_entry_options *o, hgv_entry_solution *s,
-                          hgv_status st, hgv_error *err)
+/* Solve p again from s while its recheck fails: first with
+ * hermite-simpson-mean when s chatters (first = 1), then doubling the mesh
+ * from s's (or from `intervals` when > 0) at most
+ * HGV_ENTRY_RECOVER_DOUBLINGS times; each step said in note[size] at *n. */
+static hgv_status recover_steps(const hgv_problem *p, const hgv_entry_options *o, int first, int intervals,
+                                hgv_entry_solution *s, hgv_status st, char *note, size_t size, size_t *n,
+                                hgv_error *err)
 {
     hgv_entry_options o2 = *o;
     o2.recover = o2.relax = 0;
     o2.warm_multipliers = 0;
     o2.coarse_intervals = 0;
-    char note[256];
-    size_t n = (size_t)snprintf(note, sizeof note, "recheck failed on N = %d", s->r.intervals);
     int max_n = o->mesh_max_intervals > s->r.intervals ? o->mesh_max_intervals : s->r.intervals;
-    for (int step = 0; st == HGV_ERR_RECHECK && step <= HGV_ENTRY_RECOVER_DOUBLINGS; step++) {
-        int chatter = step == 0 && chatters(p, s);
-        if (!chatter && (step == 0 || 2 * s->r.intervals > max_n)) {
+    for (int step = 0; (st == HGV_ERR_RECHECK || intervals > 0) && step <= HGV_ENTRY_RECOVER_DOUBLINGS; step++) {
+        int chatter = first && step == 0 && chatters(p, s), restart = intervals > 0;
+        if (!chatter && !restart && (step == 0 || 2 * s->r.intervals > max_n)) {
             if (step == 0) continue; /* no chatter: go on to refine */
             break;
         }
-        o2.method = chatter ? HGV_METHOD_HERMITE_SIMPSON_MEAN : s->r.method;
-        o2.intervals = chatter ? s->r.intervals : 2 * s->r.intervals;
+        o2.method = chatter || restart ? HGV_METHOD_HERMITE_SIMPSON_MEAN : s->r.method;
+        o2.intervals = restart ? intervals : chatter ? s->r.intervals : 2 * s->r.intervals;
+        intervals = 0;
         hgv_entry_solution next;
         o2.warm = &s->r;
         hgv_status nst = solve_once(p, &o2, &next, err);
@@ -252,18 +256,46 @@ static hgv_status recover(const hgv_problem *p, const hgv_entry_options *o, hgv_
             hgv_entry_solution_free(&next);
             return nst;
         }
-        if (n < sizeof note)
-            n += (size_t)snprintf(note + n, sizeof note - n, chatter ? "; its midpoint controls chattered: "
-                                                                       "switched to hermite-simpson-mean"
-                                                                     : "; refined to N = %d", o2.intervals);
+        if (*n < size)
+            *n += (size_t)snprintf(note + *n, size - *n,
+                                   chatter   ? "; its midpoint controls chattered: switched to hermite-simpson-mean"
+                                   : restart ? "; solved N = %d with hermite-simpson-mean"
+                                             : "; refined to N = %d",
+                                   o2.intervals);
         if (nst != HGV_OK && nst != HGV_ERR_RECHECK) { /* keep the better, failed-recheck solution */
             hgv_entry_solution_free(&next);
-            if (n < sizeof note) n += (size_t)snprintf(note + n, sizeof note - n, " (failed)");
+            if (*n < size) *n += (size_t)snprintf(note + *n, size - *n, " (failed)");
             continue;
         }
         hgv_entry_solution_free(s);
         *s = next;
         st = nst;
+    }
+    return st;
+}
+
+static hgv_status recover(const hgv_problem *p, const hgv_entry_options *o, hgv_entry_solution *s,
+                          hgv_status st, hgv_error *err)
+{
+    char note[sizeof s->recovery];
+    size_t n = (size_t)snprintf(note, sizeof note, "recheck failed on N = %d", s->r.intervals);
+    st = recover_steps(p, o, 1, 0, s, st, note, sizeof note, &n, err);
+    int state_of[HGV_NU];
+    if (st == HGV_ERR_RECHECK && hgv_problem_control_states(p, state_of) == 0) {
+        /* a control that swings between the points on a singular or constraint arc: penalise its rate
+         * (entry.h "Recovery"), from the original mesh, warm-started */
+        hgv_problem *q = hgv_malloc(sizeof *q);
+        if (!q) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_entry_solve", "no memory for the recovery");
+        *q = *p;
+        q->control_rate_weight = HGV_ENTRY_RECOVER_RATE_WEIGHT;
+        if (n < sizeof note)
+            n += (size_t)snprintf(note + n, sizeof note - n, "; added a control-rate penalty (control_rate_weight = %g)",
+                                  q->control_rate_weight);
+        st = recover_steps(q, o, 0, o->intervals, s, st, note, sizeof note, &n, err);
+        if (s->rate_penalty != 0.0 && n < sizeof note)
+            n += (size_t)snprintf(note + n, sizeof note - n, ", %.3g %s of the objective", s->rate_penalty,
+                                  hgv_entry_objective_unit(s->objective));
+        hgv_free(q);
     }
     if (n < sizeof note) snprintf(note + n, sizeof note - n, st == HGV_OK ? "; recheck passed" : "; recheck still fails");
     snprintf(s->recovery, sizeof s->recovery, "%s", note);

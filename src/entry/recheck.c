@@ -89,6 +89,11 @@ hgv_status hgv_recheck_run(const hgv_problem *p, const hgv_colloc_result *r, hgv
 {
     flown fl = {r, {-1, -1}};
     int nstates = p ? hgv_problem_control_states(p, fl.state_of) : 0;
+    if (p && nstates == 0 && r && r->nx == HGV_NX + 2) { /* both controls flown as states: the recovery's
+                                                             rate penalty (entry.h "Recovery") */
+        fl.state_of[HGV_U_LIFT] = HGV_NX, fl.state_of[HGV_U_BANK] = HGV_NX + 1;
+        nstates = 2;
+    }
     if (!p || !r || !out || r->nx != HGV_NX + nstates || r->nu != HGV_NU || r->npoints < 2 || !(r->tf > 0.0))
         return hgv_error_set(err, HGV_ERR_INPUT, __func__,
                              "need an entry solution of this problem (%d states, 2 controls, tf > 0)",
