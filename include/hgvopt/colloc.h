@@ -16,6 +16,26 @@ extern "C" {
 
 /* ---- the transcription ----------------------------------------------------- */
 
+/* Phases. A multi-phase OCP is K one-phase OCPs flown one after the other
+ * (K <= HGV_COLLOC_MAX_PHASES), transcribed into one NLP: phase k has its
+ * own mesh, duration d_k (its tf_lo .. tf_hi bound the duration, tf is the
+ * time since the phase began), path bounds, state bounds, initial bounds
+ * (at its start) and final bounds and end-point constraints (at its end,
+ * with the end-point functions' tf the elapsed time T_k = d_1 + ... + d_k).
+ * The last node of phase k is the first node of phase k + 1 (the same NLP
+ * variables), so the states and the controls are continuous across each
+ * boundary and both phases' bounds and path constraints hold there. J is
+ * the last phase's Mayer term plus every phase's Lagrange integral. The
+ * phases share one method and nx, nu, npath, has_lagrange, the state,
+ * control and objective scales; the dynamics, path and Lagrange functions
+ * must be the same function of (x, u) in every phase (mesh refinement and
+ * the result's interpolants evaluate phase 0's); bounds, limits, end-point
+ * functions (and their ctx) may differ. Variables: the points in time order
+ * (each boundary once), then d_1 .. d_K; constraints: phase 1's defects,
+ * path and end-point rows, then phase 2's, ... A one-phase OCP is exactly
+ * the transcription of hgv_colloc_create. */
+#define HGV_COLLOC_MAX_PHASES 16
+
 /* Opaque: mesh, variable layout, sparsity and evaluation workspace, all
  * built by hgv_colloc_create; evaluation never allocates. */
 typedef struct hgv_colloc hgv_colloc;
@@ -44,8 +64,23 @@ hgv_status hgv_colloc_create(const hgv_ocp *ocp, hgv_method method, int interval
                              const double *mesh, hgv_colloc **out, hgv_error *err);
 void hgv_colloc_free(hgv_colloc **c);
 
+/* The transcription of nphases OCPs (above) with intervals[k] >= 1
+ * intervals each; mesh NULL (uniform meshes) or mesh[k] NULL or
+ * intervals[k] + 1 breakpoints of phase k in its own tau. The default
+ * guess gives each phase the middle of its duration bounds (the finite
+ * one doubled, or 1 s) and a straight line from phase 0's initial to the
+ * last phase's final bounds. */
+hgv_status hgv_colloc_create_phases(int nphases, const hgv_ocp *ocp, hgv_method method, const int *intervals,
+                                    const double *const *mesh, hgv_colloc **out, hgv_error *err);
+/* Phases of c, and phase k's OCP (its own copy). */
+int hgv_colloc_get_nphases(const hgv_colloc *c);
+const hgv_ocp *hgv_colloc_get_phase_ocp(const hgv_colloc *c, int k);
+/* Intervals of phase k. */
+int hgv_colloc_get_phase_intervals(const hgv_colloc *c, int k);
+
 void hgv_colloc_get_sizes(const hgv_colloc *c, hgv_colloc_sizes *s);
-/* tau[npoints] of the collocation points, in [0, 1]. */
+/* tau[npoints] of the collocation points, in [0, 1] (several phases: t / T
+ * at the current guess's phase durations). */
 void hgv_colloc_get_tau(const hgv_colloc *c, double *tau);
 
 /* ---- initial guess (physical units) ---------------------------------------- */
@@ -56,6 +91,14 @@ void hgv_colloc_get_tau(const hgv_colloc *c, double *tau);
  * warm-start multipliers. */
 hgv_status hgv_colloc_set_guess(hgv_colloc *c, double tf, int npts, const double *tau,
                                 const double *x, const double *u, hgv_error *err);
+/* Guess table by time: npts >= 1 rows at increasing t[npts] [s] from 0,
+ * x and u as for hgv_colloc_set_guess, and the phases' end times
+ * t_end[nphases] [s] (increasing; the last the final time), which fix the
+ * guessed durations. The one guess call that says where phases end;
+ * hgv_colloc_set_guess on several phases keeps the current durations'
+ * proportions and scales them to tf. */
+hgv_status hgv_colloc_set_guess_times(hgv_colloc *c, const double *t_end, int npts, const double *t,
+                                      const double *x, const double *u, hgv_error *err);
 /* x linear from x0[nx] to xf[nx], u[nu] constant, final time tf [s]. */
 hgv_status hgv_colloc_guess_straight_line(hgv_colloc *c, double tf, const double *x0,
                                           const double *xf, const double *u, hgv_error *err);
@@ -114,6 +157,18 @@ typedef struct {
     double solve_time_s;     /* wall time of the whole solve */
     double eval_time_s;      /* wall time inside the transcription's callbacks */
     int n_eval_f, n_eval_g, n_eval_jac, n_eval_hess;
+
+    /* Phases (colloc.h, "Phases"): phase k spans the points phase_point[k]
+     * .. phase_point[k + 1] (sharing the boundary point) and the intervals
+     * phase_interval[k] .. phase_interval[k + 1] - 1, and the times
+     * phase_t[k] .. phase_t[k + 1] [s] (phase_t[0] = 0, phase_t[nphases] =
+     * tf). tau = t / tf over the whole solution. end[] is the last phase's;
+     * phase_end[k][j] and phase_end_mult[k][j] every phase's. */
+    int nphases;
+    int phase_point[HGV_COLLOC_MAX_PHASES + 1], phase_interval[HGV_COLLOC_MAX_PHASES + 1];
+    double phase_t[HGV_COLLOC_MAX_PHASES + 1];
+    double phase_end[HGV_COLLOC_MAX_PHASES][HGV_OCP_MAX_END];
+    double phase_end_mult[HGV_COLLOC_MAX_PHASES][HGV_OCP_MAX_END];
 
     /* Raw scaled NLP vectors, for a warm start of the same transcription. */
     int nvars, ncons;

@@ -32,7 +32,10 @@ static void consider(hgv_colloc_violation *v, const hgv_colloc_violation *cand)
 
 static double point_time(const hgv_colloc *c, const double *z, int p)
 {
-    return z[c->tfcol] * c->ocp.t_scale * c->tau[p];
+    double T[HGV_COLLOC_MAX_PHASES + 1];
+    hgv_colloc_phase_times(c, z, T);
+    int k = c->owner[p];
+    return c->K == 1 ? T[1] * c->tau[p] : T[k] + (T[k + 1] - T[k]) * c->tau[p];
 }
 
 /* Offer the candidate "scaled quantity zv in [zlo, zhi], scale sc" of this
@@ -61,20 +64,25 @@ static void bound_violations(const hgv_colloc *c, const double *z, hgv_colloc_vi
                              point_time(c, z, p), z[col], c->z_lo[col], c->z_hi[col], sc);
         }
     }
-    int col = c->tfcol;
-    consider_bounded(v, HGV_VIOL_TIME, 0, -1, c->N - 1, z[col] * o->t_scale, z[col], c->z_lo[col],
-                     c->z_hi[col], o->t_scale);
+    for (int k = 0; k < c->K; k++) { /* each phase's duration */
+        int col = c->ph[k].dcol;
+        double ts = c->pocp[k].t_scale;
+        consider_bounded(v, HGV_VIOL_TIME, k, -1, c->ph[k].k0 + c->ph[k].N - 1, z[col] * ts, z[col], c->z_lo[col],
+                         c->z_hi[col], ts);
+    }
 }
 
 /* Defect row r: its interval, state and (Hermite-Simpson) which defect. */
-static void defect_violation(const hgv_colloc *c, const double *z, const double *g, int r,
-                             hgv_colloc_violation *v)
+static void defect_violation(const hgv_colloc *c, const hgv_cphase *ph, const double *T, const double *z,
+                             const double *g, int r, hgv_colloc_violation *v)
 {
     const hgv_ocp *o = &c->ocp;
-    int hs = c->method != HGV_METHOD_TRAPEZOIDAL, blk = r / o->nx, i = r % o->nx;
+    int q = (int)(ph - c->ph), rl = r - ph->row0;
+    int hs = c->method != HGV_METHOD_TRAPEZOIDAL, blk = rl / o->nx, i = rl % o->nx;
     int k = hs ? blk / 2 : blk, mid = hs && blk % 2 == 0;
-    double tf = z[c->tfcol] * o->t_scale;
-    hgv_colloc_violation cand = {HGV_VIOL_DEFECT, i, -1, k, mid, tf * c->mesh[k], tf * c->mesh[k + 1],
+    double tf = z[ph->dcol] * c->pocp[q].t_scale, t0 = c->K == 1 ? 0.0 : T[q];
+    const double *mesh = c->mesh + ph->m0;
+    hgv_colloc_violation cand = {HGV_VIOL_DEFECT, i, -1, ph->k0 + k, mid, t0 + tf * mesh[k], t0 + tf * mesh[k + 1],
                                  g[r] * o->x_scale[i], 0.0, 0.0, fabs(g[r]) * o->x_scale[i], fabs(g[r])};
     consider(v, &cand);
 }
@@ -82,19 +90,25 @@ static void defect_violation(const hgv_colloc *c, const double *z, const double 
 static void constraint_violations(const hgv_colloc *c, const double *z, const double *g,
                                   hgv_colloc_violation *v)
 {
-    const hgv_ocp *o = &c->ocp;
-    for (int r = 0; r < c->ndef; r++)
-        defect_violation(c, z, g, r, v);
-    for (int p = 0; p < c->P; p++)
-        for (int j = 0; j < o->npath; j++) {
-            int r = c->ndef + p * o->npath + j;
-            consider_bounded(v, HGV_VIOL_PATH, j, p, c->interval[p], point_time(c, z, p), g[r], c->g_lo[r],
-                             c->g_hi[r], o->path_scale[j]);
+    double T[HGV_COLLOC_MAX_PHASES + 1];
+    hgv_colloc_phase_times(c, z, T);
+    for (int q = 0; q < c->K; q++) { /* phase by phase: defects, path, end point */
+        const hgv_cphase *ph = &c->ph[q];
+        const hgv_ocp *o = &c->pocp[q];
+        for (int r = ph->row0; r < ph->row0 + ph->ndef; r++)
+            defect_violation(c, ph, T, z, g, r, v);
+        for (int i = 0; i < ph->P; i++)
+            for (int j = 0; j < o->npath; j++) {
+                int r = ph->row0 + ph->ndef + i * o->npath + j, p = ph->p0 + i;
+                consider_bounded(v, HGV_VIOL_PATH, j, p, c->interval[p], point_time(c, z, p), g[r], c->g_lo[r],
+                                 c->g_hi[r], o->path_scale[j]);
+            }
+        double tf = T[q + 1];
+        for (int j = 0; j < o->nend; j++) {
+            int r = ph->row0 + ph->ndef + ph->P * o->npath + j;
+            consider_bounded(v, HGV_VIOL_END, j, -1, ph->k0 + ph->N - 1, tf, g[r], c->g_lo[r], c->g_hi[r],
+                             o->end_scale[j]);
         }
-    double tf = z[c->tfcol] * o->t_scale;
-    for (int j = 0; j < o->nend; j++) {
-        int r = c->ndef + c->P * o->npath + j;
-        consider_bounded(v, HGV_VIOL_END, j, -1, c->N - 1, tf, g[r], c->g_lo[r], c->g_hi[r], o->end_scale[j]);
     }
 }
 
@@ -138,7 +152,7 @@ static void name_output(const hgv_colloc *c, const hgv_cgroup *g, int j, hgv_col
         f->index = j < o->nx ? j : j < o->nx + o->npath ? j - o->nx : 0;
         return;
     }
-    int mayer = o->mayer ? 1 : 0;
+    int mayer = g->mayer;
     f->kind = j < mayer ? HGV_EVALF_MAYER : HGV_EVALF_ENDPOINT;
     f->index = j < mayer ? 0 : j - mayer;
 }
@@ -151,12 +165,13 @@ static void group_inputs(const hgv_colloc *c, const hgv_cgroup *g, const double 
     for (int i = 0; i < g->nvar && i < HGV_JET_MAX; i++) {
         const hgv_cvar *v = &c->cvar[g->var0 + i];
         double zv = v->w[0] * z[v->col[0]] + (v->nterm > 1 ? v->w[1] * z[v->col[1]] : 0.0);
+        for (int t = 2; t < v->nterm; t++) zv += v->w[t] * z[v->col[t]];
         if (i < o->nx)
             f->x[i] = v->scale * zv;
         else if (g->point >= 0)
             f->u[i - o->nx] = v->scale * zv;
     }
-    int p = g->point >= 0 ? g->point : c->P - 1;
+    int p = g->point >= 0 ? g->point : c->ph[g->phase].p0 + c->ph[g->phase].P - 1;
     f->point = g->point;
     f->t = point_time(c, z, p);
 }

@@ -59,11 +59,66 @@ static hgv_status check_table(const hgv_colloc *c, double tf, int npts, const do
     return HGV_OK;
 }
 
+/* Several phases: the table interpolated at the points' times for phase
+ * end times T[K + 1] (durations set from T). tab[npts] the table's times. */
+static void guess_at_times(hgv_colloc *c, const double *T, int npts, const double *tab, const double *x,
+                           const double *u, double *tp)
+{
+    const hgv_ocp *o = &c->ocp;
+    double xv[HGV_JET_MAX], uv[HGV_JET_MAX];
+    hgv_colloc_point_times(c, T, tp);
+    for (int p = 0; p < c->P; p++) {
+        double w;
+        int j = segment(tab, npts, tp[p], &w);
+        blend(x, npts, o->nx, j, w, xv);
+        for (int i = 0; i < o->nx; i++) c->z0[c->xcol[p] + i] = xv[i] / o->x_scale[i];
+        if (c->ucol[p] < 0 || o->nu == 0) continue;
+        blend(u, npts, o->nu, j, w, uv);
+        for (int i = 0; i < o->nu; i++) c->z0[c->ucol[p] + i] = uv[i] / o->u_scale[i];
+    }
+    for (int k = 0; k < c->K; k++) c->z0[c->ph[k].dcol] = (T[k + 1] - T[k]) / c->pocp[k].t_scale;
+    c->warm = 0;
+}
+
+hgv_status hgv_colloc_set_guess_times(hgv_colloc *c, const double *t_end, int npts, const double *t,
+                                      const double *x, const double *u, hgv_error *err)
+{
+    static const char *f = "hgv_colloc_set_guess_times";
+    if (!t_end || !t || npts < 1)
+        return hgv_error_set(err, HGV_ERR_INPUT, f, "the guess table or the phase end times are NULL");
+    double T[HGV_COLLOC_MAX_PHASES + 1];
+    T[0] = 0.0;
+    for (int k = 0; k < c->K; k++) {
+        T[k + 1] = t_end[k];
+        if (!(T[k + 1] > T[k]) || !isfinite(T[k + 1]))
+            return hgv_error_set(err, HGV_ERR_INPUT, f, "guessed phase end times must increase from 0 (phase %d: %g s)",
+                                 k, t_end[k]);
+    }
+    double tf = T[c->K], *tau = hgv_malloc(sizeof(double) * (size_t)(npts + c->P));
+    if (!tau) return hgv_error_set(err, HGV_ERR_NOMEM, f, "no memory for the guess");
+    for (int k = 0; k < npts; k++) tau[k] = t[k] / tf; /* the checks of a tau table */
+    hgv_status s = check_table(c, tf, npts, tau, x, u, err);
+    if (!s) guess_at_times(c, T, npts, t, x, u, tau + npts);
+    hgv_free(tau);
+    return s;
+}
+
 hgv_status hgv_colloc_set_guess(hgv_colloc *c, double tf, int npts, const double *tau,
                                 const double *x, const double *u, hgv_error *err)
 {
     hgv_status s = check_table(c, tf, npts, tau, x, u, err);
     if (s) return s;
+    if (c->K > 1) { /* the current durations' proportions, scaled to tf */
+        double T[HGV_COLLOC_MAX_PHASES + 1], *tab = hgv_malloc(sizeof(double) * (size_t)(npts + c->P));
+        if (!tab) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_colloc_set_guess", "no memory for the guess");
+        hgv_colloc_phase_times(c, c->z0, T);
+        double scale = T[c->K] > 0.0 ? tf / T[c->K] : 0.0;
+        for (int k = 1; k <= c->K; k++) T[k] = scale > 0.0 ? T[k] * scale : tf * k / c->K;
+        for (int k = 0; k < npts; k++) tab[k] = tau[k] * tf;
+        guess_at_times(c, T, npts, tab, x, u, tab + npts);
+        hgv_free(tab);
+        return HGV_OK;
+    }
     const hgv_ocp *o = &c->ocp;
     double xv[HGV_JET_MAX], uv[HGV_JET_MAX];
     for (int p = 0; p < c->P; p++) {
@@ -97,10 +152,20 @@ hgv_status hgv_colloc_guess_straight_line(hgv_colloc *c, double tf, const double
 static int same_transcription(const hgv_colloc *c, const hgv_colloc_result *r)
 {
     if (!r->z || r->nvars != c->n || r->ncons != c->m || r->method != c->method ||
-        r->npoints != c->P)
+        r->npoints != c->P || (r->nphases > 1 ? r->nphases : 1) != c->K)
         return 0;
-    for (int p = 0; p < c->P; p++)
-        if (fabs(r->tau[p] - c->tau[p]) > 1e-14) return 0;
+    if (c->K == 1) {
+        for (int p = 0; p < c->P; p++)
+            if (fabs(r->tau[p] - c->tau[p]) > 1e-14) return 0;
+        return 1;
+    }
+    for (int p = 0; p < c->P; p++) { /* each point's tau within its phase */
+        int k = c->owner[p];
+        double d = r->phase_t[k + 1] - r->phase_t[k];
+        if (r->phase_point[k] != c->ph[k].p0 || !(d > 0.0) ||
+            fabs((r->t[p] - r->phase_t[k]) / d - c->tau[p]) > 1e-12)
+            return 0;
+    }
     return 1;
 }
 
@@ -110,6 +175,8 @@ hgv_status hgv_colloc_set_guess_result(hgv_colloc *c, const hgv_colloc_result *p
     if (!prev || !prev->tau || prev->nx != c->ocp.nx || prev->nu != c->ocp.nu)
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_colloc_set_guess_result",
                              "the previous solution is empty or has other state/control sizes");
+    if (!same_transcription(c, prev) && c->K > 1 && prev->nphases == c->K)
+        return hgv_colloc_set_guess_times(c, prev->phase_t + 1, prev->npoints, prev->t, prev->x, prev->u, err);
     if (!same_transcription(c, prev))
         return hgv_colloc_set_guess(c, prev->tf, prev->npoints, prev->tau, prev->x, prev->u, err);
     memcpy(c->z0, prev->z, sizeof(double) * (size_t)c->n);

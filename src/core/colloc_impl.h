@@ -19,10 +19,14 @@
 
 #define HGV_NLP_INF 2e19 /* beyond Ipopt's nlp_{lower,upper}_bound_inf = -+1e19 */
 
+/* Most terms of one jet variable: a phase's end time is the sum of the
+ * durations up to it (one term per phase). */
+#define HGV_CVAR_TERMS HGV_COLLOC_MAX_PHASES
+
 typedef struct {
-    int nterm;     /* 1 or 2 */
-    int col[2];    /* NLP variable indices */
-    double w[2];   /* weights: the jet variable's z value is sum w z[col] */
+    int nterm;     /* 1 .. HGV_CVAR_TERMS */
+    int col[HGV_CVAR_TERMS];  /* NLP variable indices */
+    double w[HGV_CVAR_TERMS]; /* weights: the jet variable's z value is sum w z[col] */
     double scale;  /* physical value = scale * z value */
 } hgv_cvar;
 
@@ -32,12 +36,16 @@ typedef struct {
     int point;        /* collocation point, or -1 for the end-point group */
     int hop0, nhop;   /* Hessian scatter ops */
     int cop0, ncop;   /* (tf, var) cross-term scatter ops */
+    int phase;        /* the phase whose OCP evaluates it */
+    int tcol;         /* its phase's duration column (beta uses and cross terms) */
+    int mayer;        /* end group: 1 when its first jet is the Mayer term (last phase only) */
 } hgv_cgroup;
 
 typedef struct {
     int jet, row;  /* row -1: objective */
     double coef;
     int beta;      /* 1: the term is multiplied by z_tf */
+    int tcol;      /* the duration column z_tf of a beta use (its phase's) */
 } hgv_cuse;
 
 typedef struct {
@@ -49,7 +57,21 @@ typedef struct {
     int slot, jet, comp; /* comp -1: the jet's value, else gradient entry */
     double c;
     int beta;
+    int tcol;            /* duration column of a beta op */
 } hgv_cjop;
+
+/* One phase of the transcription: its points are the global points
+ * p0 .. p0 + P - 1 (a boundary point is the last of one phase and the
+ * first of the next: shared variables), its intervals k0 .. k0 + N - 1. */
+typedef struct {
+    int N, P;        /* intervals, points (both ends) */
+    int p0, k0;      /* first global point, first global interval */
+    int m0;          /* its breakpoints (local tau, 0 .. 1) at c->mesh + m0 */
+    int row0, ndef;  /* first constraint row; its defect rows (then P npath path rows, nend end rows) */
+    int dcol;        /* its duration variable */
+    int g0;          /* its P point groups start at group g0 */
+    int endg;        /* its end-point group, or -1 */
+} hgv_cphase;
 
 typedef struct {
     int slot, k; /* k: packed local Hessian index, or local variable for cross ops */
@@ -57,17 +79,22 @@ typedef struct {
 } hgv_chop;
 
 struct hgv_colloc {
-    hgv_ocp ocp;
+    hgv_ocp ocp;       /* phase 0's (the one-phase OCP) */
+    int K;             /* phases */
+    hgv_ocp *pocp;     /* [K] each phase's OCP (pocp[0] == ocp) */
+    hgv_cphase ph[HGV_COLLOC_MAX_PHASES];
+    int *owner;        /* [P] phase that times point p: t = T_start + d tau[p] (a boundary: the later) */
+    int *jgroup;       /* [njet] group of each jet */
     hgv_method method;
     int N, P;          /* intervals, collocation points */
     int n, m;          /* NLP variables, constraints */
     int ndef;          /* defect rows (first in g) */
-    double *mesh;      /* [N+1] */
-    double *tau;       /* [P] */
+    double *mesh;      /* [N+K] each phase's breakpoints in its own tau (one phase: [N+1]) */
+    double *tau;       /* [P] tau of the point within its owner phase */
     int *is_node;      /* [P] */
     int *interval;     /* [P] interval of a point (node N: N - 1) */
     int *xcol, *ucol;  /* [P] first state / control column; ucol -1 if none */
-    int tfcol;
+    int tfcol;         /* phase 0's duration (one phase: tf), the first duration column */
 
     int ngroup, ncvar, njet;
     hgv_cgroup *group;
@@ -113,5 +140,11 @@ int hgv_colloc_eval_group(hgv_colloc *c, const hgv_cgroup *g, const double *z, i
  * (blas_reserve.c): HGV_ERR_NOMEM when the address space for it is not
  * there, instead of a BLAS that retries its mmap forever. */
 hgv_status hgv_blas_reserve(hgv_error *err);
+
+
+/* Phase end times T[K + 1] (T[0] = 0) [s] of the durations in z. */
+void hgv_colloc_phase_times(const hgv_colloc *c, const double *z, double *T);
+/* Time [s] of every point for phase end times T[K + 1]: t[P]. */
+void hgv_colloc_point_times(const hgv_colloc *c, const double *T, double *t);
 
 #endif

@@ -29,42 +29,51 @@ static double to_nlp(double v, double s)
 
 /* ---- mesh and layout ----------------------------------------------------- */
 
-static hgv_status set_mesh(hgv_colloc *c, const double *mesh, hgv_error *err)
+static hgv_status set_mesh(hgv_colloc *c, int k, const double *mesh, hgv_error *err)
 {
-    for (int k = 0; k <= c->N; k++) c->mesh[k] = mesh ? mesh[k] : (double)k / c->N;
-    c->mesh[c->N] = 1.0;
-    if (mesh && (mesh[0] != 0.0 || mesh[c->N] != 1.0))
+    const hgv_cphase *ph = &c->ph[k];
+    double *m = c->mesh + ph->m0;
+    for (int j = 0; j <= ph->N; j++) m[j] = mesh ? mesh[j] : (double)j / ph->N;
+    m[ph->N] = 1.0;
+    if (mesh && (mesh[0] != 0.0 || mesh[ph->N] != 1.0))
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_colloc_create",
                              "the mesh must run from tau = 0 to tau = 1 (got %g .. %g)", mesh[0],
-                             mesh[c->N]);
-    for (int k = 0; k < c->N; k++)
-        if (!(c->mesh[k + 1] > c->mesh[k]))
+                             mesh[ph->N]);
+    for (int j = 0; j < ph->N; j++)
+        if (!(m[j + 1] > m[j]))
             return hgv_error_set(err, HGV_ERR_INPUT, "hgv_colloc_create",
-                                 "mesh breakpoints %d and %d (%g, %g) are not increasing", k,
-                                 k + 1, c->mesh[k], c->mesh[k + 1]);
+                                 "mesh breakpoints %d and %d (%g, %g) are not increasing", j,
+                                 j + 1, m[j], m[j + 1]);
     return HGV_OK;
 }
 
 /* Points in time order, each with its states then (unless it is an HS-mean
- * midpoint) its controls; tf last. */
+ * midpoint) its controls, a phase boundary once; the durations last. */
 static void set_layout(hgv_colloc *c)
 {
     int col = 0, hs = is_hs(c->method);
-    for (int p = 0; p < c->P; p++) {
-        int k = hs ? p / 2 : p;
-        c->is_node[p] = !hs || p % 2 == 0;
-        c->interval[p] = k < c->N ? k : c->N - 1;
-        c->tau[p] = c->is_node[p] ? c->mesh[k] : 0.5 * (c->mesh[k] + c->mesh[k + 1]);
-        c->xcol[p] = col;
-        col += c->ocp.nx;
-        c->ucol[p] = -1;
-        if (c->is_node[p] || c->method == HGV_METHOD_HERMITE_SIMPSON) {
-            c->ucol[p] = col;
-            col += c->ocp.nu;
+    for (int k = 0; k < c->K; k++) {
+        const hgv_cphase *ph = &c->ph[k];
+        const double *mesh = c->mesh + ph->m0;
+        for (int i = 0; i < ph->P; i++) {
+            int p = ph->p0 + i, j = hs ? i / 2 : i;
+            c->owner[p] = k;
+            c->is_node[p] = !hs || i % 2 == 0;
+            c->interval[p] = ph->k0 + (j < ph->N ? j : ph->N - 1);
+            c->tau[p] = c->is_node[p] ? mesh[j] : 0.5 * (mesh[j] + mesh[j + 1]);
+            if (i == 0 && k > 0) continue; /* the boundary: laid out by the phase before */
+            c->xcol[p] = col;
+            col += c->ocp.nx;
+            c->ucol[p] = -1;
+            if (c->is_node[p] || c->method == HGV_METHOD_HERMITE_SIMPSON) {
+                c->ucol[p] = col;
+                col += c->ocp.nu;
+            }
         }
     }
+    for (int k = 0; k < c->K; k++) c->ph[k].dcol = col + k;
     c->tfcol = col;
-    c->n = col + 1;
+    c->n = col + c->K;
 }
 
 static hgv_cvar cvar1(int col, double scale)
@@ -91,27 +100,50 @@ static void point_vars(hgv_colloc *c, int p, hgv_cvar *v)
 
 static int per_point_jets(const hgv_ocp *o) { return o->nx + o->npath + (o->has_lagrange ? 1 : 0); }
 
+/* The end group of phase k: Mayer term on the last phase only, then its end-point functions. */
+static int end_jets(const hgv_colloc *c, int k)
+{
+    const hgv_ocp *o = &c->pocp[k];
+    return (k == c->K - 1 && o->mayer ? 1 : 0) + o->nend;
+}
+
 static void set_groups(hgv_colloc *c)
 {
     const hgv_ocp *o = &c->ocp;
-    int per = per_point_jets(o), nv = 0;
-    for (int p = 0; p < c->P; p++) {
-        hgv_cgroup g = {o->nx + o->nu, nv, p * per, per, p, 0, 0, 0, 0};
-        point_vars(c, p, c->cvar + nv);
-        c->group[p] = g;
-        nv += g.nvar;
-    }
-    c->njet = c->P * per;
-    if (c->ngroup > c->P) { /* end point: x(tf), tf */
-        hgv_cgroup g = {o->nx + 1, nv, c->njet, (o->mayer ? 1 : 0) + o->nend, -1, 0, 0, 0, 0};
-        int last = c->P - 1;
+    int per = per_point_jets(o), nv = 0, g = 0;
+    c->njet = 0;
+    for (int k = 0; k < c->K; k++) {
+        hgv_cphase *ph = &c->ph[k];
+        ph->g0 = g;
+        for (int i = 0; i < ph->P; i++, g++) {
+            hgv_cgroup gr = {o->nx + o->nu, nv, c->njet, per, ph->p0 + i, 0, 0, 0, 0, k, ph->dcol, 0};
+            point_vars(c, ph->p0 + i, c->cvar + nv);
+            c->group[g] = gr;
+            nv += gr.nvar;
+            c->njet += per;
+        }
+        ph->endg = -1;
+        if (end_jets(c, k) == 0) continue;
+        /* end point: x(T_k), T_k = d_1 + ... + d_k (one phase: tf) */
+        hgv_cgroup gr = {o->nx + 1, nv, c->njet, end_jets(c, k), -1, 0, 0, 0, 0, k, ph->dcol,
+                         k == c->K - 1 && c->pocp[k].mayer};
+        int last = ph->p0 + ph->P - 1;
         for (int i = 0; i < o->nx; i++) c->cvar[nv + i] = cvar1(c->xcol[last] + i, o->x_scale[i]);
-        c->cvar[nv + o->nx] = cvar1(c->tfcol, o->t_scale);
-        c->group[c->P] = g;
-        c->njet += g.njet;
-        nv += g.nvar;
+        hgv_cvar *tv = &c->cvar[nv + o->nx];
+        *tv = cvar1(c->ph[0].dcol, c->pocp[k].t_scale);
+        for (int j = 0; j <= k; j++) {
+            tv->col[j] = c->ph[j].dcol;
+            tv->w[j] = c->pocp[j].t_scale / c->pocp[k].t_scale;
+        }
+        tv->nterm = k + 1;
+        ph->endg = g;
+        c->group[g++] = gr;
+        c->njet += gr.njet;
+        nv += gr.nvar;
     }
     c->ncvar = nv;
+    for (int q = 0; q < c->ngroup; q++)
+        for (int j = 0; j < c->group[q].njet; j++) c->jgroup[c->group[q].jet0 + j] = q;
 }
 
 /* ---- constraint and objective terms ------------------------------------- */
@@ -124,82 +156,91 @@ static void add_lin(hgv_colloc *c, int row, int col, double v)
 
 static void add_use(hgv_colloc *c, int jet, int row, double coef, int beta)
 {
-    hgv_cuse u = {jet, row, coef, beta};
+    hgv_cuse u = {jet, row, coef, beta, c->group[c->jgroup[jet]].tcol};
     c->use[c->nuse++] = u;
 }
 
-static int fjet(const hgv_colloc *c, int p, int i) { return c->group[p].jet0 + i; }
+/* Jet i of the group of local point i0 of phase ph. */
+static int fjet(const hgv_colloc *c, const hgv_cphase *ph, int i0, int i) { return c->group[ph->g0 + i0].jet0 + i; }
 
 /* x_k+1 - x_k - tf h/2 (f_k + f_k+1), divided by x_scale. */
-static void trapezoid_defects(hgv_colloc *c, int k)
+static void trapezoid_defects(hgv_colloc *c, const hgv_cphase *ph, int k)
 {
-    const hgv_ocp *o = &c->ocp;
-    double h = c->mesh[k + 1] - c->mesh[k];
+    const hgv_ocp *o = &c->pocp[ph - c->ph];
+    const double *mesh = c->mesh + ph->m0;
+    double h = mesh[k + 1] - mesh[k];
     for (int i = 0; i < o->nx; i++) {
-        int r = k * o->nx + i;
+        int r = ph->row0 + k * o->nx + i;
         double a = -o->t_scale * h / (2.0 * o->x_scale[i]);
-        add_lin(c, r, c->xcol[k] + i, -1.0);
-        add_lin(c, r, c->xcol[k + 1] + i, 1.0);
-        add_use(c, fjet(c, k, i), r, a, 1);
-        add_use(c, fjet(c, k + 1, i), r, a, 1);
+        add_lin(c, r, c->xcol[ph->p0 + k] + i, -1.0);
+        add_lin(c, r, c->xcol[ph->p0 + k + 1] + i, 1.0);
+        add_use(c, fjet(c, ph, k, i), r, a, 1);
+        add_use(c, fjet(c, ph, k + 1, i), r, a, 1);
     }
 }
 
 /* Separated Hermite-Simpson: interpolation and Simpson defects. */
-static void hs_defects(hgv_colloc *c, int k)
+static void hs_defects(hgv_colloc *c, const hgv_cphase *ph, int k)
 {
-    const hgv_ocp *o = &c->ocp;
-    double h = c->mesh[k + 1] - c->mesh[k];
+    const hgv_ocp *o = &c->pocp[ph - c->ph];
+    const double *mesh = c->mesh + ph->m0;
+    double h = mesh[k + 1] - mesh[k];
     int pa = 2 * k, pm = 2 * k + 1, pb = 2 * k + 2;
+    const int *xc = c->xcol + ph->p0;
     for (int i = 0; i < o->nx; i++) {
-        int rm = 2 * k * o->nx + i, rs = (2 * k + 1) * o->nx + i;
+        int rm = ph->row0 + 2 * k * o->nx + i, rs = ph->row0 + (2 * k + 1) * o->nx + i;
         double s = o->t_scale * h / o->x_scale[i];
-        add_lin(c, rm, c->xcol[pm] + i, 1.0); /* x_m - (x_k + x_k+1)/2 - tf h/8 (f_k - f_k+1) */
-        add_lin(c, rm, c->xcol[pa] + i, -0.5);
-        add_lin(c, rm, c->xcol[pb] + i, -0.5);
-        add_use(c, fjet(c, pa, i), rm, -s / 8.0, 1);
-        add_use(c, fjet(c, pb, i), rm, s / 8.0, 1);
-        add_lin(c, rs, c->xcol[pb] + i, 1.0); /* x_k+1 - x_k - tf h/6 (f_k + 4 f_m + f_k+1) */
-        add_lin(c, rs, c->xcol[pa] + i, -1.0);
-        add_use(c, fjet(c, pa, i), rs, -s / 6.0, 1);
-        add_use(c, fjet(c, pm, i), rs, -4.0 * s / 6.0, 1);
-        add_use(c, fjet(c, pb, i), rs, -s / 6.0, 1);
+        add_lin(c, rm, xc[pm] + i, 1.0); /* x_m - (x_k + x_k+1)/2 - tf h/8 (f_k - f_k+1) */
+        add_lin(c, rm, xc[pa] + i, -0.5);
+        add_lin(c, rm, xc[pb] + i, -0.5);
+        add_use(c, fjet(c, ph, pa, i), rm, -s / 8.0, 1);
+        add_use(c, fjet(c, ph, pb, i), rm, s / 8.0, 1);
+        add_lin(c, rs, xc[pb] + i, 1.0); /* x_k+1 - x_k - tf h/6 (f_k + 4 f_m + f_k+1) */
+        add_lin(c, rs, xc[pa] + i, -1.0);
+        add_use(c, fjet(c, ph, pa, i), rs, -s / 6.0, 1);
+        add_use(c, fjet(c, ph, pm, i), rs, -4.0 * s / 6.0, 1);
+        add_use(c, fjet(c, ph, pb, i), rs, -s / 6.0, 1);
     }
 }
 
-/* Quadrature weight of point p in tau: trapezoid h/2 per adjacent interval,
- * Simpson h/6 at nodes and 4h/6 at the midpoint. */
-static double quad_weight(const hgv_colloc *c, int p)
+/* Quadrature weight of local point p of phase ph in its tau: trapezoid h/2
+ * per adjacent interval, Simpson h/6 at nodes and 4h/6 at the midpoint. */
+static double quad_weight(const hgv_colloc *c, const hgv_cphase *ph, int p)
 {
+    const double *mesh = c->mesh + ph->m0;
     int hs = is_hs(c->method), k = hs ? p / 2 : p;
-    if (hs && p % 2) return 4.0 * (c->mesh[k + 1] - c->mesh[k]) / 6.0;
+    if (hs && p % 2) return 4.0 * (mesh[k + 1] - mesh[k]) / 6.0;
     double d = hs ? 6.0 : 2.0, w = 0.0;
-    if (k > 0) w += (c->mesh[k] - c->mesh[k - 1]) / d;
-    if (k < c->N) w += (c->mesh[k + 1] - c->mesh[k]) / d;
+    if (k > 0) w += (mesh[k] - mesh[k - 1]) / d;
+    if (k < ph->N) w += (mesh[k + 1] - mesh[k]) / d;
     return w;
 }
 
 static void set_terms(hgv_colloc *c)
 {
-    const hgv_ocp *o = &c->ocp;
-    for (int k = 0; k < c->N; k++) {
-        if (is_hs(c->method))
-            hs_defects(c, k);
-        else
-            trapezoid_defects(c, k);
+    for (int q = 0; q < c->K; q++) {
+        const hgv_cphase *ph = &c->ph[q];
+        const hgv_ocp *o = &c->pocp[q];
+        for (int k = 0; k < ph->N; k++) {
+            if (is_hs(c->method))
+                hs_defects(c, ph, k);
+            else
+                trapezoid_defects(c, ph, k);
+        }
+        for (int p = 0; p < ph->P; p++) {
+            for (int j = 0; j < o->npath; j++) /* path / path_scale */
+                add_use(c, fjet(c, ph, p, o->nx + j), ph->row0 + ph->ndef + p * o->npath + j,
+                        1.0 / o->path_scale[j], 0);
+            if (o->has_lagrange) /* tf w_p L_p / obj_scale */
+                add_use(c, fjet(c, ph, p, o->nx + o->npath), -1,
+                        o->t_scale * quad_weight(c, ph, p) / o->obj_scale, 1);
+        }
+        if (ph->endg < 0) continue;
+        int e0 = c->group[ph->endg].jet0;
+        if (c->group[ph->endg].mayer) add_use(c, e0++, -1, 1.0 / o->obj_scale, 0); /* phi / obj_scale */
+        for (int j = 0; j < o->nend; j++)
+            add_use(c, e0 + j, ph->row0 + ph->ndef + ph->P * o->npath + j, 1.0 / o->end_scale[j], 0);
     }
-    for (int p = 0; p < c->P; p++) {
-        for (int j = 0; j < o->npath; j++) /* path / path_scale */
-            add_use(c, fjet(c, p, o->nx + j), c->ndef + p * o->npath + j, 1.0 / o->path_scale[j], 0);
-        if (o->has_lagrange) /* tf w_p L_p / obj_scale */
-            add_use(c, fjet(c, p, o->nx + o->npath), -1,
-                    o->t_scale * quad_weight(c, p) / o->obj_scale, 1);
-    }
-    if (c->ngroup == c->P) return;
-    int e0 = c->group[c->P].jet0;
-    if (o->mayer) add_use(c, e0++, -1, 1.0 / o->obj_scale, 0); /* phi / obj_scale */
-    for (int j = 0; j < o->nend; j++)
-        add_use(c, e0 + j, c->ndef + c->P * o->npath + j, 1.0 / o->end_scale[j], 0);
 }
 
 /* ---- sparsity ------------------------------------------------------------- */
@@ -226,11 +267,7 @@ static int find_slot(const long long *key, int nkey, long long k)
     return (int)(f - key);
 }
 
-static int jet_group(const hgv_colloc *c, int jet)
-{
-    int per = per_point_jets(&c->ocp);
-    return jet < c->P * per ? jet / per : c->P;
-}
+static int jet_group(const hgv_colloc *c, int jet) { return c->jgroup[jet]; }
 
 /* Jacobian keys row * n + col of one use into key (if not NULL); returns
  * their count. */
@@ -244,7 +281,7 @@ static int use_jac_entries(const hgv_colloc *c, const hgv_cuse *u, long long *ke
             if (key) key[cnt] = (long long)u->row * c->n + v->col[t];
     }
     if (u->beta) {
-        if (key) key[cnt] = (long long)u->row * c->n + c->tfcol;
+        if (key) key[cnt] = (long long)u->row * c->n + u->tcol;
         cnt++;
     }
     return cnt;
@@ -263,14 +300,14 @@ static void use_ops(hgv_colloc *c, const hgv_cuse *u, const long long *key)
         for (int t = 0; t < v->nterm; t++) {
             long long k = (long long)u->row * c->n + v->col[t];
             hgv_cjop op = {jac ? find_slot(key, c->nnz_jac, k) : v->col[t], u->jet, i,
-                           u->coef * v->w[t], u->beta};
+                           u->coef * v->w[t], u->beta, u->tcol};
             if (jac) c->jop[c->njop++] = op;
             else c->gop[c->ngop++] = op;
         }
     }
     if (!u->beta) return;
-    long long k = (long long)u->row * c->n + c->tfcol;
-    hgv_cjop op = {jac ? find_slot(key, c->nnz_jac, k) : c->tfcol, u->jet, -1, u->coef, 0};
+    long long k = (long long)u->row * c->n + u->tcol;
+    hgv_cjop op = {jac ? find_slot(key, c->nnz_jac, k) : u->tcol, u->jet, -1, u->coef, 0, u->tcol};
     if (jac) c->jop[c->njop++] = op;
     else c->gop[c->ngop++] = op;
 }
@@ -364,7 +401,7 @@ static int group_cross_entries(const hgv_colloc *c, const hgv_cgroup *g, long lo
     for (int i = 0; i < g->nvar; i++) {
         const hgv_cvar *v = &c->cvar[g->var0 + i];
         for (int a = 0; a < v->nterm; a++, cnt++) {
-            if (key) key[cnt] = lower_key(c->n, c->tfcol, v->col[a]);
+            if (key) key[cnt] = lower_key(c->n, g->tcol, v->col[a]);
             if (op) {
                 op[cnt].k = i;
                 op[cnt].w = v->w[a];
@@ -391,7 +428,7 @@ static int hessian_keys(hgv_colloc *c, long long *key)
         gr->ncop = group_cross_entries(c, gr, key + q, c->cop + gr->cop0);
         q += gr->ncop;
     }
-    key[q++] = lower_key(c->n, c->tfcol, c->tfcol); /* always present */
+    for (int k = 0; k < c->K; k++) key[q++] = lower_key(c->n, c->ph[k].dcol, c->ph[k].dcol); /* always present */
     return q;
 }
 
@@ -402,7 +439,7 @@ static hgv_status build_hessian(hgv_colloc *c)
         c->nhop += group_hess_entries(c, &c->group[g], NULL, NULL);
         c->ncop += group_cross_entries(c, &c->group[g], NULL, NULL);
     }
-    int nkey = c->nhop + c->ncop + 1;
+    int nkey = c->nhop + c->ncop + c->K;
     long long *key = hgv_malloc(sizeof *key * (size_t)nkey), *sorted = hgv_malloc(sizeof *key * (size_t)nkey);
     c->hop = hgv_malloc(sizeof *c->hop * (size_t)(c->nhop + 1));
     c->cop = hgv_malloc(sizeof *c->cop * (size_t)(c->ncop + 1));
@@ -428,35 +465,60 @@ static hgv_status build_hessian(hgv_colloc *c)
 
 /* ---- bounds and default guess ----------------------------------------------- */
 
+/* Each phase's bounds at its points; a boundary point meets both phases'. */
 static void set_bounds(hgv_colloc *c)
 {
-    const hgv_ocp *o = &c->ocp;
-    for (int p = 0; p < c->P; p++) {
-        for (int i = 0; i < o->nx; i++) {
-            double lo = o->x_lo[i], hi = o->x_hi[i];
-            if (p == 0) lo = fmax(lo, o->x0_lo[i]), hi = fmin(hi, o->x0_hi[i]);
-            if (p == c->P - 1) lo = fmax(lo, o->xf_lo[i]), hi = fmin(hi, o->xf_hi[i]);
-            c->z_lo[c->xcol[p] + i] = to_nlp(lo, o->x_scale[i]);
-            c->z_hi[c->xcol[p] + i] = to_nlp(hi, o->x_scale[i]);
+    const hgv_ocp *o0 = &c->ocp;
+    for (int i = 0; i < c->n; i++) c->z_lo[i] = -INFINITY, c->z_hi[i] = INFINITY;
+    for (int q = 0; q < c->K; q++) { /* physical first, intersected at the boundaries */
+        const hgv_cphase *ph = &c->ph[q];
+        const hgv_ocp *o = &c->pocp[q];
+        for (int i = 0; i < ph->P; i++) {
+            int p = ph->p0 + i;
+            for (int j = 0; j < o->nx; j++) {
+                double lo = o->x_lo[j], hi = o->x_hi[j];
+                if (i == 0) lo = fmax(lo, o->x0_lo[j]), hi = fmin(hi, o->x0_hi[j]);
+                if (i == ph->P - 1) lo = fmax(lo, o->xf_lo[j]), hi = fmin(hi, o->xf_hi[j]);
+                double *zl = &c->z_lo[c->xcol[p] + j], *zh = &c->z_hi[c->xcol[p] + j];
+                *zl = fmax(*zl, lo), *zh = fmin(*zh, hi);
+            }
+            for (int j = 0; j < o->nu && c->ucol[p] >= 0; j++) {
+                double *zl = &c->z_lo[c->ucol[p] + j], *zh = &c->z_hi[c->ucol[p] + j];
+                *zl = fmax(*zl, o->u_lo[j]), *zh = fmin(*zh, o->u_hi[j]);
+            }
         }
-        for (int j = 0; j < o->nu && c->ucol[p] >= 0; j++) {
-            c->z_lo[c->ucol[p] + j] = to_nlp(o->u_lo[j], o->u_scale[j]);
-            c->z_hi[c->ucol[p] + j] = to_nlp(o->u_hi[j], o->u_scale[j]);
+        c->z_lo[ph->dcol] = o->tf_lo;
+        c->z_hi[ph->dcol] = o->tf_hi;
+    }
+    for (int p = 0; p < c->P; p++) {
+        for (int j = 0; j < o0->nx; j++) {
+            int col = c->xcol[p] + j;
+            c->z_lo[col] = to_nlp(c->z_lo[col], o0->x_scale[j]);
+            c->z_hi[col] = to_nlp(c->z_hi[col], o0->x_scale[j]);
+        }
+        for (int j = 0; j < o0->nu && c->ucol[p] >= 0; j++) {
+            int col = c->ucol[p] + j;
+            c->z_lo[col] = to_nlp(c->z_lo[col], o0->u_scale[j]);
+            c->z_hi[col] = to_nlp(c->z_hi[col], o0->u_scale[j]);
         }
     }
-    c->z_lo[c->tfcol] = to_nlp(o->tf_lo, o->t_scale);
-    c->z_hi[c->tfcol] = to_nlp(o->tf_hi, o->t_scale);
-    for (int r = 0; r < c->ndef; r++) c->g_lo[r] = c->g_hi[r] = 0.0;
-    for (int p = 0; p < c->P; p++)
-        for (int j = 0; j < o->npath; j++) {
-            int r = c->ndef + p * o->npath + j;
-            c->g_lo[r] = to_nlp(o->path_lo[j], o->path_scale[j]);
-            c->g_hi[r] = to_nlp(o->path_hi[j], o->path_scale[j]);
+    for (int q = 0; q < c->K; q++) {
+        const hgv_cphase *ph = &c->ph[q];
+        const hgv_ocp *o = &c->pocp[q];
+        c->z_lo[ph->dcol] = to_nlp(c->z_lo[ph->dcol], o->t_scale);
+        c->z_hi[ph->dcol] = to_nlp(c->z_hi[ph->dcol], o->t_scale);
+        for (int r = 0; r < ph->ndef; r++) c->g_lo[ph->row0 + r] = c->g_hi[ph->row0 + r] = 0.0;
+        for (int p = 0; p < ph->P; p++)
+            for (int j = 0; j < o->npath; j++) {
+                int r = ph->row0 + ph->ndef + p * o->npath + j;
+                c->g_lo[r] = to_nlp(o->path_lo[j], o->path_scale[j]);
+                c->g_hi[r] = to_nlp(o->path_hi[j], o->path_scale[j]);
+            }
+        for (int j = 0; j < o->nend; j++) {
+            int r = ph->row0 + ph->ndef + ph->P * o->npath + j;
+            c->g_lo[r] = to_nlp(o->end_lo[j], o->end_scale[j]);
+            c->g_hi[r] = to_nlp(o->end_hi[j], o->end_scale[j]);
         }
-    for (int j = 0; j < o->nend; j++) {
-        int r = c->ndef + c->P * o->npath + j;
-        c->g_lo[r] = to_nlp(o->end_lo[j], o->end_scale[j]);
-        c->g_hi[r] = to_nlp(o->end_hi[j], o->end_scale[j]);
     }
 }
 
@@ -469,17 +531,31 @@ static double mid(double lo, double hi)
     return 0.0;
 }
 
+static double duration_guess(const hgv_ocp *o)
+{
+    return isfinite(o->tf_hi) ? 0.5 * (o->tf_lo + o->tf_hi) : fmax(2.0 * o->tf_lo, 1.0);
+}
+
 static void default_guess(hgv_colloc *c)
 {
-    const hgv_ocp *o = &c->ocp;
+    const hgv_ocp *o = &c->ocp, *ol = &c->pocp[c->K - 1];
     double x0[HGV_JET_MAX], xf[HGV_JET_MAX], u[HGV_JET_MAX];
     for (int i = 0; i < o->nx; i++) {
         x0[i] = mid(fmax(o->x0_lo[i], o->x_lo[i]), fmin(o->x0_hi[i], o->x_hi[i]));
-        xf[i] = mid(fmax(o->xf_lo[i], o->x_lo[i]), fmin(o->xf_hi[i], o->x_hi[i]));
+        xf[i] = mid(fmax(ol->xf_lo[i], ol->x_lo[i]), fmin(ol->xf_hi[i], ol->x_hi[i]));
     }
     for (int j = 0; j < o->nu; j++) u[j] = mid(o->u_lo[j], o->u_hi[j]);
-    double tf = isfinite(o->tf_hi) ? 0.5 * (o->tf_lo + o->tf_hi) : fmax(2.0 * o->tf_lo, 1.0);
-    hgv_colloc_guess_straight_line(c, tf, x0, xf, u, NULL);
+    double tf = duration_guess(o);
+    if (c->K == 1) {
+        hgv_colloc_guess_straight_line(c, tf, x0, xf, u, NULL);
+        return;
+    }
+    double t_end[HGV_COLLOC_MAX_PHASES], T = 0.0, tt[2], xx[2 * HGV_JET_MAX], uu[2 * HGV_JET_MAX + 1];
+    for (int k = 0; k < c->K; k++) t_end[k] = T += duration_guess(&c->pocp[k]);
+    tt[0] = 0.0, tt[1] = T;
+    for (int i = 0; i < o->nx; i++) xx[i] = x0[i], xx[o->nx + i] = xf[i];
+    for (int j = 0; j < o->nu; j++) uu[j] = uu[o->nu + j] = u[j];
+    hgv_colloc_set_guess_times(c, t_end, 2, tt, xx, uu, NULL);
 }
 
 /* ---- create / free ---------------------------------------------------------- */
@@ -487,23 +563,23 @@ static void default_guess(hgv_colloc *c)
 static hgv_status allocate(hgv_colloc *c)
 {
     const hgv_ocp *o = &c->ocp;
-    int N = c->N, P = c->P, nx = o->nx, hs = is_hs(c->method);
-    int maxvar = P * (nx + o->nu) + 1;
+    int N = c->N, P = c->P, nx = o->nx, hs = is_hs(c->method), PP = 0, nend = 0;
+    for (int k = 0; k < c->K; k++) PP += c->ph[k].P, nend += c->pocp[k].nend;
+    int maxvar = P * (nx + o->nu) + c->K;
     int nlin = (hs ? 5 : 2) * N * nx;
-    int nuse = (hs ? 5 : 2) * N * nx + P * (o->npath + 1) + 1 + o->nend;
-    c->ngroup = P + ((o->mayer || o->nend > 0) ? 1 : 0);
-    c->ndef = (hs ? 2 : 1) * N * nx;
-    c->m = c->ndef + P * o->npath + o->nend;
-    int njet = P * per_point_jets(o) + 1 + o->nend;
-    c->mesh = hgv_malloc(sizeof(double) * (size_t)(N + 1));
+    int nuse = (hs ? 5 : 2) * N * nx + PP * (o->npath + 1) + 1 + nend;
+    int njet = PP * per_point_jets(o) + 1 + nend;
+    c->mesh = hgv_malloc(sizeof(double) * (size_t)(N + c->K));
     c->tau = hgv_malloc(sizeof(double) * (size_t)P);
     c->is_node = hgv_malloc(sizeof(int) * (size_t)P);
     c->interval = hgv_malloc(sizeof(int) * (size_t)P);
     c->xcol = hgv_malloc(sizeof(int) * (size_t)P);
     c->ucol = hgv_malloc(sizeof(int) * (size_t)P);
+    c->owner = hgv_malloc(sizeof(int) * (size_t)P);
     c->group = hgv_calloc((size_t)c->ngroup, sizeof *c->group);
-    c->cvar = hgv_calloc((size_t)(P * (nx + o->nu) + nx + 1), sizeof *c->cvar);
+    c->cvar = hgv_calloc((size_t)(PP * (nx + o->nu) + c->K * (nx + 1)), sizeof *c->cvar);
     c->jet = hgv_calloc((size_t)njet, sizeof *c->jet);
+    c->jgroup = hgv_calloc((size_t)njet, sizeof(int));
     c->alpha = hgv_calloc((size_t)njet, sizeof(double));
     c->beta = hgv_calloc((size_t)njet, sizeof(double));
     c->lin = hgv_malloc(sizeof *c->lin * (size_t)nlin);
@@ -517,33 +593,81 @@ static hgv_status allocate(hgv_colloc *c)
     c->g_lo = hgv_malloc(sizeof(double) * (size_t)(c->m + 1));
     c->g_hi = hgv_malloc(sizeof(double) * (size_t)(c->m + 1));
     c->lam0 = hgv_calloc((size_t)(c->m + 1), sizeof(double));
-    int ok = c->mesh && c->tau && c->is_node && c->interval && c->xcol && c->ucol && c->group &&
-             c->cvar && c->jet && c->alpha && c->beta && c->lin && c->use && c->z_lo && c->z_hi &&
+    int ok = c->mesh && c->tau && c->is_node && c->interval && c->xcol && c->ucol && c->owner && c->group &&
+             c->cvar && c->jet && c->jgroup && c->alpha && c->beta && c->lin && c->use && c->z_lo && c->z_hi &&
              c->z0 && c->zcache && c->zl0 && c->zu0 && c->g_lo && c->g_hi && c->lam0;
     return ok ? HGV_OK : HGV_ERR_NOMEM;
 }
 
-hgv_status hgv_colloc_create(const hgv_ocp *ocp, hgv_method method, int intervals,
-                             const double *mesh, hgv_colloc **out, hgv_error *err)
+/* What phases must share (colloc.h, "Phases"). */
+static hgv_status check_phases(int K, const hgv_ocp *o, hgv_error *err)
+{
+    static const char *f = "hgv_colloc_create";
+    for (int k = 1; k < K; k++) {
+        int same = o[k].nx == o[0].nx && o[k].nu == o[0].nu && o[k].npath == o[0].npath &&
+                   o[k].has_lagrange == o[0].has_lagrange && o[k].obj_scale == o[0].obj_scale &&
+                   !memcmp(o[k].x_scale, o[0].x_scale, sizeof o[0].x_scale) &&
+                   !memcmp(o[k].u_scale, o[0].u_scale, sizeof o[0].u_scale);
+        if (!same)
+            return hgv_error_set(err, HGV_ERR_INPUT, f,
+                                 "phase %d differs from phase 0 in nx, nu, npath, has_lagrange or a state, control "
+                                 "or objective scale (phases share them)", k);
+    }
+    return HGV_OK;
+}
+
+hgv_status hgv_colloc_create_phases(int K, const hgv_ocp *ocp, hgv_method method, const int *intervals,
+                                    const double *const *mesh, hgv_colloc **out, hgv_error *err)
 {
     static const char *f = "hgv_colloc_create";
     if (!out) return hgv_error_set(err, HGV_ERR_INPUT, f, "out is NULL");
     *out = NULL;
-    hgv_status s = hgv_ocp_check(ocp, err);
+    if (K < 1 || K > HGV_COLLOC_MAX_PHASES || !ocp || !intervals)
+        return hgv_error_set(err, HGV_ERR_INPUT, f, "%d phases: need 1 .. %d, with their OCPs and intervals", K,
+                             HGV_COLLOC_MAX_PHASES);
+    hgv_status s = HGV_OK;
+    for (int k = 0; k < K && !s; k++) s = hgv_ocp_check(&ocp[k], err);
+    if (!s) s = check_phases(K, ocp, err);
     if (s) return s;
     if (method != HGV_METHOD_TRAPEZOIDAL && method != HGV_METHOD_HERMITE_SIMPSON &&
         method != HGV_METHOD_HERMITE_SIMPSON_MEAN)
         return hgv_error_set(err, HGV_ERR_INPUT, f, "unknown transcription method %d", (int)method);
-    if (intervals < 1 || intervals > 1000000)
-        return hgv_error_set(err, HGV_ERR_INPUT, f, "intervals = %d: need 1 .. 1000000", intervals);
+    long total = 0;
+    for (int k = 0; k < K; k++) {
+        if (intervals[k] < 1 || intervals[k] > 1000000)
+            return hgv_error_set(err, HGV_ERR_INPUT, f, "intervals = %d: need 1 .. 1000000", intervals[k]);
+        total += intervals[k];
+    }
+    if (total > 1000000) return hgv_error_set(err, HGV_ERR_INPUT, f, "%ld intervals: need at most 1000000", total);
     hgv_colloc *c = hgv_calloc(1, sizeof *c);
-    if (!c) return hgv_error_set(err, HGV_ERR_NOMEM, f, "cannot allocate the transcription");
-    c->ocp = *ocp;
+    if (c) c->pocp = hgv_malloc(sizeof *c->pocp * (size_t)K);
+    if (!c || !c->pocp) {
+        hgv_free(c);
+        return hgv_error_set(err, HGV_ERR_NOMEM, f, "cannot allocate the transcription");
+    }
+    memcpy(c->pocp, ocp, sizeof *ocp * (size_t)K);
+    c->ocp = ocp[0];
+    c->K = K;
     c->method = method;
-    c->N = intervals;
-    c->P = is_hs(method) ? 2 * intervals + 1 : intervals + 1;
+    int hs = is_hs(method), p0 = 0, k0 = 0, row = 0;
+    c->ngroup = 0;
+    for (int k = 0; k < K; k++) { /* sizes and offsets of each phase */
+        hgv_cphase *ph = &c->ph[k];
+        ph->N = intervals[k];
+        ph->P = hs ? 2 * ph->N + 1 : ph->N + 1;
+        ph->p0 = p0, ph->k0 = k0, ph->m0 = k0 + k, ph->row0 = row;
+        ph->ndef = (hs ? 2 : 1) * ph->N * ocp[k].nx;
+        row += ph->ndef + ph->P * ocp[k].npath + ocp[k].nend;
+        p0 += ph->P - 1;
+        k0 += ph->N;
+        c->ngroup += ph->P + (end_jets(c, k) > 0 ? 1 : 0);
+    }
+    c->N = k0;
+    c->P = p0 + 1;
+    c->ndef = c->ph[0].ndef;
+    c->m = row;
     s = allocate(c);
-    if (!s) s = set_mesh(c, mesh, err);
+    for (int k = 0; k < K && !s; k++) s = set_mesh(c, k, mesh ? mesh[k] : NULL, err);
     if (!s) {
         set_layout(c);
         set_groups(c);
@@ -562,6 +686,35 @@ hgv_status hgv_colloc_create(const hgv_ocp *ocp, hgv_method method, int interval
     return HGV_OK;
 }
 
+hgv_status hgv_colloc_create(const hgv_ocp *ocp, hgv_method method, int intervals,
+                             const double *mesh, hgv_colloc **out, hgv_error *err)
+{
+    if (!ocp) {
+        if (out) *out = NULL;
+        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_colloc_create", "ocp is NULL");
+    }
+    const double *meshes[1] = {mesh};
+    return hgv_colloc_create_phases(1, ocp, method, &intervals, meshes, out, err);
+}
+
+int hgv_colloc_get_nphases(const hgv_colloc *c) { return c->K; }
+const hgv_ocp *hgv_colloc_get_phase_ocp(const hgv_colloc *c, int k) { return &c->pocp[k]; }
+int hgv_colloc_get_phase_intervals(const hgv_colloc *c, int k) { return c->ph[k].N; }
+
+void hgv_colloc_phase_times(const hgv_colloc *c, const double *z, double *T)
+{
+    T[0] = 0.0;
+    for (int k = 0; k < c->K; k++) T[k + 1] = T[k] + z[c->ph[k].dcol] * c->pocp[k].t_scale;
+}
+
+void hgv_colloc_point_times(const hgv_colloc *c, const double *T, double *t)
+{
+    for (int p = 0; p < c->P; p++) {
+        int k = c->owner[p];
+        t[p] = c->K == 1 ? T[1] * c->tau[p] : T[k] + (T[k + 1] - T[k]) * c->tau[p];
+    }
+}
+
 void hgv_colloc_free(hgv_colloc **cp)
 {
     if (!cp || !*cp) return;
@@ -569,7 +722,8 @@ void hgv_colloc_free(hgv_colloc **cp)
     void *arrays[] = {c->mesh, c->tau, c->is_node, c->interval, c->xcol, c->ucol, c->group,
                       c->cvar, c->jet, c->alpha, c->beta, c->use, c->lin, c->jrow, c->jcol,
                       c->jop, c->ljop, c->gop, c->hrow, c->hcol, c->hop, c->cop, c->z_lo,
-                      c->z_hi, c->g_lo, c->g_hi, c->z0, c->lam0, c->zl0, c->zu0, c->zcache};
+                      c->z_hi, c->g_lo, c->g_hi, c->z0, c->lam0, c->zl0, c->zu0, c->zcache,
+                      c->owner, c->jgroup, c->pocp};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) hgv_free(arrays[i]);
     hgv_free(c);
     *cp = NULL;
@@ -588,7 +742,14 @@ void hgv_colloc_get_sizes(const hgv_colloc *c, hgv_colloc_sizes *s)
 
 void hgv_colloc_get_tau(const hgv_colloc *c, double *tau)
 {
-    memcpy(tau, c->tau, sizeof(double) * (size_t)c->P);
+    if (c->K == 1) {
+        memcpy(tau, c->tau, sizeof(double) * (size_t)c->P);
+        return;
+    }
+    double T[HGV_COLLOC_MAX_PHASES + 1];
+    hgv_colloc_phase_times(c, c->z0, T);
+    hgv_colloc_point_times(c, T, tau);
+    for (int p = 0; p < c->P; p++) tau[p] /= T[c->K];
 }
 
 void hgv_colloc_set_progress(hgv_colloc *c, hgv_colloc_progress_fn fn, void *ctx)
@@ -621,11 +782,12 @@ static int normalise(hgv_jet *j, int n)
 
 int hgv_colloc_eval_group(hgv_colloc *c, const hgv_cgroup *g, const double *z, int level)
 {
-    const hgv_ocp *o = &c->ocp;
+    const hgv_ocp *o = &c->pocp[g->phase];
     hgv_jet in[HGV_JET_MAX];
     for (int i = 0; i < g->nvar; i++) {
         const hgv_cvar *v = &c->cvar[g->var0 + i];
         double zv = v->w[0] * z[v->col[0]] + (v->nterm > 1 ? v->w[1] * z[v->col[1]] : 0.0);
+        for (int t = 2; t < v->nterm; t++) zv += v->w[t] * z[v->col[t]];
         in[i] = level > 1 ? hgv_jet_var_scaled(zv, v->scale, i, g->nvar)
                           : hgv_jet_const(v->scale * zv);
     }
@@ -635,8 +797,8 @@ int hgv_colloc_eval_group(hgv_colloc *c, const hgv_cgroup *g, const double *z, i
         rc = o->dynamics(o->ctx, in, in + o->nx, out, o->npath ? out + o->nx : NULL,
                          o->has_lagrange ? out + o->nx + o->npath : NULL);
     } else {
-        if (o->mayer) rc = o->mayer(o->ctx, in, in[o->nx], out);
-        if (!rc && o->nend) rc = o->endpoint(o->ctx, in, in[o->nx], out + (o->mayer ? 1 : 0));
+        if (g->mayer) rc = o->mayer(o->ctx, in, in[o->nx], out);
+        if (!rc && o->nend) rc = o->endpoint(o->ctx, in, in[o->nx], out + (g->mayer ? 1 : 0));
     }
     for (int j = 0; j < g->njet && !rc; j++) rc = normalise(&out[j], level > 1 ? g->nvar : 0);
     return rc;
@@ -655,9 +817,9 @@ hgv_status hgv_colloc_eval_jets(hgv_colloc *c, const double *z, int level)
 }
 
 /* coef (z_tf)^beta J.v */
-static double use_value(const hgv_colloc *c, const hgv_cuse *u, double ztf)
+static double use_value(const hgv_colloc *c, const hgv_cuse *u, const double *z)
 {
-    return u->coef * (u->beta ? ztf : 1.0) * c->jet[u->jet].v;
+    return u->coef * (u->beta ? z[u->tcol] : 1.0) * c->jet[u->jet].v;
 }
 
 hgv_status hgv_colloc_eval_objective(hgv_colloc *c, const double *z, double *f)
@@ -666,7 +828,7 @@ hgv_status hgv_colloc_eval_objective(hgv_colloc *c, const double *z, double *f)
     if (s) return s;
     double F = 0.0;
     for (int k = 0; k < c->nuse; k++)
-        if (c->use[k].row < 0) F += use_value(c, &c->use[k], z[c->tfcol]);
+        if (c->use[k].row < 0) F += use_value(c, &c->use[k], z);
     *f = F;
     return HGV_OK;
 }
@@ -678,17 +840,17 @@ hgv_status hgv_colloc_eval_constraints(hgv_colloc *c, const double *z, double *g
     memset(g, 0, sizeof(double) * (size_t)c->m);
     for (int k = 0; k < c->nlin; k++) g[c->lin[k].row] += c->lin[k].c * z[c->lin[k].col];
     for (int k = 0; k < c->nuse; k++)
-        if (c->use[k].row >= 0) g[c->use[k].row] += use_value(c, &c->use[k], z[c->tfcol]);
+        if (c->use[k].row >= 0) g[c->use[k].row] += use_value(c, &c->use[k], z);
     return HGV_OK;
 }
 
 /* values[slot] += c (z_tf)^beta (J.v or J.g[comp]) for each op. */
-static void apply_jops(const hgv_colloc *c, const hgv_cjop *op, int nop, double ztf, double *values)
+static void apply_jops(const hgv_colloc *c, const hgv_cjop *op, int nop, const double *z, double *values)
 {
     for (int k = 0; k < nop; k++) {
         const hgv_jet *j = &c->jet[op[k].jet];
         double d = op[k].comp < 0 ? j->v : j->g[op[k].comp];
-        values[op[k].slot] += op[k].c * (op[k].beta ? ztf : 1.0) * d;
+        values[op[k].slot] += op[k].c * (op[k].beta ? z[op[k].tcol] : 1.0) * d;
     }
 }
 
@@ -697,7 +859,7 @@ hgv_status hgv_colloc_eval_gradient(hgv_colloc *c, const double *z, double *grad
     hgv_status s = hgv_colloc_eval_jets(c, z, 2);
     if (s) return s;
     memset(grad, 0, sizeof(double) * (size_t)c->n);
-    apply_jops(c, c->gop, c->ngop, z[c->tfcol], grad);
+    apply_jops(c, c->gop, c->ngop, z, grad);
     return HGV_OK;
 }
 
@@ -707,7 +869,7 @@ hgv_status hgv_colloc_eval_jacobian(hgv_colloc *c, const double *z, double *valu
     if (s) return s;
     memset(values, 0, sizeof(double) * (size_t)c->nnz_jac);
     for (int k = 0; k < c->nljop; k++) values[c->ljop[k].slot] += c->ljop[k].w;
-    apply_jops(c, c->jop, c->njop, z[c->tfcol], values);
+    apply_jops(c, c->jop, c->njop, z, values);
     return HGV_OK;
 }
 
@@ -744,7 +906,7 @@ hgv_status hgv_colloc_eval_hessian(hgv_colloc *c, const double *z, double obj_fa
         else c->alpha[u->jet] += m;
     }
     memset(values, 0, sizeof(double) * (size_t)c->nnz_hess);
-    for (int g = 0; g < c->ngroup; g++) group_hessian(c, &c->group[g], z[c->tfcol], values);
+    for (int g = 0; g < c->ngroup; g++) group_hessian(c, &c->group[g], z[c->group[g].tcol], values);
     return HGV_OK;
 }
 

@@ -248,9 +248,29 @@ hgv_status hgv_mesh_refine(const hgv_colloc_result *r, const double *error, doub
 
 /* ---- transcriptions and options ------------------------------------------------------- */
 
+/* Several phases: c's points at r's phase times, r's interpolant there. */
+static hgv_status start_phases_from(hgv_colloc *c, const hgv_colloc_result *r, hgv_error *err)
+{
+    static const char *f = "hgv_mesh_solve";
+    const hgv_ocp *o = &c->ocp;
+    int P = c->P;
+    double *t = hgv_malloc(sizeof(double) * (size_t)P * (size_t)(1 + o->nx + o->nu));
+    if (!t) return hgv_error_set(err, HGV_ERR_NOMEM, f, "no memory for the warm start");
+    double *x = t + P, *u = x + (size_t)P * o->nx;
+    hgv_status s = HGV_OK;
+    hgv_colloc_point_times(c, r->phase_t, t);
+    for (int p = 0; p < P && !s; p++)
+        if (hgv_mesh_interpolate(o, r, t[p], x + p * o->nx, u + p * o->nu))
+            s = hgv_error_set(err, HGV_ERR_EVAL, f, "the dynamics fail on the previous solution near t = %.6g s", t[p]);
+    if (!s) s = hgv_colloc_set_guess_times(c, r->phase_t + 1, P, t, x, u, err);
+    hgv_free(t);
+    return s;
+}
+
 /* Start transcription c from r's interpolant at its collocation points. */
 static hgv_status start_from(hgv_colloc *c, const hgv_colloc_result *r, hgv_error *err)
 {
+    if (c->K > 1) return start_phases_from(c, r, err);
     static const char *f = "hgv_mesh_solve";
     const hgv_ocp *o = &c->ocp;
     hgv_status s = HGV_OK;
@@ -273,10 +293,44 @@ static hgv_status start_from(hgv_colloc *c, const hgv_colloc_result *r, hgv_erro
 
 /* Transcribe c's OCP on mesh[N + 1] (NULL: uniform) with c's method and
  * progress callback, and start it from r's interpolant. */
+/* c's phases on N intervals in all: a global mesh[N + 1] in r's tau (its
+ * phase boundaries are nodes) cut at them, or (mesh NULL) uniform meshes
+ * of N split in proportion to c's phases, each at least 1. */
+static hgv_status create_phases_like(const hgv_colloc *c, const hgv_colloc_result *r, int N, const double *mesh,
+                                     hgv_colloc **out, hgv_error *err)
+{
+    int nk[HGV_COLLOC_MAX_PHASES];
+    const double *mk[HGV_COLLOC_MAX_PHASES] = {0};
+    double *buf = mesh ? hgv_malloc(sizeof(double) * (size_t)(N + c->K + 1)) : NULL;
+    if (mesh && !buf) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "no memory for the phase meshes");
+    for (int k = 0, q = 0, used = 0; k < c->K; k++) {
+        if (!mesh) {
+            long n = lround((double)N * c->ph[k].N / c->N);
+            nk[k] = n < 1 ? 1 : (int)n;
+            continue;
+        }
+        double a = r->tau[r->phase_point[k]], b = r->tau[r->phase_point[k + 1]];
+        int j0 = q; /* the boundary b is a node of mesh (refinement only splits) */
+        while (q < N && mesh[q] < b - 1e-13) q++;
+        if (k == c->K - 1) q = N;
+        if (q == j0) q = j0 + 1 <= N ? j0 + 1 : N;
+        nk[k] = q - j0;
+        double *m = buf + used;
+        for (int j = 0; j <= nk[k]; j++) m[j] = (mesh[j0 + j] - a) / (b - a);
+        m[0] = 0.0, m[nk[k]] = 1.0;
+        mk[k] = m;
+        used += nk[k] + 1;
+    }
+    hgv_status s = hgv_colloc_create_phases(c->K, c->pocp, c->method, nk, mk, out, err);
+    hgv_free(buf);
+    return s;
+}
+
 static hgv_status next_transcription(const hgv_colloc *c, const hgv_colloc_result *r, int N,
                                      const double *mesh, hgv_colloc **out, hgv_error *err)
 {
-    hgv_status s = hgv_colloc_create(&c->ocp, c->method, N, mesh, out, err);
+    hgv_status s = c->K > 1 ? create_phases_like(c, r, N, mesh, out, err)
+                            : hgv_colloc_create(&c->ocp, c->method, N, mesh, out, err);
     if (s) return s;
     hgv_colloc_set_progress(*out, c->progress, c->progress_ctx);
     s = start_from(*out, r, err);
@@ -377,9 +431,37 @@ static void node_table(const hgv_colloc *c, double *tau, double *x, double *u, d
     *tf = c->z0[c->tfcol] * o->t_scale;
 }
 
+/* Several phases: the first stage of n intervals in all from c's guess at
+ * every point. */
+static hgv_status first_phases_stage(const hgv_colloc *c, int n, hgv_colloc **out, hgv_error *err)
+{
+    const hgv_ocp *o = &c->ocp;
+    int P = c->P;
+    double T[HGV_COLLOC_MAX_PHASES + 1], *t = hgv_malloc(sizeof(double) * (size_t)P * (size_t)(1 + o->nx + o->nu));
+    if (!t) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "no memory for the coarse guess");
+    double *x = t + P, *u = x + (size_t)P * o->nx;
+    hgv_colloc_phase_times(c, c->z0, T);
+    hgv_colloc_point_times(c, T, t);
+    for (int p = 0; p < P; p++) {
+        for (int i = 0; i < o->nx; i++) x[p * o->nx + i] = c->z0[c->xcol[p] + i] * o->x_scale[i];
+        for (int i = 0; i < o->nu; i++) /* an HS-mean midpoint: the mean of its nodes */
+            u[p * o->nu + i] = c->ucol[p] >= 0 ? c->z0[c->ucol[p] + i] * o->u_scale[i]
+                                               : 0.5 * (c->z0[c->ucol[p - 1] + i] + c->z0[c->ucol[p + 1] + i]) * o->u_scale[i];
+    }
+    hgv_status s = create_phases_like(c, NULL, n, NULL, out, err);
+    if (!s) {
+        hgv_colloc_set_progress(*out, c->progress, c->progress_ctx);
+        s = hgv_colloc_set_guess_times(*out, T + 1, P, t, x, u, err);
+        if (s) hgv_colloc_free(out);
+    }
+    hgv_free(t);
+    return s;
+}
+
 /* The first stage: transcription of n intervals started from c's guess. */
 static hgv_status first_stage(const hgv_colloc *c, int n, hgv_colloc **out, hgv_error *err)
 {
+    if (c->K > 1) return first_phases_stage(c, n, out, err);
     const hgv_ocp *o = &c->ocp;
     int K = c->N + 1;
     double *tau = hgv_malloc(sizeof(double) * (size_t)K * (size_t)(1 + o->nx + o->nu)), tf;

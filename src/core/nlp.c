@@ -336,51 +336,73 @@ static void unscale_points(hgv_colloc_result *r, const hgv_colloc *c)
 }
 
 /* Costates from the defect multipliers (ocp.h): -mu obj_scale / x_scale at
- * interval midpoints, linear in tau between them at the nodes. */
-static hgv_status costates(hgv_colloc_result *r, const hgv_colloc *c)
+ * interval midpoints, linear in tau between them at the nodes; phase by
+ * phase (a boundary node takes the later phase's). */
+static hgv_status phase_costates(hgv_colloc_result *r, const hgv_colloc *c, const hgv_cphase *ph)
 {
     const hgv_ocp *o = &c->ocp;
-    int nx = o->nx, N = c->N, hs = c->method != HGV_METHOD_TRAPEZOIDAL;
+    int nx = o->nx, N = ph->N, hs = c->method != HGV_METHOD_TRAPEZOIDAL;
+    const double *mesh = c->mesh + ph->m0;
+    double *cs = r->costate + (size_t)ph->p0 * nx;
+    const double *lam = r->lambda + ph->row0;
     for (int k = 0; k < N; k++) { /* interval k's value, parked at its midpoint or node k */
         int row = (hs ? 2 * k + 1 : k) * nx, p = hs ? 2 * k + 1 : k;
         for (int i = 0; i < nx; i++)
-            r->costate[p * nx + i] = -r->lambda[row + i] * o->obj_scale / o->x_scale[i];
+            cs[p * nx + i] = -lam[row + i] * o->obj_scale / o->x_scale[i];
     }
     double *tmp = hs ? NULL : hgv_malloc(sizeof(double) * (size_t)(N * nx));
     const double *mu = hs ? NULL : tmp;
     if (!hs && !tmp) return HGV_ERR_NOMEM;
-    if (!hs) memcpy(tmp, r->costate, sizeof(double) * (size_t)(N * nx));
+    if (!hs) memcpy(tmp, cs, sizeof(double) * (size_t)(N * nx));
     for (int k = 0; k <= N; k++) {
         int a = k == 0 ? 0 : (k == N ? N - 2 : k - 1), b = a + 1; /* neighbouring intervals */
         if (N == 1) a = b = 0;
-        double ta = 0.5 * (c->mesh[a] + c->mesh[a + 1]), tb = 0.5 * (c->mesh[b] + c->mesh[b + 1]);
-        double w = b == a ? 0.0 : (c->mesh[k] - ta) / (tb - ta);
+        double ta = 0.5 * (mesh[a] + mesh[a + 1]), tb = 0.5 * (mesh[b] + mesh[b + 1]);
+        double w = b == a ? 0.0 : (mesh[k] - ta) / (tb - ta);
         int p = hs ? 2 * k : k;
+        if (k == N && ph + 1 < c->ph + c->K) continue; /* the next phase's first node */
         for (int i = 0; i < nx; i++) {
-            double va = hs ? r->costate[(2 * a + 1) * nx + i] : mu[a * nx + i];
-            double vb = hs ? r->costate[(2 * b + 1) * nx + i] : mu[b * nx + i];
-            r->costate[p * nx + i] = (1.0 - w) * va + w * vb;
+            double va = hs ? cs[(2 * a + 1) * nx + i] : mu[a * nx + i];
+            double vb = hs ? cs[(2 * b + 1) * nx + i] : mu[b * nx + i];
+            cs[p * nx + i] = (1.0 - w) * va + w * vb;
         }
     }
     hgv_free(tmp);
     return HGV_OK;
 }
 
-/* Path values, path and end-point sensitivities dJ/d(limit) = -lambda obj_scale / scale. */
+static hgv_status costates(hgv_colloc_result *r, const hgv_colloc *c)
+{
+    hgv_status s = HGV_OK;
+    for (int k = c->K - 1; k >= 0 && !s; k--) s = phase_costates(r, c, &c->ph[k]);
+    return s;
+}
+
+/* Path values, path and end-point sensitivities dJ/d(limit) = -lambda obj_scale / scale
+ * (a boundary point: the sum of both phases'). */
 static void constraint_outputs(hgv_colloc_result *r, hgv_colloc *c)
 {
-    const hgv_ocp *o = &c->ocp;
     int ok = hgv_colloc_eval_jets(c, r->z, 1) == HGV_OK;
-    for (int p = 0; p < c->P; p++)
-        for (int j = 0; j < o->npath; j++) {
-            int row = c->ndef + p * o->npath + j;
-            if (ok) r->path[p * o->npath + j] = c->jet[c->group[p].jet0 + o->nx + j].v;
-            r->path_mult[p * o->npath + j] = -r->lambda[row] * o->obj_scale / o->path_scale[j];
+    for (int q = 0; q < c->K; q++) {
+        const hgv_cphase *ph = &c->ph[q];
+        const hgv_ocp *o = &c->pocp[q];
+        for (int i = 0; i < ph->P; i++)
+            for (int j = 0; j < o->npath; j++) {
+                int row = ph->row0 + ph->ndef + i * o->npath + j, p = ph->p0 + i;
+                double m = -r->lambda[row] * o->obj_scale / o->path_scale[j];
+                if (ok) r->path[p * o->npath + j] = c->jet[c->group[ph->g0 + i].jet0 + o->nx + j].v;
+                if (i == 0 && q > 0) r->path_mult[p * o->npath + j] += m;
+                else r->path_mult[p * o->npath + j] = m;
+            }
+        for (int j = 0; j < o->nend; j++) {
+            int row = ph->row0 + ph->ndef + ph->P * o->npath + j;
+            double v = ok ? c->jet[c->group[ph->endg].jet0 + c->group[ph->endg].mayer + j].v : 0.0;
+            r->phase_end[q][j] = v;
+            r->phase_end_mult[q][j] = -r->lambda[row] * o->obj_scale / o->end_scale[j];
+            if (q < c->K - 1) continue;
+            if (ok) r->end[j] = v;
+            r->end_mult[j] = r->phase_end_mult[q][j];
         }
-    for (int j = 0; j < o->nend; j++) {
-        int row = c->ndef + c->P * o->npath + j;
-        if (ok) r->end[j] = c->jet[c->group[c->P].jet0 + (o->mayer ? 1 : 0) + j].v;
-        r->end_mult[j] = -r->lambda[row] * o->obj_scale / o->end_scale[j];
     }
 }
 
@@ -424,10 +446,23 @@ static hgv_status fill_result(hgv_colloc_result *r, hgv_colloc *c, const double 
     r->nx = o->nx, r->nu = o->nu, r->npath = o->npath, r->nend = o->nend;
     r->intervals = c->N, r->npoints = c->P, r->nvars = c->n, r->ncons = c->m;
     r->tf = r->z[c->tfcol] * o->t_scale;
+    r->nphases = c->K;
+    hgv_colloc_phase_times(c, r->z, r->phase_t);
+    for (int k = 0; k < c->K; k++) {
+        r->phase_point[k] = c->ph[k].p0;
+        r->phase_interval[k] = c->ph[k].k0;
+    }
+    r->phase_point[c->K] = c->P - 1;
+    r->phase_interval[c->K] = c->N;
+    if (c->K > 1) r->tf = r->phase_t[c->K];
     for (int p = 0; p < c->P; p++) {
         r->tau[p] = c->tau[p];
         r->t[p] = r->tf * c->tau[p];
         r->is_node[p] = c->is_node[p];
+    }
+    if (c->K > 1) { /* tau over the whole solution */
+        hgv_colloc_point_times(c, r->phase_t, r->t);
+        for (int p = 0; p < c->P; p++) r->tau[p] = r->t[p] / r->tf;
     }
     hgv_status st = fixed_multipliers(r, c);
     unscale_points(r, c);
