@@ -425,6 +425,60 @@ static void test_transcription_hs_mean(void **state)
     check_transcription(HGV_METHOD_HERMITE_SIMPSON_MEAN);
 }
 
+/* Three phases of the toy OCP (colloc.h, "Phases") on 2, 3 and 2
+ * intervals, the middle one on a non-uniform mesh, with their own duration
+ * scales, path bounds and end-point functions (the last phase's Mayer term
+ * only, every phase's Lagrange integral): the shared boundary nodes, the
+ * durations in the defects and the end times d_1 + ... + d_k in the
+ * end-point functions, against central differences at random points. */
+static void check_phase_transcription(hgv_method method)
+{
+    hgv_ocp o[3];
+    for (int k = 0; k < 3; k++) toy_setup(&o[k]);
+    o[1].t_scale = 2.5, o[2].t_scale = 6.0;
+    o[1].x0_lo[0] = -INFINITY, o[1].x0_hi[0] = INFINITY; /* a later phase starts free */
+    o[2].x0_lo[0] = -INFINITY, o[2].x0_hi[0] = INFINITY;
+    o[1].nend = 1, o[1].path_hi[1] = 2.0;
+    static const double m1[4] = {0.0, 0.2, 0.65, 1.0};
+    const double *mesh[3] = {NULL, m1, NULL};
+    int N[3] = {2, 3, 2};
+    hgv_colloc *c = NULL;
+    hgv_error err;
+    if (hgv_colloc_create_phases(3, o, method, N, mesh, &c, &err)) fail_msg("%s", err.message);
+    hgv_colloc_sizes s;
+    hgv_colloc_get_sizes(c, &s);
+    int n = s.nvars, m = s.ncons, hs = method != HGV_METHOD_TRAPEZOIDAL;
+    assert_int_equal(s.intervals, 7);
+    assert_int_equal(s.npoints, hs ? 15 : 8); /* each boundary once */
+    assert_int_equal(m, (hs ? 2 : 1) * 7 * 3 + ((hs ? 5 : 3) + (hs ? 7 : 4) + (hs ? 5 : 3)) * 2 + 2 + 1 + 2);
+    double *z = malloc(sizeof(double) * (size_t)n), *lam = malloc(sizeof(double) * (size_t)m);
+    for (int t = 0; t < 3; t++) {
+        for (int i = 0; i < n; i++) z[i] = urand(-1.0, 1.0);
+        for (int k = 0; k < 3; k++) z[n - 3 + k] = urand(0.2, 0.8); /* durations */
+        for (int r = 0; r < m; r++) lam[r] = urand(-2.0, 2.0);
+        check_first(c, z, n, m);
+        check_second(c, z, n, m, urand(0.5, 2.0), lam);
+    }
+    free(z), free(lam);
+    hgv_colloc_free(&c);
+}
+
+static void test_phases_trapezoidal(void **state)
+{
+    (void)state;
+    check_phase_transcription(HGV_METHOD_TRAPEZOIDAL);
+}
+static void test_phases_hs(void **state)
+{
+    (void)state;
+    check_phase_transcription(HGV_METHOD_HERMITE_SIMPSON);
+}
+static void test_phases_hs_mean(void **state)
+{
+    (void)state;
+    check_phase_transcription(HGV_METHOD_HERMITE_SIMPSON_MEAN);
+}
+
 /* The re-entry transcription (entry.c) as the solver sees it: gradient,
  * Jacobian and Hessian against central differences over every NLP
  * variable at the straight-line guess plus noise of 1e-2 (scaled units),
@@ -600,6 +654,9 @@ int main(void)
         cmocka_unit_test(test_range),
         cmocka_unit_test(test_sizes),
         cmocka_unit_test(test_transcription_trapezoidal),
+        cmocka_unit_test(test_phases_trapezoidal),
+        cmocka_unit_test(test_phases_hs),
+        cmocka_unit_test(test_phases_hs_mean),
         cmocka_unit_test(test_transcription_hs),
         cmocka_unit_test(test_transcription_hs_mean),
         cmocka_unit_test(test_transcription_entry),
