@@ -46,6 +46,13 @@
  * starts from multipliers. On multimodal problems it is a different start
  * and may find another local optimum.
  *
+ * Phases (colloc.h). The estimate and the refinement run on the whole
+ * concatenated solution (each interval's error belongs to its phase; a
+ * phase boundary stays a node, since intervals are only split), and the
+ * refined mesh is cut at the boundaries into each phase's own. A coarse
+ * stage of n intervals gives each phase its share of n in proportion to
+ * its intervals (at least 1).
+ *
  * Linear algebra. Warm-started solves and a first coarse stage of at most
  * HGV_MESH_LIGHT_INTERVALS intervals use hgv_nlp_settings.light_factorisation;
  * cold solves of large systems keep MUMPS' defaults.
