@@ -21,6 +21,7 @@
 #include <cmocka.h>
 
 #include "hgvopt/hgvopt.h"
+#include "io/plot_impl.h"
 #include "hgv_a1_fixture.h"
 #include "test_helpers.h"
 
@@ -163,6 +164,22 @@ static void test_limit_altitude_closed_form(void **state)
     assert_true(fabs(h - 41336.15) < 0.01);
 }
 
+/* The load factor in level flight at zero bank is n = (rho V^2 S / 2)
+ * sqrt(C_L^2 + C_D^2) / (m g0) (lift and drag at C_L = 0.25, C_D = 0.05 +
+ * 0.8 C_L^2 = 0.1 on HGV-A1), so n = 8 g at rho* = 2 n m g0 / (V^2 S
+ * sqrt(C_L^2 + C_D^2)), h* = H ln(rho0 / rho*); 1e-4 m as above. */
+static void test_load_factor_line_closed_form(void **state)
+{
+    (void)state;
+    hgv_model m = hgv_a1();
+    const double v[] = {2000.0, 4000.0, 6500.0}, n = 8.0, cl = 0.25, cd = 0.05 + 0.8 * cl * cl;
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
+        double h, rho = 2.0 * n * 1500.0 * HGV_G0 / (v[i] * v[i] * 4.0 * sqrt(cl * cl + cd * cd));
+        assert_int_equal(hgv_plot_limit_altitude(&m, HGV_P_LOAD, n, v[i], cl, 0.0, 150e3, &h), 1);
+        assert_true(fabs(h - 7500.0 * log(1.225 / rho)) < 1e-4);
+    }
+}
+
 /* No crossing in the interval: at 500 m/s the sea-level heat flux is
  * 1.83e-4 sqrt(1.225 / 0.5) 500^3 = 35.8 kW/m^2 < 5 MW/m^2; at 7.5 km/s the
  * flux at 20 km exceeds 5 MW/m^2, so [0, 20 km] has no crossing either. */
@@ -191,6 +208,163 @@ static void test_limit_altitude_ussa76(void **state)
     assert_int_equal(hgv_plot_limit_altitude(&m, HGV_P_QBAR, 0.5 * 1.0269e-3 * v * v, v, 0.0, 0.0, 120e3, &h),
                      1);
     assert_true(fabs(h - 50e3) < 10.0);
+}
+
+/* ---- style and layout (plot_impl.h) ------------------------------------------------ */
+
+/* CIE L*a*b* (D65) of an sRGB colour: the standard's own formulas
+ * (IEC 61966-2-1 linearisation, the sRGB matrix, CIE 1976). */
+static void lab(const int rgb[3], double out[3])
+{
+    double l[3], w[3] = {0.95047, 1.0, 1.08883}, f[3];
+    for (int k = 0; k < 3; k++) {
+        double c = rgb[k] / 255.0;
+        l[k] = c <= 0.04045 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4);
+    }
+    double xyz[3] = {0.4124 * l[0] + 0.3576 * l[1] + 0.1805 * l[2],
+                     0.2126 * l[0] + 0.7152 * l[1] + 0.0722 * l[2],
+                     0.0193 * l[0] + 0.1192 * l[1] + 0.9505 * l[2]};
+    for (int k = 0; k < 3; k++) {
+        double t = xyz[k] / w[k], e = 6.0 / 29.0;
+        f[k] = t > e * e * e ? cbrt(t) : t / (3 * e * e) + 4.0 / 29.0;
+    }
+    out[0] = 116 * f[1] - 16, out[1] = 500 * (f[0] - f[1]), out[2] = 200 * (f[1] - f[2]);
+}
+
+static double delta_e(const int a[3], const int b[3]) /* CIE76 */
+{
+    double p[3], q[3];
+    lab(a, p), lab(b, q);
+    return sqrt(pow(p[0] - q[0], 2) + pow(p[1] - q[1], 2) + pow(p[2] - q[2], 2));
+}
+
+/* 24 series, each its own colour-and-dash pair; two that share a colour
+ * (i and i + 12) differ in dash; the twelve colours are more than 30
+ * CIE76 units apart (about 13 just-noticeable differences of 2.3: another
+ * hue, not another shade) and more than 25 from every limit line's colour,
+ * with L* between 30 and 72 (dark enough on white, light enough to tell
+ * from the black axes). The report's pair, glide-rn0.6 and skip-h9000
+ * (series 8 and 16 of problems/paper-reference.ini), differs in colour. */
+static void test_palette_24_distinct(void **state)
+{
+    (void)state;
+    int rgb[24][3], dash[24], lim[HGV_NP][3];
+    for (int i = 0; i < 24; i++)
+        hgv_plot_series_style(i, rgb[i], &dash[i]);
+    for (int q = 0; q < HGV_NP; q++)
+        hgv_plot_limit_colour(q, lim[q]);
+    for (int i = 0; i < 24; i++) {
+        double l[3];
+        lab(rgb[i], l);
+        assert_true(l[0] >= 30.0 && l[0] <= 72.0);
+        for (int q = 0; q < HGV_NP; q++)
+            assert_true(delta_e(rgb[i], lim[q]) > 25.0);
+        for (int j = i + 1; j < 24; j++) {
+            int same = !memcmp(rgb[i], rgb[j], sizeof rgb[i]);
+            assert_false(same && dash[i] == dash[j]);
+            assert_int_equal(same, j == i + 12);
+            if (!same) assert_true(delta_e(rgb[i], rgb[j]) > 30.0);
+        }
+    }
+    assert_true(delta_e(rgb[8], rgb[16]) > 30.0);
+    assert_true(dash[0] == 1 && dash[12] != 1);
+}
+
+/* hgv_plot_text_width follows PLplot's escapes: #u / #d draw nothing, #gX
+ * one glyph, ## one '#'; it adds up glyph by glyph. */
+static void test_text_width_escapes(void **state)
+{
+    (void)state;
+    assert_true(hgv_plot_text_width("MW/m#u2#d") == hgv_plot_text_width("MW/m2"));
+    assert_true(hgv_plot_text_width("C#dL#u") == hgv_plot_text_width("CL"));
+    assert_true(hgv_plot_text_width("##") == hgv_plot_text_width("#"));
+    assert_true(hgv_plot_text_width("#ga") == hgv_plot_text_width("#gb")); /* one Greek glyph, whichever */
+    assert_true(hgv_plot_text_width("#ga") > 0.0 && hgv_plot_text_width("#u#d") == 0.0);
+    hgv_test_close("additive", hgv_plot_text_width("glide-rn0.6"),
+                   hgv_plot_text_width("glide") + hgv_plot_text_width("-rn0.6"), 1e-12, 0.0);
+    assert_true(hgv_plot_text_width("mmmm") > hgv_plot_text_width("iiii"));
+}
+
+/* The legend strip: never wider than 21 % of the page, never narrower than
+ * 10 %; a text that fits keeps its size (fit 1) inside the strip, one that
+ * does not shrinks to fill it exactly (line sample 1.8, margins 2.4
+ * character heights: the layout's own constants). On the 1200 x 900 PNG page
+ * (423.3 mm wide at 72 dpi; characters 6.667 mm at the figures' scale) the
+ * 24 case names of problems/paper-reference.ini keep at least 0.65 of the
+ * legend's text size (~12 px high). */
+static void test_legend_fit(void **state)
+{
+    (void)state;
+    const double ht = 6.667, page = 423.3, text = 0.9 * ht;
+    double fit, w = hgv_plot_legend_fit(1.0, ht, page, &fit);
+    assert_true(w == 0.10 && fit == 1.0);
+    w = hgv_plot_legend_fit(1000.0, ht, page, &fit);
+    assert_true(w == 0.21 && fit < 0.1);
+    hgv_test_close("fills the strip", (1.8 + 2.4) * text + fit * 1000.0 * text, w * page, 1e-12, 0.0);
+    double wide = hgv_plot_text_width("bank-constant-h6000"); /* the longest case name */
+    w = hgv_plot_legend_fit(wide, ht, page, &fit);
+    assert_true(w <= 0.21 && fit >= 0.65);
+    w = hgv_plot_legend_fit(hgv_plot_text_width("ballistic"), ht, page, &fit);
+    assert_true(fit == 1.0 &&
+                (1.8 + 2.4) * text + hgv_plot_text_width("ballistic") * text <= w * page + 1e-9);
+}
+
+/* Time windows of active spans: 10 % of the spans on each side, at least
+ * 5 % of the largest |t| and 1 s (the contract of plot_impl.h, exactly). */
+static void test_span_window(void **state)
+{
+    (void)state;
+    double lo, hi;
+    hgv_plot_span_window(100.4, 101.4, &lo, &hi); /* one second at t = 100 s: pad 5.07 s */
+    hgv_test_close("lo", lo, 100.4 - 0.05 * 101.4, 1e-12, 0.0);
+    hgv_test_close("hi", hi, 101.4 + 0.05 * 101.4, 1e-12, 0.0);
+    hgv_plot_span_window(90.0, 815.0, &lo, &hi); /* wide spans: 10 % of 725 s */
+    hgv_test_close("lo", lo, 90.0 - 72.5, 1e-12, 0.0);
+    hgv_test_close("hi", hi, 815.0 + 72.5, 1e-12, 0.0);
+    hgv_plot_span_window(0.0, 0.0, &lo, &hi); /* an instant at 0: the 1 s floor */
+    assert_true(lo == -1.0 && hi == 1.0);
+    hgv_plot_span_window(INFINITY, -INFINITY, &lo, &hi); /* nothing active: 0 .. 1, padded */
+    assert_true(lo == -1.0 && hi == 2.0);
+}
+
+/* A label along the line y = x (window 0 .. 10 both ways, 10 mm per unit):
+ * 20 x 5 mm, parallel to the line (direction (1, 1)), its centre 0.65 h =
+ * 3.25 mm under it (1e-9 mm); with data covering the line's lower half
+ * (x < 6) it moves onto the upper half; a line shorter than the label, or
+ * one too curved to hold it straight, gets none. */
+static void test_line_label(void **state)
+{
+    (void)state;
+    enum { N = 101 };
+    double x[N], y[N], cx, cy, dx, dy, px[400], py[400];
+    for (int k = 0; k < N; k++)
+        x[k] = y[k] = 0.1 * k;
+    assert_int_equal(hgv_plot_line_label(N, x, y, 20.0, 5.0, 0, 10, 0, 10, 10.0, 10.0, 0, 0, NULL, NULL, &cx,
+                                         &cy, &dx, &dy),
+                     1);
+    hgv_test_close("parallel", dy / dx, 1.0, 1e-12, 0.0);
+    hgv_test_close("under it", (10.0 * cx - 10.0 * cy) / sqrt(2.0), 3.25, 0.0, 1e-9);
+    int np = 0;
+    for (int i = 0; i < 20; i++)
+        for (int j = 0; j < 20; j++)
+            if (0.3 * i < 6.0) px[np] = 0.3 * i, py[np] = 0.3 * j, np++;
+    assert_int_equal(
+        hgv_plot_line_label(N, x, y, 20.0, 5.0, 0, 10, 0, 10, 10.0, 10.0, np, np, px, py, &cx, &cy, &dx, &dy),
+        1);
+    for (int q = 0; q < np; q++) { /* no data point in the 20 x 5 mm box, which lies along (1, 1) */
+        double along = 10.0 * ((px[q] - cx) + (py[q] - cy)) / sqrt(2.0),
+               across = 10.0 * ((px[q] - cx) - (py[q] - cy)) / sqrt(2.0);
+        assert_false(fabs(along) <= 10.0 && fabs(across) <= 2.5);
+    }
+    assert_true(cx > 5.7); /* on the clear half */
+    assert_int_equal(hgv_plot_line_label(N, x, y, 200.0, 5.0, 0, 10, 0, 10, 10.0, 10.0, 0, 0, NULL, NULL, &cx,
+                                         &cy, &dx, &dy),
+                     0);
+    for (int k = 0; k < N; k++) /* a circle of radius 1 (10 mm): no 20 mm straight stretch */
+        x[k] = 5.0 + cos(2 * M_PI * k / (N - 1)), y[k] = 5.0 + sin(2 * M_PI * k / (N - 1));
+    assert_int_equal(hgv_plot_line_label(N, x, y, 20.0, 5.0, 0, 10, 0, 10, 10.0, 10.0, 0, 0, NULL, NULL, &cx,
+                                         &cy, &dx, &dy),
+                     0);
 }
 
 /* ---- figures ---------------------------------------------------------------------- */
@@ -230,6 +404,26 @@ static void test_options(void **state)
     snprintf(path, sizeof path, "%s/defaults.png", f->dir);
     assert_int_equal(hgv_plot_path(path, f->s, 1, NULL, &err), HGV_OK); /* NULL options: defaults */
     check_file(path, HGV_PLOT_PNG, 1200, 900);
+    /* a target: a box of final longitude and latitude bounds, then a fixed point, then one bound */
+    hgv_plot_options t = f->o;
+    t.target_lon[0] = 10 * DEG, t.target_lon[1] = 12 * DEG, t.target_lat[0] = -0.1 * DEG,
+    t.target_lat[1] = 0.1 * DEG;
+    snprintf(path, sizeof path, "%s/target-box.svg", f->dir);
+    assert_int_equal(hgv_plot_ground_track(path, f->s, NCASES, &t, &err), HGV_OK);
+    check_file(path, HGV_PLOT_SVG, 0, 0);
+    long size = 0;
+    char *svg = hgv_test_slurp(path, &size);
+    long with = count(svg, size, "<polyline");
+    free(svg);
+    t.target_lon[1] = t.target_lon[0], t.target_lat[1] = t.target_lat[0];
+    assert_int_equal(hgv_plot_ground_track(path, f->s, NCASES, &t, &err), HGV_OK);
+    t.target_lat[0] = -INFINITY, t.target_lat[1] = INFINITY, t.target_lon[1] = INFINITY;
+    assert_int_equal(hgv_plot_ground_track(path, f->s, NCASES, &t, &err), HGV_OK);
+    snprintf(path, sizeof path, "%s/no-target.svg", f->dir);
+    assert_int_equal(hgv_plot_ground_track(path, f->s, NCASES, &f->o, &err), HGV_OK);
+    svg = hgv_test_slurp(path, &size);
+    assert_true(with >= count(svg, size, "<polyline") + 4); /* the box's four sides are drawn */
+    free(svg);
 }
 
 /* Errors are returned (PLplot would exit on an unopenable file) and leave
@@ -416,6 +610,12 @@ int main(void)
         cmocka_unit_test(test_limit_altitude_closed_form),
         cmocka_unit_test(test_limit_altitude_no_crossing),
         cmocka_unit_test(test_limit_altitude_ussa76),
+        cmocka_unit_test(test_load_factor_line_closed_form),
+        cmocka_unit_test(test_palette_24_distinct),
+        cmocka_unit_test(test_text_width_escapes),
+        cmocka_unit_test(test_legend_fit),
+        cmocka_unit_test(test_span_window),
+        cmocka_unit_test(test_line_label),
         cmocka_unit_test(test_csv_parse),
         cmocka_unit_test_setup_teardown(test_every_figure_every_format, setup, teardown),
         cmocka_unit_test_setup_teardown(test_options, setup, teardown),

@@ -133,6 +133,13 @@ typedef struct {
      * crossrange instead (direction [rad], 0 = downrange, pi/2 = left). */
     int has_direction;
     double direction;
+    /* Footprint slices: when has_downrange is 1, the final downrange
+     * (hgv_range_eval, along the initial great circle) is held at
+     * `downrange` [m] by an end-point constraint (ocp.h), so that with
+     * direction +-pi/2 the solve finds the largest / smallest cross-range
+     * reachable at that downrange. Not carried into relaxations. */
+    int has_downrange;
+    double downrange;
     /* Mesh refinement (mesh.h): defaults p->mesh_tolerance (0 = solve once
      * on the `intervals` mesh), p->mesh_max_passes, p->mesh_max_intervals
      * (raised to `intervals` when below). */

@@ -1,8 +1,9 @@
 /* hgvopt — figures of trajectories, drawn with PLplot: the altitude-speed
- * corridor with its heat-flux and dynamic-pressure limit lines, states and
- * controls against time, path quantities against time with their limits,
- * and the ground track. Several trajectories overlay on one figure, each
- * with its legend entry.
+ * corridor with its heat-flux, dynamic-pressure and load-factor limit lines,
+ * states and controls against time, path quantities against time with
+ * their limits, and the ground track with the target. Several trajectories
+ * overlay on one figure, each with its legend entry (a colour and dash of
+ * its own for up to 24) in a strip at most ~21 % of the page wide.
  *
  * Output format from the file name's extension: .png (PLplot's pngcairo
  * driver), .pdf (pdfcairo), .svg (PLplot's own svg driver). Files are
@@ -16,6 +17,7 @@
 #define HGVOPT_PLOT_H
 
 #include "hgvopt/model.h"
+#include "hgvopt/problem.h"
 #include "hgvopt/status.h"
 #include "hgvopt/trajectory.h"
 
@@ -38,14 +40,20 @@ typedef struct {
     const char *title;      /* figure title, or NULL */
     double limit[HGV_NP];   /* heat flux [W/m^2], dynamic pressure [Pa], load factor [g0]; INFINITY = none */
     const hgv_model *model; /* model of the corridor's limit lines; NULL draws none */
-    double corridor_lift;   /* lift control at which the corridor's heat-flux line is evaluated
-                               (it matters only for heating that depends on alpha, e.g. the
-                               Shuttle's); NAN = mean lift control of the first series */
+    double corridor_lift;   /* lift control at which the corridor's load-factor line (and a heat-flux
+                               line that depends on alpha, e.g. the Shuttle's) is evaluated; NAN =
+                               mean lift control over every sample of every series */
+    double target_lon[2];   /* the final longitude's bounds [rad] (lo, hi; equal: fixed), marked on
+                               the ground track; -INFINITY / INFINITY = none */
+    double target_lat[2];   /* the same for the final latitude */
     int width, height;      /* page size: pixels (PNG), points (PDF, SVG) */
 } hgv_plot_options;
 
-/* No limits, no model, corridor_lift NAN, 1200 x 900. */
+/* No limits, no model, corridor_lift NAN, no target, 1200 x 900. */
 void hgv_plot_options_default(hgv_plot_options *o);
+/* The limits, the model and the target ([final] longitude and latitude) of
+ * problem p (which must outlive the options); the rest untouched. */
+void hgv_plot_options_problem(hgv_plot_options *o, const hgv_problem *p);
 
 /* Format of path from its extension (.png, .pdf, .svg; case-insensitive).
  * HGV_ERR_INPUT for anything else. */
@@ -60,10 +68,12 @@ const char *hgv_plot_format_ext(hgv_plot_format f);
 typedef hgv_status (*hgv_plot_fn)(const char *path, const hgv_plot_series *s, int n,
                                   const hgv_plot_options *o, hgv_error *err);
 
-/* Altitude [km] against speed [km/s], with the lines where the heat flux
- * and the dynamic pressure reach their limits (hgv_plot_limit_altitude at
- * each speed) when o->model is set and the limits are finite; the region
- * below each line, where the limit is exceeded, is shaded. */
+/* Altitude [km] against speed [km/s], with the lines where the heat flux,
+ * the dynamic pressure and the load factor reach their limits
+ * (hgv_plot_limit_altitude at each speed; the load factor at
+ * o->corridor_lift) when o->model is set and the limits are finite; the
+ * region below each line, where the limit is exceeded, is shaded and
+ * labelled ("heat flux > 5 MW/m2") where no trajectory passes. */
 hgv_status hgv_plot_corridor(const char *path, const hgv_plot_series *s, int n, const hgv_plot_options *o,
                              hgv_error *err);
 /* 2 x 2 panels against time [s]: altitude [km], speed [km/s], flight-path
@@ -74,7 +84,10 @@ hgv_status hgv_plot_states(const char *path, const hgv_plot_series *s, int n, co
  * time [s], each with its limit as a dashed line. */
 hgv_status hgv_plot_path(const char *path, const hgv_plot_series *s, int n, const hgv_plot_options *o,
                          hgv_error *err);
-/* Latitude against longitude [deg] (paper mode: the paper's phi against theta). */
+/* Latitude against longitude [deg] (paper mode: the paper's phi against
+ * theta), each end circled; the target (o->target_lon / target_lat, when
+ * either is bounded; not in paper mode) dashed: its box, the lines of its
+ * bounds, or a ringed cross where both are fixed. */
 hgv_status hgv_plot_ground_track(const char *path, const hgv_plot_series *s, int n, const hgv_plot_options *o,
                                  hgv_error *err);
 

@@ -7,7 +7,8 @@
  * ("limits.heat_flux" = 2e6, SI), plus what to do with the result:
  * solve the problem's [solve] objective (HGV_STUDY_SOLVE), solve it with
  * the footprint objective cos(a) downrange + sin(a) crossrange
- * (HGV_STUDY_DIRECTION), or fly a heuristic law of laws.h with the RK4
+ * (HGV_STUDY_DIRECTION; HGV_STUDY_SLICE holds the final downrange at a
+ * value while it does so), or fly a heuristic law of laws.h with the RK4
  * simulator (HGV_STUDY_FLY). Sweeps (sweep.c), footprints (footprint.c),
  * comparisons (compare.c) and sensitivities build their point lists and
  * share this runner and its files.
@@ -59,12 +60,14 @@ typedef struct {
 typedef enum {
     HGV_STUDY_SOLVE,     /* the problem's [solve] objective */
     HGV_STUDY_DIRECTION, /* maximise cos(direction) downrange + sin(direction) crossrange */
-    HGV_STUDY_FLY        /* fly `law` in the 3-DOF model (no optimisation) */
+    HGV_STUDY_FLY,       /* fly `law` in the 3-DOF model (no optimisation) */
+    HGV_STUDY_SLICE      /* as DIRECTION, with the final downrange held at `downrange` */
 } hgv_study_action;
 
 typedef struct {
     hgv_study_action action;
-    double direction;                /* [rad], HGV_STUDY_DIRECTION only (else 0) */
+    double direction;                /* [rad], HGV_STUDY_DIRECTION and SLICE (else 0) */
+    double downrange;                /* [m], HGV_STUDY_SLICE only (else 0) */
     char law[HGV_NAME_LEN];          /* HGV_STUDY_FLY only */
     char label[HGV_STUDY_LABEL_LEN]; /* free text for tables ("" allowed) */
     int chain_start;                 /* 1: start from the problem's guess (point 0 always does) */
@@ -262,9 +265,11 @@ hgv_status hgv_study_check_dir(const hgv_study *s, const char *out, hgv_error *e
 hgv_status hgv_study_write_manifest(const hgv_study *s, const char *out, hgv_error *err);
 
 /* The figures of a study (plot_study.c, PLplot), into OUT/NAME.ext (ext
- * "png", "pdf" or "svg"): sweep: objective, slope (multipliers and
- * neighbours) and active (spans of the active constraints) against the last
- * key; footprint: footprint (the polygon); compare: the standard trajectory
+ * "png", "pdf" or "svg"): sweep: objective and slope (multipliers and
+ * neighbours) against the last key, and active (each point's active time
+ * spans as bars, one row per value of the last key); footprint: footprint
+ * (the polygon, open edges dashed, failed and left-out points marked);
+ * footnotes under the panels, never over data; compare: the standard trajectory
  * figures of plot.h (corridor, states, path, groundtrack) of every law and
  * the optimum (its OUT/points/NNNN.csv). */
 hgv_status hgv_study_plot(const hgv_study *s, const hgv_study_record *recs, const char *out, const char *ext,

@@ -34,15 +34,17 @@ static void usage(FILE *out)
 {
     fprintf(out, "usage: hgvopt plot RESULT... [--out DIR] [--format png|pdf|svg] [--problem PROBLEM]\n"
                  "                   [--title TEXT] [--size WxH] [--quiet]\n\n"
-                 "Draws the altitude-speed corridor (with the heat-flux and dynamic-pressure limit\n"
-                 "lines), states and controls against time, path quantities against time with their\n"
-                 "limits, and the ground track, for every trajectory of the RESULTs overlaid.\n"
+                 "Draws the altitude-speed corridor (with the heat-flux, dynamic-pressure and load-factor\n"
+                 "limit lines, their forbidden regions shaded and labelled), states and controls against\n"
+                 "time, path quantities against time with their limits, and the ground track (with the\n"
+                 "problem's [final] longitude / latitude target), for every trajectory of the RESULTs\n"
+                 "overlaid.\n"
                  "A RESULT is a trajectory CSV or a summary JSON of hgvopt simulate / solve (its\n"
                  "cases' CSVs are plotted).\n"
                  "  --out DIR          write DIR/corridor.EXT, states.EXT, path.EXT, groundtrack.EXT\n"
                  "                     (default: the current directory; DIR is created)\n"
                  "  --format F         png (default), pdf or svg\n"
-                 "  --problem PROBLEM  limits and model (for the corridor's limit lines) from PROBLEM\n"
+                 "  --problem PROBLEM  limits, model (for the corridor's limit lines) and target from PROBLEM\n"
                  "                     (default: the problem file a JSON names, if it exists)\n"
                  "  --title TEXT       figure title (default: the problem's name)\n"
                  "  --size WxH         page size in pixels / points (default 1200x900)\n"
@@ -302,11 +304,9 @@ static void choose_options(const plot_args *a, const inputs *in, const hgv_probl
     o->width = a->width;
     o->height = a->height;
     o->title = a->title ? a->title : p ? p->name : in->problem_name[0] ? in->problem_name : NULL;
-    if (p) o->model = &p->model;
+    if (p) hgv_plot_options_problem(o, p); /* model and target; the limits below */
     double from_problem[HGV_NP] = {INFINITY, INFINITY, INFINITY};
-    if (p) {
-        memcpy(from_problem, p->limit, sizeof p->limit);
-    }
+    if (p) memcpy(from_problem, p->limit, sizeof p->limit);
     for (int q = 0; q < HGV_NP; q++)
         o->limit[q] = a->problem || isnan(in->limit[q]) ? from_problem[q] : in->limit[q];
 }

@@ -206,8 +206,7 @@ static hgv_status write_plots(const sim_args *a, const hgv_problem *p, const hgv
     hgv_plot_options o;
     hgv_plot_options_default(&o);
     o.title = p->name;
-    o.model = &p->model;
-    memcpy(o.limit, p->limit, sizeof o.limit);
+    hgv_plot_options_problem(&o, p);
     hgv_status st = hgv_cli_plot_standard(a->plot, HGV_PLOT_PNG, series, p->ncases, &o, a->quiet, err);
     free(series);
     return st;

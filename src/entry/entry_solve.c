@@ -85,6 +85,31 @@ static hgv_status set_direction(const hgv_problem *p, double a, hgv_entry *e, hg
     return HGV_OK;
 }
 
+/* Footprint slice: the end-point constraint downrange(x(tf)) = o->downrange
+ * (entry.h), scaled by the planet radius like the range objectives. */
+static int downrange_end(void *ctx, const hgv_jet *xf, hgv_jet tf, hgv_jet *out)
+{
+    const hgv_entry *e = ctx;
+    hgv_jet cross;
+    (void)tf;
+    hgv_range_eval(e->model.planet.radius, e->x0[HGV_X_THETA], e->x0[HGV_X_PHI], e->x0[HGV_X_PSI],
+                   xf[HGV_X_THETA], xf[HGV_X_PHI], &out[0], &cross);
+    return 0;
+}
+
+static hgv_status set_downrange(const hgv_problem *p, double d, hgv_ocp *ocp, hgv_error *err)
+{
+    if (!isfinite(d) || ocp->nend != 0) /* downrange_end fills the only end-point function */
+        return hgv_error_set(err, HGV_ERR_INPUT, "hgv_entry_solve",
+                             "a downrange slice needs a finite downrange");
+    int j = ocp->nend++;
+    ocp->endpoint = downrange_end;
+    ocp->end_lo[j] = ocp->end_hi[j] = d;
+    ocp->end_scale[j] = p->model.planet.radius;
+    snprintf(ocp->end_name[j], HGV_OCP_NAME_LEN, "downrange");
+    return HGV_OK;
+}
+
 /* The problem's guess, or the warm start of o->warm (entry.h). */
 static hgv_status start_point(const hgv_problem *p, const hgv_entry_options *o, const hgv_entry *e,
                               hgv_colloc *c, hgv_error *err)
@@ -105,6 +130,7 @@ static hgv_status prepare(const hgv_problem *p, const hgv_entry_options *o, hgv_
     hgv_ocp ocp;
     hgv_status st = hgv_entry_setup(p, o->scaling, e, &ocp, err);
     if (st == HGV_OK && o->has_direction) st = set_direction(p, o->direction, e, err);
+    if (st == HGV_OK && o->has_downrange) st = set_downrange(p, o->downrange, &ocp, err);
     if (st == HGV_OK) st = hgv_colloc_create(&ocp, o->method, o->intervals, NULL, c, err);
     if (st == HGV_OK) st = start_point(p, o, e, *c, err);
     if (st == HGV_OK && o->progress) hgv_colloc_set_progress(*c, o->progress, o->progress_ctx);

@@ -23,6 +23,7 @@
 #include <plplot.h>
 #include <setjmp.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define DEG (180.0 / M_PI)  /* [deg/rad] */
@@ -30,16 +31,22 @@
 
 /* ---- style: colour map 0 ------------------------------------------------------ */
 
-enum { C_BG, C_FG, C_GRID, C_HEAT, C_QBAR, C_HEAT_FILL, C_QBAR_FILL, C_LIMIT, C_SERIES };
-#define NSERIES_COLOURS 8
-/* r, g, b, alpha. Series: the Okabe-Ito colour-blind-safe set without yellow
- * (too pale on white) and black (kept for axes and limit lines), plus grey
- * and brown; past eight series the line style changes too. */
+enum { C_BG, C_FG, C_GRID, C_HEAT, C_QBAR, C_LOAD, C_HEAT_FILL, C_QBAR_FILL, C_LOAD_FILL, C_LIMIT, C_SERIES };
+#define NSERIES_COLOURS 12
+/* r, g, b, alpha. Series: twelve colours, each pair more than 30 CIE76
+ * units apart and each more than 25 from the three limit colours, L* 32 ..
+ * 71 so that a thin line shows on white (test_plot.c checks it):
+ * Okabe-Ito's blue, vermillion, bluish green and orange; Paul Tol's
+ * magenta, olive and wine; ColorBrewer's violet, green, brown and pink; a
+ * grey. Series 12 .. 23 repeat them long-dashed (hgv_plot_series_style),
+ * so that 24 series each have a colour-and-dash of their own. */
 static const double palette[C_SERIES + NSERIES_COLOURS][4] = {
-    {255, 255, 255, 1.0}, {0, 0, 0, 1.0},        {215, 215, 215, 1.0},  {180, 0, 0, 1.0},
-    {40, 40, 150, 1.0},   {240, 120, 120, 0.22}, {110, 130, 230, 0.22}, {0, 0, 0, 1.0},
-    {0, 114, 178, 1.0},   {213, 94, 0, 1.0},     {0, 158, 115, 1.0},    {204, 121, 167, 1.0},
-    {230, 159, 0, 1.0},   {86, 180, 233, 1.0},   {110, 110, 110, 1.0},  {140, 81, 10, 1.0},
+    {255, 255, 255, 1.0}, {0, 0, 0, 1.0},       {215, 215, 215, 1.0},  {180, 0, 0, 1.0},
+    {40, 40, 150, 1.0},   {0, 100, 0, 1.0},     {240, 120, 120, 0.22}, {110, 130, 230, 0.22},
+    {90, 170, 90, 0.20},  {0, 0, 0, 1.0},       {0, 114, 178, 1.0},    {213, 94, 0, 1.0},
+    {0, 158, 115, 1.0},   {152, 78, 163, 1.0},  {230, 159, 0, 1.0},    {110, 110, 110, 1.0},
+    {238, 51, 119, 1.0},  {153, 153, 51, 1.0},  {136, 34, 85, 1.0},    {77, 175, 74, 1.0},
+    {140, 81, 10, 1.0},   {247, 129, 191, 1.0},
 };
 #define SERIES_WIDTH 2.2 /* line widths [PLplot width units] */
 #define LIMIT_WIDTH 2.4
@@ -47,16 +54,35 @@ static const double palette[C_SERIES + NSERIES_COLOURS][4] = {
 
 /* Layout [normalised page coordinates]: panels in [AREA_X0, x1] x
  * [AREA_Y0, AREA_Y1], the title above, the legend strip right of x1, as
- * wide as its longest entry needs (layout()), at least LEGEND_MIN_W and at
- * most LEGEND_MAX_W of the page. Text: CHAR_SCALE times PLplot's default
+ * wide as its longest entry needs (hgv_plot_legend_fit), at least
+ * LEGEND_MIN_W and at most LEGEND_MAX_W of the page (the text shrinks
+ * instead). Footnotes (hgv_plot_page_note) go under the panels, which then
+ * start NOTE_H higher per line. Text: CHAR_SCALE times PLplot's default
  * height; at 1200 x 900 that makes tick labels ~ 16 px high. */
 #define AREA_X0 0.10
 #define AREA_Y0 0.095
 #define AREA_Y1 0.915
 #define CHAR_SCALE 0.9
 #define LEGEND_TEXT 0.9
-#define LEGEND_MIN_W 0.24
-#define LEGEND_MAX_W 0.30
+#define LEGEND_MIN_W 0.10
+#define LEGEND_MAX_W 0.21
+#define NOTE_H 0.03
+#define NOTE_TEXT 0.75
+#define MAX_NOTES 3
+/* Windows of time spans (hgv_plot_span_window): 10 % of the spans' reach on
+ * each side, at least 5 % of the largest |time| (so that one instant at
+ * t = 100 s shows on 95 .. 105 s, not on a window a second wide), at least
+ * 1 s. */
+#define SPAN_PAD 0.10
+#define SPAN_MIN_REL 0.05
+#define SPAN_MIN_ABS 1.0
+#define MARK_MM 1.6     /* radius of the page markers (hgv_plot_page_marks) */
+#define LEGEND_LINE 1.8 /* line sample, character heights */
+#define LEGEND_BOX 2.4  /* the box's margins and the gap before the text, character heights */
+
+/* PLplot line styles of the dozens of series: solid, then long dashes
+ * (PLplot's 3; the limit lines use 2, short dashes), then the rest. */
+static const int dash_of_dozen[8] = {1, 3, 4, 5, 6, 7, 8, 2};
 
 static int series_colour(int i)
 {
@@ -64,7 +90,21 @@ static int series_colour(int i)
 }
 static int series_style(int i)
 {
-    return 1 + (i / NSERIES_COLOURS) % 8;
+    return dash_of_dozen[(i / NSERIES_COLOURS) % 8];
+}
+
+void hgv_plot_series_style(int i, int rgb[3], int *dash)
+{
+    for (int k = 0; k < 3; k++)
+        rgb[k] = (int)palette[series_colour(i)][k];
+    *dash = series_style(i);
+}
+
+void hgv_plot_limit_colour(int quantity, int rgb[3])
+{
+    int c = quantity == HGV_P_HEAT ? C_HEAT : quantity == HGV_P_QBAR ? C_QBAR : C_LOAD;
+    for (int k = 0; k < 3; k++)
+        rgb[k] = (int)palette[c][k];
 }
 
 /* ---- options and formats --------------------------------------------------------- */
@@ -75,8 +115,18 @@ void hgv_plot_options_default(hgv_plot_options *o)
     for (int i = 0; i < HGV_NP; i++)
         o->limit[i] = INFINITY;
     o->corridor_lift = NAN;
+    o->target_lon[0] = o->target_lat[0] = -INFINITY;
+    o->target_lon[1] = o->target_lat[1] = INFINITY;
     o->width = 1200;
     o->height = 900;
+}
+
+void hgv_plot_options_problem(hgv_plot_options *o, const hgv_problem *p)
+{
+    memcpy(o->limit, p->limit, sizeof o->limit);
+    o->model = &p->model;
+    o->target_lon[0] = p->xf[HGV_X_THETA].lo, o->target_lon[1] = p->xf[HGV_X_THETA].hi;
+    o->target_lat[0] = p->xf[HGV_X_PHI].lo, o->target_lat[1] = p->xf[HGV_X_PHI].hi;
 }
 
 static const char *const format_ext[] = {"png", "pdf", "svg"};
@@ -111,15 +161,19 @@ typedef struct {
     hgv_plot_options o;
     double *xs, *ys; /* scratch of ncap points, allocated before PLplot starts */
     int ncap;
-    /* legend: up to n + 2 entries (series, then limit lines) */
+    /* legend: up to n + LEGEND_EXTRA entries (series, then limit lines, target) */
     int nleg;
-    PLINT *leg_opt, *leg_colour, *leg_style, *leg_tcolour;
-    PLFLT *leg_width;
-    const char **leg_text;
-    char limit_text[2][96];
-    /* layout (layout()): panels end at x1, the legend strip starts at legend_x0 */
-    double x1, legend_x0, legend_scale, legend_spacing, legend_line;
+    PLINT *leg_opt, *leg_colour, *leg_style, *leg_tcolour, *leg_sym_colour, *leg_sym_number;
+    PLFLT *leg_width, *leg_sym_scale;
+    const char **leg_text, **leg_sym;
+    char limit_text[HGV_NP][96], region_text[HGV_NP][128], note_text[192];
+    /* footnotes under the panels (hgv_plot_page_note) */
+    const char *notes[MAX_NOTES];
+    int nnotes;
+    /* layout (layout()): panels in [AREA_X0, x1] x [y0, AREA_Y1], the legend strip from legend_x0 */
+    double x1, y0, legend_x0, legend_scale, legend_spacing, legend_line;
 } figure;
+#define LEGEND_EXTRA 4
 
 typedef double (*value_fn)(const hgv_plot_series *s, const hgv_sample *q);
 
@@ -352,6 +406,16 @@ static void legend_add(figure *f, const char *text, int colour, int style, doubl
     f->leg_style[k] = style;
     f->leg_width[k] = width;
     f->leg_text[k] = text;
+    f->leg_sym[k] = "";
+    f->leg_sym_colour[k] = colour, f->leg_sym_number[k] = 1, f->leg_sym_scale[k] = 1.0;
+}
+
+/* An entry drawn as one symbol (a UTF-8 glyph) in colour. */
+static void legend_add_symbol(figure *f, const char *text, int colour, const char *symbol)
+{
+    legend_add(f, text, colour, 1, 1.0);
+    f->leg_opt[f->nleg - 1] = PL_LEGEND_SYMBOL;
+    f->leg_sym[f->nleg - 1] = symbol;
 }
 
 static void legend_series(figure *f)
@@ -361,50 +425,94 @@ static void legend_series(figure *f)
             legend_add(f, f->s[i].label, series_colour(i), series_style(i), SERIES_WIDTH);
 }
 
-/* Glyphs PLplot draws for s: escapes #u / #d (super-, subscript) draw
- * none, #gX one Greek letter, ## one '#'. */
-static size_t visible_chars(const char *s)
+/* Width of the text PLplot draws for s, in character heights: the DejaVu
+ * Sans advance widths (em) of its glyphs (lower case each, digits 0.636,
+ * capitals ~0.72, '#' 0.838, blanks and punctuation ~0.32 .. 0.39, anything
+ * else 0.65), 1.42 character heights per em (measured on the cairo drivers).
+ * Escapes #u / #d (super-, subscript) draw none, #gX one Greek letter,
+ * ## one '#'. */
+double hgv_plot_text_width(const char *s)
 {
-    size_t n = 0;
+    static const double lower[26] = {.613, .635, .550, .635, .615, .352, .635, .634, .278,
+                                     .278, .579, .278, .974, .634, .612, .635, .635, .411,
+                                     .521, .392, .634, .592, .818, .592, .592, .525};
+    double em = 0.0;
     for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
         if (s[0] == '#' && s[1] && strchr("ud", s[1]))
             s++;
         else if (s[0] == '#' && s[1] == 'g' && s[2])
-            s += 2, n++;
+            s += 2, em += 0.65;
         else if (s[0] == '#' && s[1] == '#')
-            s++, n++;
-        else if (((unsigned char)*s & 0xC0) != 0x80)
-            n++; /* count UTF-8 lead bytes */
+            s++, em += 0.838;
+        else if ((c & 0xC0) == 0x80)
+            continue; /* a UTF-8 continuation byte */
+        else if (c >= 'a' && c <= 'z')
+            em += lower[c - 'a'];
+        else if (isdigit(c))
+            em += 0.636;
+        else if (c == 'I')
+            em += 0.295;
+        else if (c == 'M' || c == 'W')
+            em += 0.93;
+        else if (isupper(c))
+            em += 0.72;
+        else if (c == '#')
+            em += 0.838;
+        else if (strchr(" .,:;'!|", c))
+            em += 0.32;
+        else if (strchr("-()/[]", c))
+            em += 0.39;
+        else
+            em += 0.65;
     }
-    return n;
+    return 1.42 * em;
+}
+
+double hgv_plot_legend_fit(double width, double ht, double page_w, double *fit)
+{
+    double text = ht * LEGEND_TEXT, line = LEGEND_LINE * text, glyphs = text * fmax(width, 1.0);
+    double w = fmin(fmax((line + LEGEND_BOX * text + glyphs) / page_w, LEGEND_MIN_W), LEGEND_MAX_W);
+    *fit = fmin(1.0, (w * page_w - line - LEGEND_BOX * text) / glyphs);
+    return w;
 }
 
 /* Size the legend strip from the entries collected so far (call after the
- * last legend_add, before drawing): the text at LEGEND_TEXT with a line
- * sample of 3 character heights; an average glyph of the sans font is ~0.8
- * heights wide and the box adds ~3 heights (measured on the cairo
- * drivers), a row 2 heights. Past LEGEND_MAX_W, or with more rows
- * than fit, the text shrinks instead. */
+ * last legend_add, before drawing): hgv_plot_legend_fit; with more rows
+ * than fit (2 character heights each), the text shrinks instead. Notes
+ * raise the panels' bottom. */
 static void layout(figure *f)
 {
     PLFLT def, ht, x0, x1, y0, y1;
-    size_t longest = 1;
+    double longest = 1.0;
     for (int k = 0; k < f->nleg; k++)
-        if (visible_chars(f->leg_text[k]) > longest) longest = visible_chars(f->leg_text[k]);
+        longest = fmax(longest, hgv_plot_text_width(f->leg_text[k]));
     plschr(0.0, CHAR_SCALE);
     plgchr(&def, &ht); /* [mm] */
     plgspa(&x0, &x1, &y0, &y1);
-    double page_w = x1 - x0, text = ht * LEGEND_TEXT, line = 3.0 * text, chars = 0.8 * text * (double)longest;
-    double w = fmin(fmax((line + 3.0 * text + chars) / page_w, LEGEND_MIN_W), LEGEND_MAX_W);
-    double fit = fmin(1.0, (w * page_w - line - 3.0 * text) / chars);
+    double fit, w = hgv_plot_legend_fit(longest, ht, x1 - x0, &fit);
+    f->y0 = AREA_Y0 + NOTE_H * f->nnotes;
     /* rows: text_spacing counts unscaled character heights; one more for the box's margins */
-    double spacing = fmin(2.0, (AREA_Y1 - AREA_Y0) * (y1 - y0) / ht / (f->nleg + 1.0));
+    double spacing = fmin(2.0, (AREA_Y1 - f->y0) * (y1 - y0) / ht / (f->nleg + 1.0));
     fit = fmin(fit, spacing / 2.0);
     f->legend_x0 = 0.995 - w;
     f->x1 = f->nleg ? f->legend_x0 - 0.02 : 0.97;
     f->legend_scale = LEGEND_TEXT * fit;
     f->legend_spacing = spacing;
-    f->legend_line = line / (w * page_w);
+    f->legend_line = LEGEND_LINE * ht * LEGEND_TEXT / (w * (x1 - x0));
+}
+
+/* The footnotes, under the panels' x labels, left-aligned with the panels. */
+static void notes_draw(const figure *f)
+{
+    if (f->nnotes == 0) return;
+    plvpor(0.0, 1.0, 0.0, 1.0);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    plcol0(C_FG);
+    plschr(0.0, CHAR_SCALE * NOTE_TEXT);
+    for (int k = 0; k < f->nnotes; k++)
+        plptex(AREA_X0 - 0.05, 0.022 + NOTE_H * (f->nnotes - 1 - k), 1.0, 0.0, 0.0, f->notes[k]);
+    plschr(0.0, CHAR_SCALE);
 }
 
 /* The legend in its strip, top-aligned. */
@@ -413,13 +521,13 @@ static void legend_draw(const figure *f)
     if (f->nleg == 0) return;
     PLFLT w, h;
     plschr(0.0, CHAR_SCALE);
-    plvpor(f->legend_x0, 0.995, AREA_Y0, AREA_Y1);
+    plvpor(f->legend_x0, 0.995, f->y0, AREA_Y1);
     plwind(0.0, 1.0, 0.0, 1.0);
     pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
              PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE, 0.0, 0.0, f->legend_line, C_BG, C_FG, 1,
              0, 0, f->nleg, f->leg_opt, 0.7, f->legend_scale, f->legend_spacing, 0.0, f->leg_tcolour,
-             f->leg_text, NULL, NULL, NULL, NULL, f->leg_colour, f->leg_style, f->leg_width, NULL, NULL, NULL,
-             NULL);
+             f->leg_text, NULL, NULL, NULL, NULL, f->leg_colour, f->leg_style, f->leg_width,
+             f->leg_sym_colour, f->leg_sym_scale, f->leg_sym_number, f->leg_sym);
 }
 
 /* ---- panels ------------------------------------------------------------------------ */
@@ -446,15 +554,22 @@ static void panel_window(const figure *f, const panel *p, range *wx, range *wy)
     *wy = padded(ry, 0.06, p->from_zero);
 }
 
-static void draw_panel(figure *f, const panel *p, double x0, double x1, double y0, double y1)
+/* The panel on window wx x wy. */
+static void draw_panel_in(figure *f, const panel *p, double x0, double x1, double y0, double y1, range wx,
+                          range wy)
 {
-    range wx, wy;
-    panel_window(f, p, &wx, &wy);
     double ydisp = draw_axes(x0, x1, y0, y1, wx, wy, p->xticks);
     axis_labels(p->xticks ? p->xlabel : NULL, p->ylabel, ydisp);
     for (int i = 0; i < f->n; i++)
         draw_series(f, i, p->x, p->y);
     if (isfinite(p->limit)) draw_limit(wx, p->limit, C_LIMIT);
+}
+
+static void draw_panel(figure *f, const panel *p, double x0, double x1, double y0, double y1)
+{
+    range wx, wy;
+    panel_window(f, p, &wx, &wy);
+    draw_panel_in(f, p, x0, x1, y0, y1, wx, wy);
 }
 
 /* ---- figures ---------------------------------------------------------------------- */
@@ -470,13 +585,15 @@ static double path_at(const hgv_model *m, int q, double h, double v, double lift
     return path[q];
 }
 
-static double mean_lift(const hgv_plot_series *s)
+/* The mean lift control over every sample of the ns series. */
+static double mean_lift(const hgv_plot_series *s, int ns)
 {
     double sum = 0.0;
-    int n = 0;
-    for (int k = 0; k < s->traj->n; k++)
-        if (isfinite(s->traj->s[k].u[HGV_U_LIFT])) sum += s->traj->s[k].u[HGV_U_LIFT], n++;
-    return n ? sum / n : 0.0;
+    long n = 0;
+    for (int i = 0; i < ns; i++)
+        for (int k = 0; k < s[i].traj->n; k++)
+            if (isfinite(s[i].traj->s[k].u[HGV_U_LIFT])) sum += s[i].traj->s[k].u[HGV_U_LIFT], n++;
+    return n ? sum / (double)n : 0.0;
 }
 
 /* One limit line of the corridor, solved at CORRIDOR_POINTS speeds. */
@@ -507,57 +624,194 @@ static void corridor_line(const figure *f, int q, double lift, range wx, range w
     l->v[CORRIDOR_POINTS + 1] = wx.lo, l->band[CORRIDOR_POINTS + 1] = wy.lo;
 }
 
-static void corridor_legend_text(figure *f, int q, double lift, char *buf, size_t size)
+/* " C_L = 0.250" or " alpha = 30.0 deg": the lift control a limit line is drawn at. */
+static void lift_text(const figure *f, double lift, char *buf, size_t size)
 {
-    const hgv_model *m = f->o.model;
-    if (q == HGV_P_HEAT)
-        snprintf(buf, size, "heat flux %.3g MW/m#u2#d", f->o.limit[q] / 1e6);
+    if (hgv_aero_control_is_alpha(&f->o.model->vehicle.aero))
+        snprintf(buf, size, " #ga = %.1f#uo#d", lift * DEG);
     else
-        snprintf(buf, size, "dyn. pressure %.3g kPa", f->o.limit[q] / 1e3);
-    if (q == HGV_P_HEAT && m->vehicle.heating.kind == HGV_HEATING_SHUTTLE) {
-        size_t len = strlen(buf); /* the Shuttle's heating depends on alpha: say which */
-        snprintf(buf + len, size - len, " at #ga = %.0f#uo#d", lift * DEG);
+        snprintf(buf, size, " C#dL#u = %.3f", lift);
+}
+
+/* Legend entry and region label of quantity q's limit line. */
+static void corridor_texts(figure *f, int q)
+{
+    static const char *const legend[HGV_NP] = {"heat flux %.3g MW/m#u2#d", "dyn. pressure %.3g kPa",
+                                               "load factor %.3g g"};
+    static const char *const region[HGV_NP] = {"heat flux > %.3g MW/m#u2#d", "dyn. pressure > %.3g kPa",
+                                               "load factor > %.3g g"};
+    static const double unit[HGV_NP] = {1e6, 1e3, 1.0};
+    snprintf(f->region_text[q], sizeof f->region_text[q], region[q], f->o.limit[q] / unit[q]);
+    snprintf(f->limit_text[q], sizeof f->limit_text[q], legend[q], f->o.limit[q] / unit[q]);
+}
+
+/* The footnote saying at which lift control the lines that depend on it
+ * are drawn: the load factor's always (L and D grow with it), the heat
+ * flux's only in the Shuttle's heating model; "" when neither is shown. */
+static void corridor_note(figure *f, const int *shown, double lift)
+{
+    int heat = shown[HGV_P_HEAT] && f->o.model->vehicle.heating.kind == HGV_HEATING_SHUTTLE;
+    int load = shown[HGV_P_LOAD];
+    f->note_text[0] = '\0';
+    if (!heat && !load) return;
+    char at[48];
+    lift_text(f, lift, at, sizeof at);
+    snprintf(f->note_text, sizeof f->note_text, "%s%s%s line%s: level flight, zero bank,%s (%s)",
+             heat ? "heat-flux" : "", heat && load ? " and " : "", load ? "load-factor" : "",
+             heat && load ? "s" : "", at,
+             isfinite(f->o.corridor_lift) ? "as set" : "the trajectories' mean lift control");
+    f->notes[f->nnotes++] = f->note_text;
+}
+
+int hgv_plot_line_label(int n, const double *x, const double *y, double len, double h, double xlo, double xhi,
+                        double ylo, double yhi, double sx, double sy, int np, int nlight, const double *px,
+                        const double *py, double *cx, double *cy, double *dx, double *dy)
+{
+    double best = INFINITY, W = (xhi - xlo) * sx, H = (yhi - ylo) * sy;
+#define PX(k) ((x[k] - xlo) * sx)
+#define PY(k) ((y[k] - ylo) * sy)
+    for (int i = 0; i + 1 < n; i++) {
+        if (!(isfinite(x[i]) && isfinite(y[i]))) continue;
+        int j = i;
+        double run = 0.0;
+        while (j + 1 < n && isfinite(x[j + 1]) && isfinite(y[j + 1]) && run < len)
+            run += hypot(PX(j + 1) - PX(j), PY(j + 1) - PY(j)), j++;
+        if (run < len) continue;
+        double ax = PX(i), ay = PY(i), bx = PX(j), by = PY(j), c = hypot(bx - ax, by - ay);
+        if (!(c > 0.5 * len) || bx <= ax) continue; /* folded back, or running right to left */
+        double ux = (bx - ax) / c, uy = (by - ay) / c, nx = uy, ny = -ux; /* along; below (ny < 0) */
+        int straight = 1;
+        for (int k = i + 1; k < j && straight; k++)
+            straight = fabs((PX(k) - ax) * nx + (PY(k) - ay) * ny) <= 0.35 * h;
+        double mx = 0.5 * (ax + bx) + 0.65 * h * nx, my = 0.5 * (ay + by) + 0.65 * h * ny; /* box centre */
+        int inside = 1;
+        for (int e = 0; e < 4 && inside; e++) { /* the box's corners in the window */
+            double qx = mx + (e & 1 ? 0.5 : -0.5) * c * ux + (e & 2 ? 0.5 : -0.5) * h * nx;
+            double qy = my + (e & 1 ? 0.5 : -0.5) * c * uy + (e & 2 ? 0.5 : -0.5) * h * ny;
+            inside = qx >= 0.0 && qx <= W && qy >= 0.0 && qy <= H;
+        }
+        if (!straight || !inside) continue;
+        double hits = 0.0;
+        for (int q = 0; q < np; q++) {
+            double rx = (px[q] - xlo) * sx - mx, ry = (py[q] - ylo) * sy - my;
+            if (fabs(rx * ux + ry * uy) <= 0.5 * c && fabs(rx * nx + ry * ny) <= 0.5 * h)
+                hits += q < nlight ? 1 : 100;
+        }
+        double score = hits * 1e3 + fabs(uy); /* clear of data first, then the flattest stretch */
+        if (score < best) {
+            best = score;
+            *cx = xlo + mx / sx, *cy = ylo + my / sy, *dx = ux / sx, *dy = uy / sy;
+        }
     }
+#undef PX
+#undef PY
+    return isfinite(best);
+}
+
+/* The label of region q written along its line, just under it (the side
+ * where the limit is exceeded), in the line's colour, where
+ * hgv_plot_line_label finds room; its box then joins the obstacles px, py
+ * for the next label. */
+static void region_label(figure *f, int q, const limit_line *l, range wx, range wy, int colour, double *px,
+                         double *py, int *np, int nlight, int cap)
+{
+    PLFLT def, ht, mx0, mx1, my0, my1;
+    plschr(0.0, CHAR_SCALE * 0.85);
+    plgchr(&def, &ht); /* [mm] */
+    plgspa(&mx0, &mx1, &my0, &my1);
+    double sx = (f->x1 - AREA_X0) * (mx1 - mx0) / (wx.hi - wx.lo),
+           sy = (AREA_Y1 - f->y0) * (my1 - my0) / (wy.hi - wy.lo);
+    double len = ht * (hgv_plot_text_width(f->region_text[q]) + 0.5);
+    double h = 1.8 * ht; /* room for sub- and superscripts */
+    double cx = NAN, cy = NAN, dx = NAN, dy = NAN;
+    if (hgv_plot_line_label(CORRIDOR_POINTS, l[q].v, l[q].h, len, h, wx.lo, wx.hi, wy.lo, wy.hi, sx, sy, *np,
+                            nlight, px, py, &cx, &cy, &dx, &dy)) {
+        plcol0(colour);
+        plptex(cx, cy, dx, dy, 0.5, f->region_text[q]); /* centred on (cx, cy), along the line */
+        double ux = dx * sx, uy = dy * sy, nx = uy, ny = -ux;
+        int steps = (int)ceil(2.0 * len / h);
+        for (int i = 0; i <= steps && *np < cap; i++) /* later labels keep off this one, before all */
+            for (int j = -1; j <= 1 && *np < cap; j++) {
+                double ax = ((double)i / steps - 0.5) * 1.1 * len, ay = j * 0.6 * h;
+                px[*np] = cx + (ax * ux + ay * nx) / sx, py[*np] = cy + (ax * uy + ay * ny) / sy, ++*np;
+            }
+    }
+    plschr(0.0, CHAR_SCALE);
+}
+
+/* Every series' (speed, altitude), at most ~4000 points, for the labels to avoid. */
+static int corridor_points(const figure *f, double *px, double *py, int cap)
+{
+    long total = 0;
+    int np = 0;
+    for (int i = 0; i < f->n; i++)
+        total += f->s[i].traj->n;
+    long stride = total / cap + 1;
+    for (int i = 0; i < f->n; i++)
+        for (int k = 0; k < f->s[i].traj->n && np < cap; k += (int)stride) {
+            px[np] = v_speed(&f->s[i], &f->s[i].traj->s[k]), py[np] = v_alt(&f->s[i], &f->s[i].traj->s[k]);
+            np++;
+        }
+    return np;
 }
 
 static void draw_corridor(figure *f)
 {
-    static const int line_colour[2] = {C_HEAT, C_QBAR}, fill_colour[2] = {C_HEAT_FILL, C_QBAR_FILL},
-                     style[2] = {2, 3}, quantity[2] = {HGV_P_HEAT, HGV_P_QBAR};
-    limit_line line[2];
-    int shown[2];
+    static const int line_colour[HGV_NP] = {C_HEAT, C_QBAR, C_LOAD},
+                     fill_colour[HGV_NP] = {C_HEAT_FILL, C_QBAR_FILL, C_LOAD_FILL}, style[HGV_NP] = {2, 3, 4};
+    limit_line line[HGV_NP];
+    int shown[HGV_NP];
     range wx = padded(data_range(f, v_speed), 0.04, 1);
     range wy = padded(data_range(f, v_alt), 0.06, 1);
-    double lift = isfinite(f->o.corridor_lift) ? f->o.corridor_lift : mean_lift(&f->s[0]);
+    double lift = isfinite(f->o.corridor_lift) ? f->o.corridor_lift : mean_lift(f->s, f->n);
     legend_series(f);
-    for (int k = 0; k < 2; k++) {
-        shown[k] = f->o.model && isfinite(f->o.limit[quantity[k]]);
-        if (!shown[k]) continue;
-        corridor_legend_text(f, quantity[k], lift, f->limit_text[k], sizeof f->limit_text[k]);
-        legend_add(f, f->limit_text[k], line_colour[k], style[k], LIMIT_WIDTH);
+    for (int q = 0; q < HGV_NP; q++) {
+        shown[q] = f->o.model && isfinite(f->o.limit[q]);
+        if (!shown[q]) continue;
+        corridor_texts(f, q);
+        legend_add(f, f->limit_text[q], line_colour[q], style[q], LIMIT_WIDTH);
     }
+    if (f->o.model) corridor_note(f, shown, lift);
     layout(f);
     page_title(f);
-    plvpor(AREA_X0, f->x1, AREA_Y0, AREA_Y1);
+    plvpor(AREA_X0, f->x1, f->y0, AREA_Y1);
     plwind(wx.lo, wx.hi, wy.lo, wy.hi);
-    for (int k = 0; k < 2; k++) { /* shading first, under everything */
-        if (!shown[k]) continue;
-        corridor_line(f, quantity[k], lift, wx, wy, &line[k]);
-        plcol0(fill_colour[k]);
-        plfill(CORRIDOR_POINTS + 2, line[k].v, line[k].band);
+    for (int q = 0; q < HGV_NP; q++) { /* shading first, under everything */
+        if (!shown[q]) continue;
+        corridor_line(f, q, lift, wx, wy, &line[q]);
+        plcol0(fill_colour[q]);
+        plfill(CORRIDOR_POINTS + 2, line[q].v, line[q].band);
     }
-    double ydisp = draw_axes(AREA_X0, f->x1, AREA_Y0, AREA_Y1, wx, wy, 1);
+    double ydisp = draw_axes(AREA_X0, f->x1, f->y0, AREA_Y1, wx, wy, 1);
     axis_labels("speed V [km/s]", "altitude h [km]", ydisp);
-    for (int k = 0; k < 2; k++) {
-        if (!shown[k]) continue;
-        plcol0(line_colour[k]);
-        pllsty(style[k]);
+    for (int q = 0; q < HGV_NP; q++) {
+        if (!shown[q]) continue;
+        plcol0(line_colour[q]);
+        pllsty(style[q]);
         plwidth(LIMIT_WIDTH);
-        draw_runs(CORRIDOR_POINTS, line[k].v, line[k].h);
+        draw_runs(CORRIDOR_POINTS, line[q].v, line[q].h);
         pllsty(1);
     }
     for (int i = 0; i < f->n; i++)
         draw_series(f, i, v_speed, v_alt);
+    int cap = f->ncap < 4000 + 2 * HGV_NP * CORRIDOR_POINTS ? f->ncap : 4000 + 2 * HGV_NP * CORRIDOR_POINTS;
+    int np = corridor_points(f, f->xs, f->ys, cap - 2 * HGV_NP * CORRIDOR_POINTS);
+    for (int q = 0; q < HGV_NP; q++) /* the lines are obstacles too */
+        for (int k = 0; shown[q] && k < CORRIDOR_POINTS; k++)
+            f->xs[np] = line[q].v[k], f->ys[np] = line[q].h[k], np++;
+    int nlight = np; /* the points after these, of labels placed, weigh 100 times more */
+    int order[HGV_NP] = {0, 1, 2};
+    for (int a = 0; a < HGV_NP; a++) /* the longest label first: it has the fewest places */
+        for (int b = a + 1; b < HGV_NP; b++)
+            if (hgv_plot_text_width(f->region_text[order[b]]) >
+                hgv_plot_text_width(f->region_text[order[a]])) {
+                int t = order[a];
+                order[a] = order[b], order[b] = t;
+            }
+    for (int a = 0; a < HGV_NP; a++) /* labels last, on top, where no flight is */
+        if (shown[order[a]])
+            region_label(f, order[a], line, wx, wy, line_colour[order[a]], f->xs, f->ys, &np, nlight, cap);
+    notes_draw(f);
     legend_draw(f);
 }
 
@@ -570,7 +824,7 @@ static void draw_states(figure *f)
      * the bottom row is taller: it holds the two control panels */
     double gap = 0.095, w = 0.5 * (f->x1 - AREA_X0 - gap);
     double lx0 = AREA_X0, lx1 = AREA_X0 + w, rx0 = f->x1 - w, rx1 = f->x1;
-    double top0 = 0.575, bot1 = 0.49, mid = 0.5 * (AREA_Y0 + bot1);
+    double top0 = 0.575, bot1 = 0.49, mid = 0.5 * (f->y0 + bot1);
     panel alt = {v_time, v_alt, NULL, "altitude h [km]", 1, 1, INFINITY, 0.0};
     panel spd = {v_time, v_speed, NULL, "speed V [km/s]", 1, 0, INFINITY, 0.0};
     panel gam = {v_time, v_gamma, "time [s]", "flight-path angle #gg [deg]", 1, 0, INFINITY, 0.0};
@@ -579,9 +833,9 @@ static void draw_states(figure *f)
     page_title(f);
     draw_panel(f, &alt, lx0, lx1, top0, AREA_Y1);
     draw_panel(f, &spd, rx0, rx1, top0, AREA_Y1);
-    draw_panel(f, &gam, lx0, lx1, AREA_Y0, bot1);
+    draw_panel(f, &gam, lx0, lx1, f->y0, bot1);
     draw_panel(f, &lift, rx0, rx1, mid + 0.012, bot1);
-    draw_panel(f, &bank, rx0, rx1, AREA_Y0, mid - 0.012);
+    draw_panel(f, &bank, rx0, rx1, f->y0, mid - 0.012);
     legend_draw(f);
 }
 
@@ -602,7 +856,7 @@ static void draw_path(figure *f)
     if (any) legend_add(f, "limit", C_LIMIT, 2, LIMIT_WIDTH);
     layout(f);
     page_title(f);
-    double h = (AREA_Y1 - AREA_Y0) / 3.0;
+    double h = (AREA_Y1 - f->y0) / 3.0;
     for (int q = 0; q < HGV_NP; q++) {
         double top = AREA_Y1 - q * h;
         draw_panel(f, &p[q], AREA_X0, f->x1, top - h + 0.035, top);
@@ -627,6 +881,55 @@ static void end_marker(const figure *f, double x, double y, range wx, range wy, 
     plline(N, cx, cy);
 }
 
+/* 1 when the options give a target on the ground track (a finite bound). */
+static int has_target(const figure *f)
+{
+    for (int k = 0; k < 2; k++)
+        if (isfinite(f->o.target_lon[k]) || isfinite(f->o.target_lat[k])) return 1;
+    return 0;
+}
+
+/* The target's bounds [deg], dashed, clipped to the window: a line for each
+ * finite bound across the other coordinate's span (a box when all four are
+ * finite), or a ringed cross where both coordinates are fixed. */
+static void draw_target(const figure *f, range wx, range wy, double x0, double x1, double y0, double y1)
+{
+    double lon[2] = {f->o.target_lon[0] * DEG, f->o.target_lon[1] * DEG};
+    double lat[2] = {f->o.target_lat[0] * DEG, f->o.target_lat[1] * DEG};
+    double xs[2] = {fmax(lon[0], wx.lo), fmin(lon[1], wx.hi)},
+           ys[2] = {fmax(lat[0], wy.lo), fmin(lat[1], wy.hi)};
+    plcol0(C_FG);
+    plwidth(LIMIT_WIDTH);
+    if (lon[0] == lon[1] && lat[0] == lat[1] && isfinite(lon[0]) && isfinite(lat[0])) {
+        double rx = 12.0 / f->o.width * (wx.hi - wx.lo) / (x1 - x0),
+               ry = 12.0 / f->o.height * (wy.hi - wy.lo) / (y1 - y0);
+        PLFLT hx[2] = {lon[0] - rx, lon[0] + rx}, hy[2] = {lat[0], lat[0]};
+        PLFLT vx[2] = {lon[0], lon[0]}, vy[2] = {lat[0] - ry, lat[0] + ry};
+        plline(2, hx, hy), plline(2, vx, vy);
+        end_marker(f, lon[0], lat[0], wx, wy, x0, x1, y0, y1);
+        return;
+    }
+    pllsty(2);
+    for (int k = 0; k < 2; k++) {
+        if (isfinite(lon[k]) && (k == 0 || lon[1] != lon[0])) {
+            PLFLT x[2] = {lon[k], lon[k]}, y[2] = {ys[0], ys[1]};
+            plline(2, x, y);
+        }
+        if (isfinite(lat[k]) && (k == 0 || lat[1] != lat[0])) {
+            PLFLT x[2] = {xs[0], xs[1]}, y[2] = {lat[k], lat[k]};
+            plline(2, x, y);
+        }
+    }
+    pllsty(1);
+}
+
+/* 1 when v is finite and within two spans (plus 1 unit) of range r. */
+static int near_data(double v, range r)
+{
+    double m = 2.0 * (r.hi - r.lo) + 1.0;
+    return isfinite(v) && v >= r.lo - m && v <= r.hi + m;
+}
+
 static void draw_ground_track(figure *f)
 {
     int paper = 0;
@@ -640,19 +943,30 @@ static void draw_ground_track(figure *f)
                0,
                INFINITY,
                0.03};
+    int target = !paper && has_target(f); /* paper mode's phi is no latitude */
     legend_series(f);
+    int point = f->o.target_lon[0] == f->o.target_lon[1] && f->o.target_lat[0] == f->o.target_lat[1];
+    if (target && point) legend_add_symbol(f, "target (final position)", C_FG, "⊕");
+    if (target && !point) legend_add(f, "target (final position)", C_FG, 2, LIMIT_WIDTH);
     layout(f);
     page_title(f);
-    draw_panel(f, &p, AREA_X0, f->x1, AREA_Y0, AREA_Y1);
-    /* the window draw_panel chose, for the end markers */
-    range wx, wy;
-    panel_window(f, &p, &wx, &wy);
+    /* the data's window, widened to the target's finite bounds that lie
+     * within two spans of the data (a far one stays off the figure, clipped) */
+    range rx = data_range(f, v_lon), ry = data_range(f, v_lat), dx = rx, dy = ry;
+    for (int k = 0; target && k < 2; k++) {
+        double lon = f->o.target_lon[k] * DEG, lat = f->o.target_lat[k] * DEG;
+        if (near_data(lon, dx)) rx.lo = fmin(rx.lo, lon), rx.hi = fmax(rx.hi, lon);
+        if (near_data(lat, dy)) ry.lo = fmin(ry.lo, lat), ry.hi = fmax(ry.hi, lat);
+    }
+    range wx = padded(rx, p.xpad, 0), wy = padded(ry, 0.06, 0);
+    draw_panel_in(f, &p, AREA_X0, f->x1, f->y0, AREA_Y1, wx, wy);
+    if (target) draw_target(f, wx, wy, AREA_X0, f->x1, f->y0, AREA_Y1);
     plwidth(SERIES_WIDTH);
     for (int i = 0; i < f->n; i++) { /* a circle at each end: tracks that overlap still show where they end */
         const hgv_sample *end = &f->s[i].traj->s[f->s[i].traj->n - 1];
         double x = v_lon(&f->s[i], end), y = v_lat(&f->s[i], end);
         plcol0(series_colour(i));
-        if (isfinite(x) && isfinite(y)) end_marker(f, x, y, wx, wy, AREA_X0, f->x1, AREA_Y0, AREA_Y1);
+        if (isfinite(x) && isfinite(y)) end_marker(f, x, y, wx, wy, AREA_X0, f->x1, f->y0, AREA_Y1);
     }
     legend_draw(f);
 }
@@ -818,6 +1132,22 @@ static hgv_status check_args(const char *path, const hgv_plot_series *s, int n, 
     return HGV_OK;
 }
 
+/* Room for n legend entries: 0, or -1 when memory runs out (figure_free frees it). */
+static int legend_alloc(figure *f, int n)
+{
+    size_t nl = (size_t)n + 1;
+    /* PLINT: option, colour, style, text colour, symbol colour, symbol count; PLFLT: width, symbol scale */
+    f->leg_opt = hgv_malloc(sizeof(PLINT) * 6 * nl);
+    f->leg_width = hgv_malloc(sizeof(PLFLT) * 2 * nl);
+    f->leg_text = hgv_malloc(sizeof(char *) * 2 * nl);
+    if (!f->leg_opt || !f->leg_width || !f->leg_text) return -1;
+    f->leg_colour = f->leg_opt + nl, f->leg_style = f->leg_opt + 2 * nl, f->leg_tcolour = f->leg_opt + 3 * nl;
+    f->leg_sym_colour = f->leg_opt + 4 * nl, f->leg_sym_number = f->leg_opt + 5 * nl;
+    f->leg_sym_scale = f->leg_width + nl;
+    f->leg_sym = f->leg_text + nl;
+    return 0;
+}
+
 static void figure_free(figure *f)
 {
     hgv_free(f->xs);
@@ -825,6 +1155,7 @@ static void figure_free(figure *f)
     hgv_free(f->leg_opt);
     hgv_free(f->leg_width);
     hgv_free((void *)f->leg_text);
+    f->leg_opt = NULL, f->leg_width = NULL, f->leg_text = NULL;
 }
 
 static hgv_status figure_init(figure *f, const hgv_plot_series *s, int n, const hgv_plot_options *o,
@@ -837,22 +1168,15 @@ static hgv_status figure_init(figure *f, const hgv_plot_series *s, int n, const 
         f->o = *o;
     else
         hgv_plot_options_default(&f->o);
-    f->ncap = CORRIDOR_POINTS;
+    f->ncap = (2 * HGV_NP + 1) * CORRIDOR_POINTS; /* the corridor: data, lines and labels to avoid */
     for (int i = 0; i < n; i++)
         if (s[i].traj->n > f->ncap) f->ncap = s[i].traj->n;
-    size_t nl = (size_t)n + 2;
     f->xs = hgv_malloc(sizeof(PLFLT) * (size_t)f->ncap);
     f->ys = hgv_malloc(sizeof(PLFLT) * (size_t)f->ncap);
-    f->leg_opt = hgv_malloc(sizeof(PLINT) * 4 * nl); /* opt, colour, style, text colour */
-    f->leg_width = hgv_malloc(sizeof(PLFLT) * nl);
-    f->leg_text = hgv_malloc(sizeof(char *) * nl);
-    if (!f->xs || !f->ys || !f->leg_opt || !f->leg_width || !f->leg_text) {
+    if (!f->xs || !f->ys || legend_alloc(f, n + LEGEND_EXTRA)) {
         figure_free(f);
         return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_plot", "no memory for a figure of %d points", f->ncap);
     }
-    f->leg_colour = f->leg_opt + nl;
-    f->leg_style = f->leg_opt + 2 * nl;
-    f->leg_tcolour = f->leg_opt + 3 * nl;
     return HGV_OK;
 }
 
@@ -895,7 +1219,8 @@ hgv_status hgv_plot_ground_track(const char *path, const hgv_plot_series *s, int
 const hgv_plot_figure *hgv_plot_figures(void)
 {
     static const hgv_plot_figure table[] = {
-        {"corridor", "altitude against speed, with the heat-flux and dynamic-pressure limit lines",
+        {"corridor",
+         "altitude against speed, with the heat-flux, dynamic-pressure and load-factor limit lines",
          hgv_plot_corridor},
         {"states", "altitude, speed, flight-path angle and controls against time", hgv_plot_states},
         {"path", "heat flux, dynamic pressure and load factor against time, with their limits",
@@ -961,15 +1286,9 @@ hgv_status hgv_plot_page_render(const char *path, const hgv_plot_options *o, int
         pg.f.o = *o;
     else
         hgv_plot_options_default(&pg.f.o);
-    size_t nl = (size_t)nlegend + 1;
-    pg.f.leg_opt = hgv_malloc(sizeof(PLINT) * 4 * nl);
-    pg.f.leg_width = hgv_malloc(sizeof(PLFLT) * nl);
-    pg.f.leg_text = hgv_malloc(sizeof(char *) * nl);
-    if (!pg.f.leg_opt || !pg.f.leg_width || !pg.f.leg_text)
+    if (legend_alloc(&pg.f, nlegend))
         st = hgv_error_set(err, HGV_ERR_NOMEM, "hgv_plot", "no memory for a legend of %d entries", nlegend);
     if (st == HGV_OK) {
-        pg.f.leg_colour = pg.f.leg_opt + nl, pg.f.leg_style = pg.f.leg_opt + 2 * nl;
-        pg.f.leg_tcolour = pg.f.leg_opt + 3 * nl;
         pg.draw = draw, pg.ctx = ctx;
         current_page = &pg;
         st = render(path, &pg.f, draw_page, err);
@@ -991,7 +1310,7 @@ void hgv_plot_page_layout(hgv_plot_page *pg, double *x0, double *x1, double *y0,
 {
     layout(&pg->f);
     page_title(&pg->f);
-    *x0 = AREA_X0, *x1 = pg->f.x1, *y0 = AREA_Y0, *y1 = AREA_Y1;
+    *x0 = AREA_X0, *x1 = pg->f.x1, *y0 = pg->f.y0, *y1 = AREA_Y1;
 }
 
 void hgv_plot_page_axes(double x0, double x1, double y0, double y1, double xlo, double xhi, double ylo,
@@ -1016,4 +1335,72 @@ void hgv_plot_page_curve(int series, int n, const double *x, const double *y, in
 void hgv_plot_page_finish(hgv_plot_page *pg)
 {
     legend_draw(&pg->f);
+    notes_draw(&pg->f);
+}
+
+void hgv_plot_page_note(hgv_plot_page *pg, const char *text)
+{
+    if (pg->f.nnotes < MAX_NOTES) pg->f.notes[pg->f.nnotes++] = text;
+}
+
+void hgv_plot_page_legend_symbol(hgv_plot_page *pg, const char *text, int series, const char *symbol)
+{
+    legend_add_symbol(&pg->f, text, series < 0 ? C_FG : series_colour(series), symbol);
+}
+
+void hgv_plot_page_legend_dashed(hgv_plot_page *pg, const char *text, int series)
+{
+    legend_add(&pg->f, text, series_colour(series), 2, SERIES_WIDTH);
+}
+
+void hgv_plot_page_lines(int series, int dash, double width, int n, const double *x, const double *y)
+{
+    plcol0(series < 0 ? C_FG : series_colour(series));
+    pllsty(dash >= 1 && dash <= 8 ? dash : series_style(series));
+    plwidth(SERIES_WIDTH * width);
+    draw_runs(n, x, y);
+    pllsty(1);
+    plwidth(SERIES_WIDTH);
+}
+
+void hgv_plot_page_marks(int series, int n, const double *x, const double *y, char shape)
+{
+    PLFLT wx0, wx1, wy0, wy1, vx0, vx1, vy0, vy1, px0, px1, py0, py1;
+    plgvpw(&wx0, &wx1, &wy0, &wy1);
+    plgvpd(&vx0, &vx1, &vy0, &vy1);
+    plgspa(&px0, &px1, &py0, &py1);
+    /* MARK_MM in window units along each axis */
+    double rx = MARK_MM * (wx1 - wx0) / ((vx1 - vx0) * (px1 - px0)),
+           ry = MARK_MM * (wy1 - wy0) / ((vy1 - vy0) * (py1 - py0));
+    plcol0(series < 0 ? C_FG : series_colour(series));
+    plwidth(SERIES_WIDTH);
+    pllsty(1);
+    for (int k = 0; k < n; k++) {
+        if (!(isfinite(x[k]) && isfinite(y[k]))) continue;
+        enum { N = 25 };
+        PLFLT cx[N], cy[N];
+        if (shape == 'x') {
+            PLFLT ax[2] = {x[k] - rx, x[k] + rx}, ay[2] = {y[k] - ry, y[k] + ry},
+                  by[2] = {y[k] + ry, y[k] - ry};
+            plline(2, ax, ay), plline(2, ax, by);
+            continue;
+        }
+        int m = shape == 's' ? 5 : N;
+        for (int j = 0; j < m; j++) {
+            double a = shape == 's' ? M_PI / 4 + 2.0 * M_PI * j / 4 : 2.0 * M_PI * j / (N - 1);
+            cx[j] = x[k] + (shape == 's' ? M_SQRT2 : 1.0) * rx * cos(a);
+            cy[j] = y[k] + (shape == 's' ? M_SQRT2 : 1.0) * ry * sin(a);
+        }
+        if (shape == '*')
+            plfill(m, cx, cy);
+        else
+            plline(m, cx, cy);
+    }
+}
+
+void hgv_plot_span_window(double lo, double hi, double *wlo, double *whi)
+{
+    if (!(lo <= hi)) lo = 0.0, hi = 1.0; /* nothing to show */
+    double pad = fmax(fmax(SPAN_PAD * (hi - lo), SPAN_MIN_REL * fmax(fabs(lo), fabs(hi))), SPAN_MIN_ABS);
+    *wlo = lo - pad, *whi = hi + pad;
 }

@@ -26,7 +26,8 @@ typedef struct {
     int ncurves, len;   /* rows drawn, points per row (the last axis) */
     double *x, *y, *y2; /* scratch: len points, 3 len for the active spans */
     char labels[MAX_CURVES][96];
-    char xlabel[160];
+    char active_labels[MAX_CURVES * HGV_NP][140];
+    char xlabel[160], note[2][160];
     double ounit; /* objective display unit: 1e3 for metres (km), else 1 */
     int what;     /* 0 objective, 1 slopes, 2 active spans */
 } sweep_fig;
@@ -69,6 +70,19 @@ static void row_values(sweep_fig *f, int r)
     }
 }
 
+/* A footnote (under the panel, never over data) counting the points
+ * without a solution. */
+static void failed_note(hgv_plot_page *pg, sweep_fig *f, int drawn)
+{
+    int failed = 0;
+    for (int i = 0; i < f->s->npoints; i++)
+        failed += !converged(&f->recs[i]);
+    if (!failed) return;
+    snprintf(f->note[0], sizeof f->note[0], "%s%d point%s without a solution%s (table.csv says why)",
+             drawn ? "x: " : "", failed, failed == 1 ? "" : "s", drawn ? "" : ": not drawn");
+    hgv_plot_page_note(pg, f->note[0]);
+}
+
 static void draw_sweep_values(hgv_plot_page *pg, sweep_fig *f, const char *ylabel)
 {
     double lo = INFINITY, hi = -INFINITY, xlo = INFINITY, xhi = -INFINITY, x0, x1, y0, y1;
@@ -85,6 +99,7 @@ static void draw_sweep_values(hgv_plot_page *pg, sweep_fig *f, const char *ylabe
         }
     }
     if (lo > hi) lo = 0.0, hi = 1.0;
+    failed_note(pg, f, 0);
     hgv_plot_page_layout(pg, &x0, &x1, &y0, &y1);
     hgv_plot_page_axes(x0, x1, y0, y1, xlo, xhi, lo, hi, 0, f->xlabel, ylabel);
     for (int r = 0; r < f->ncurves; r++) {
@@ -92,52 +107,77 @@ static void draw_sweep_values(hgv_plot_page *pg, sweep_fig *f, const char *ylabe
         hgv_plot_page_curve(f->what == 1 ? 2 * r : r, f->len, f->x, f->y, 1);
         if (f->what == 1) hgv_plot_page_curve(2 * r + 1, f->len, f->x, f->y2, 1);
     }
-    int failed = 0;
-    for (int i = 0; i < f->s->npoints; i++)
-        failed += !converged(&f->recs[i]);
-    if (failed) {
-        char note[96];
-        snprintf(note, sizeof note, "%d point%s without a solution (not drawn; see table.csv)", failed,
-                 failed == 1 ? "" : "s");
-        plcol0(1);
-        plmtex("b", -1.5, 0.03, 0.0, note);
-    }
     hgv_plot_page_finish(pg);
 }
 
-/* Active spans: for each constrained quantity a vertical bar from the first
- * to the last active point at each value (a dot when active at one point). */
+/* Active spans: one row per point at its value of the last key (the y
+ * axis), a horizontal bar along the time axis from the first to the last
+ * collocation point where each quantity is active (a dot when at one), the
+ * quantities and the rows of a grid side by side within the row; the time
+ * window from the spans themselves (hgv_plot_span_window), so that spans a
+ * second long stay readable. */
 static void draw_active(hgv_plot_page *pg, sweep_fig *f)
 {
     static const char *const name[HGV_NP] = {"heat flux", "dynamic pressure", "load factor"};
-    double lo = INFINITY, hi = -INFINITY, xlo = INFINITY, xhi = -INFINITY, x0, x1, y0, y1;
-    int any[HGV_NP] = {0, 0, 0}, n = f->s->npoints;
-    for (int i = 0; i < n; i++) {
-        double x = xval(f, i);
-        xlo = fmin(xlo, x), xhi = fmax(xhi, x);
-        for (int q = 0; q < HGV_NP; q++)
-            if (converged(&f->recs[i]) && f->recs[i].c[q].active_points > 0) {
-                any[q] = 1;
-                lo = fmin(lo, f->recs[i].c[q].active_start), hi = fmax(hi, f->recs[i].c[q].active_end);
+    double lo = INFINITY, hi = -INFINITY, ylo = INFINITY, yhi = -INFINITY, x0, x1, y0, y1, tlo, thi;
+    int slot[MAX_CURVES][HGV_NP], nslots = 0, n = f->ncurves * f->len;
+    for (int r = 0; r < f->ncurves; r++)
+        for (int q = 0; q < HGV_NP; q++) {
+            slot[r][q] = -1;
+            for (int k = 0; k < f->len; k++) {
+                const hgv_study_record *rec = &f->recs[r * f->len + k];
+                if (!converged(rec) || rec->c[q].active_points == 0) continue;
+                lo = fmin(lo, rec->c[q].active_start), hi = fmax(hi, rec->c[q].active_end);
+                if (slot[r][q] < 0) slot[r][q] = nslots++;
             }
-    }
-    for (int q = 0; q < HGV_NP; q++)
-        if (any[q]) hgv_plot_page_legend(pg, name[q], q);
-    if (lo > hi) lo = 0.0, hi = 1.0; /* nothing active: empty axes */
-    hgv_plot_page_layout(pg, &x0, &x1, &y0, &y1);
-    hgv_plot_page_axes(x0, x1, y0, y1, xlo, xhi, lo, hi, 0, f->xlabel, "active from - to, time [s]");
-    for (int q = 0; q < HGV_NP; q++) {
-        if (!any[q]) continue;
-        int k = 0;
-        for (int i = 0; i < n; i++) {
-            const hgv_study_record *r = &f->recs[i];
-            if (!converged(r) || r->c[q].active_points == 0) continue;
-            f->x[k] = f->x[k + 1] = xval(f, i), f->x[k + 2] = NAN;
-            f->y[k] = r->c[q].active_start, f->y[k + 1] = r->c[q].active_end, f->y[k + 2] = NAN;
-            k += 3;
+            if (slot[r][q] < 0) continue;
+            char *t = f->active_labels[slot[r][q]];
+            if (f->ncurves > 1)
+                snprintf(t, sizeof f->active_labels[0], "%s, %s", name[q], f->labels[r]);
+            else
+                snprintf(t, sizeof f->active_labels[0], "%s", name[q]);
+            hgv_plot_page_legend(pg, t, f->ncurves > 1 ? r * HGV_NP + q : q);
         }
-        hgv_plot_page_curve(q, k, f->x, f->y, 1);
-    }
+    for (int i = 0; i < n; i++)
+        ylo = fmin(ylo, xval(f, i)), yhi = fmax(yhi, xval(f, i));
+    int failed = 0;
+    for (int i = 0; i < n; i++)
+        failed += !converged(&f->recs[i]);
+    if (failed) hgv_plot_page_legend_symbol(pg, "no solution", -1, "×");
+    hgv_plot_span_window(lo, hi, &tlo, &thi);
+    double step = f->len > 1 ? fabs(xval(f, 1) - xval(f, 0)) : fmax(fabs(ylo), 1.0) * 0.1;
+    double band = 0.7 * step / (nslots > 0 ? nslots : 1); /* the rows' share of the step between values */
+    snprintf(
+        f->note[1], sizeof f->note[1],
+        "bars: from the first to the last collocation point where the limit is active; a dot: at one point%s",
+        nslots ? "" : " (none is active anywhere)");
+    hgv_plot_page_note(pg, f->note[1]);
+    failed_note(pg, f, 1);
+    hgv_plot_page_layout(pg, &x0, &x1, &y0, &y1);
+    hgv_plot_page_axes(x0, x1, y0, y1, tlo, thi, ylo - 0.5 * step, yhi + 0.5 * step, 0,
+                       "active from - to: time [s]", f->xlabel);
+    for (int r = 0; r < f->ncurves; r++)
+        for (int q = 0; q < HGV_NP; q++) {
+            if (slot[r][q] < 0) continue;
+            int series = f->ncurves > 1 ? r * HGV_NP + q : q, dots = 0;
+            double off = (slot[r][q] - 0.5 * (nslots - 1)) * band;
+            for (int k = 0; k < f->len; k++) {
+                int i = r * f->len + k;
+                const hgv_study_record *rec = &f->recs[i];
+                if (!converged(rec) || rec->c[q].active_points == 0) continue;
+                double t[2] = {rec->c[q].active_start, rec->c[q].active_end},
+                       y[2] = {xval(f, i) + off, xval(f, i) + off};
+                if (t[1] - t[0] > 2e-3 * (thi - tlo))
+                    hgv_plot_page_lines(series, 1, 2.5, 2, t, y);
+                else
+                    f->x[dots] = t[0], f->y[dots++] = y[0];
+            }
+            hgv_plot_page_marks(series, dots, f->x, f->y, '*');
+        }
+    int k = 0;
+    for (int i = 0; i < n; i++)
+        if (!converged(&f->recs[i])) f->x[k] = tlo + 0.02 * (thi - tlo), f->y[k++] = xval(f, i);
+    hgv_plot_page_marks(-1, k, f->x, f->y, 'x');
     hgv_plot_page_finish(pg);
 }
 
@@ -207,7 +247,7 @@ static hgv_status sweep_plots(const hgv_study *s, const hgv_study_record *recs, 
         o.title = title;
         f.what = w;
         snprintf(path, sizeof path, "%s/%s.%s", out, names[w], ext);
-        st = hgv_plot_page_render(path, &o, 2 * MAX_CURVES + HGV_NP, draw_sweep, &f, err);
+        st = hgv_plot_page_render(path, &o, (HGV_NP + 2) * MAX_CURVES + 1, draw_sweep, &f, err);
     }
     hgv_free(sl), hgv_free(f.x), hgv_free(f.y), hgv_free(f.y2);
     return st;
@@ -216,10 +256,10 @@ static hgv_status sweep_plots(const hgv_study *s, const hgv_study_record *recs, 
 /* ---- footprints ----------------------------------------------------------------------------- */
 
 typedef struct {
-    const double *xy; /* closed polygon [m] */
-    int n, nsolved;   /* vertices; the first nsolved are solved points, the rest their mirror image */
-    double *x, *y;    /* scratch [km] */
-    int mirrored;
+    const hgv_study_record *recs;
+    hgv_footprint_shape sh;
+    double *x, *y; /* scratch [km] */
+    char note[2][200];
 } footprint_fig;
 
 /* Widen [xlo, xhi] or [ylo, yhi] so that a km is as long on both axes of a
@@ -236,17 +276,63 @@ static void equal_aspect(double w, double h, double *xlo, double *xhi, double *y
     }
 }
 
+/* The polygon edge by edge: the solved points' edges in series 0, those
+ * touching a mirror image in series 1, each dashed where it spans a point
+ * without a solution or left out; a dot at each solved vertex. */
+static void draw_edges(footprint_fig *f)
+{
+    const hgv_footprint_shape *sh = &f->sh;
+    for (int k = 0; k + 1 < sh->n; k++) {
+        double x[2] = {sh->xy[2 * k] / 1e3, sh->xy[2 * k + 2] / 1e3},
+               y[2] = {sh->xy[2 * k + 1] / 1e3, sh->xy[2 * k + 3] / 1e3};
+        int mirror = sh->source[k] < 0 || sh->source[k + 1] < 0;
+        hgv_plot_page_lines(mirror, sh->gap[k] ? 2 : 1, 1.0, 2, x, y);
+    }
+    int m = 0;
+    for (int k = 0; k + 1 < sh->n; k++)
+        if (sh->source[k] >= 0) f->x[m] = sh->xy[2 * k] / 1e3, f->y[m++] = sh->xy[2 * k + 1] / 1e3;
+    hgv_plot_page_marks(0, m, f->x, f->y, '*');
+}
+
 static void draw_footprint(hgv_plot_page *pg, void *ctx)
 {
     footprint_fig *f = ctx;
-    double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY, x0, x1, y0, y1;
-    for (int k = 0; k < f->n; k++)
-        f->x[k] = f->xy[2 * k] / 1e3, f->y[k] = f->xy[2 * k + 1] / 1e3;
-    extend(f->x, f->n, &xlo, &xhi);
-    extend(f->y, f->n, &ylo, &yhi);
-    xlo = fmin(xlo, 0.0), ylo = fmin(ylo, 0.0), yhi = fmax(yhi, 0.0); /* show the start */
-    hgv_plot_page_legend(pg, "boundary of the reachable end points", 0);
-    if (f->mirrored) hgv_plot_page_legend(pg, "its mirror image (symmetric problem)", 1);
+    const hgv_footprint_shape *sh = &f->sh;
+    double xlo = 0.0, xhi = 0.0, ylo = 0.0, yhi = 0.0, x0, x1, y0, y1; /* the start shows */
+    int gaps = 0, left = 0;
+    for (int k = 0; k < sh->n; k++) {
+        xlo = fmin(xlo, sh->xy[2 * k] / 1e3), xhi = fmax(xhi, sh->xy[2 * k] / 1e3);
+        ylo = fmin(ylo, sh->xy[2 * k + 1] / 1e3), yhi = fmax(yhi, sh->xy[2 * k + 1] / 1e3);
+        gaps |= k + 1 < sh->n && sh->gap[k];
+    }
+    for (int i = 0; i < sh->npoints; i++)
+        if (sh->role[i] != HGV_FOOTPRINT_VERTEX && sh->role[i] != HGV_FOOTPRINT_FAILED) {
+            left++;
+            xlo = fmin(xlo, f->recs[i].downrange / 1e3), xhi = fmax(xhi, f->recs[i].downrange / 1e3);
+            ylo = fmin(ylo, f->recs[i].crossrange / 1e3), yhi = fmax(yhi, f->recs[i].crossrange / 1e3);
+        }
+    hgv_plot_page_legend(pg, sh->slices ? "boundary (slices)" : "boundary", 0);
+    if (sh->mirrored) hgv_plot_page_legend(pg, "mirror image", 1);
+    if (gaps) hgv_plot_page_legend_dashed(pg, "open edge", 0);
+    if (sh->nmarks) hgv_plot_page_legend_symbol(pg, "no solution", -1, "○");
+    if (left) hgv_plot_page_legend_symbol(pg, "left out", -1, "□");
+    hgv_plot_page_legend_symbol(pg, "start", -1, "×");
+    snprintf(f->note[0], sizeof f->note[0], "%s",
+             !sh->slices ? "support points: the polygon is inscribed in the convex hull of the reachable set "
+                           "(a non-convex stretch is not seen)"
+             : sh->mirrored
+                 ? "slices: the largest cross-range at each fixed downrange, mirrored; the ends: "
+                   "directions 0 and 180 deg"
+                 : "slices: the largest and smallest cross-range at each fixed downrange; the ends: "
+                   "directions 0 and 180 deg");
+    hgv_plot_page_note(pg, f->note[0]);
+    if (sh->nfailed || left) {
+        snprintf(f->note[1], sizeof f->note[1],
+                 "%d point%s without a solution, %d left out (another end point beats it); dashed: the "
+                 "boundary there is a guess (table.csv)",
+                 sh->nfailed, sh->nfailed == 1 ? "" : "s", left);
+        hgv_plot_page_note(pg, f->note[1]);
+    }
     hgv_plot_page_layout(pg, &x0, &x1, &y0, &y1);
     PLFLT mx0, mx1, my0, my1;
     plgspa(&mx0, &mx1, &my0, &my1); /* [mm] */
@@ -255,13 +341,17 @@ static void draw_footprint(hgv_plot_page *pg, void *ctx)
     xlo -= dx, xhi += dx, ylo -= dy, yhi += dy;
     equal_aspect((x1 - x0) * (mx1 - mx0), (y1 - y0) * (my1 - my0), &xlo, &xhi, &ylo, &yhi);
     hgv_plot_page_axes(x0, x1, y0, y1, xlo, xhi, ylo, yhi, 0, "downrange [km]", "cross-range [km]");
-    int up = f->mirrored ? f->nsolved : f->n;
-    hgv_plot_page_curve(0, up, f->x, f->y, 1);
-    if (f->mirrored) hgv_plot_page_curve(1, f->n - up + 1, f->x + up - 1, f->y + up - 1, 0);
-    PLFLT sx = 0.0, sy = 0.0;
-    plcol0(1);
-    plpoin(1, &sx, &sy, 5); /* the start */
-    plmtex("b", -1.5, 0.03, 0.0, "x: start");
+    draw_edges(f);
+    for (int k = 0; k < sh->nmarks; k++)
+        f->x[k] = sh->marks[2 * k] / 1e3, f->y[k] = sh->marks[2 * k + 1] / 1e3;
+    hgv_plot_page_marks(-1, sh->nmarks, f->x, f->y, 'o');
+    int m = 0;
+    for (int i = 0; i < sh->npoints; i++)
+        if (sh->role[i] != HGV_FOOTPRINT_VERTEX && sh->role[i] != HGV_FOOTPRINT_FAILED)
+            f->x[m] = f->recs[i].downrange / 1e3, f->y[m++] = f->recs[i].crossrange / 1e3;
+    hgv_plot_page_marks(-1, m, f->x, f->y, 's');
+    double zero = 0.0;
+    hgv_plot_page_marks(-1, 1, &zero, &zero, 'x'); /* the start */
     hgv_plot_page_finish(pg);
 }
 
@@ -269,17 +359,13 @@ static hgv_status footprint_plot(const hgv_study *s, const hgv_study_record *rec
                                  const char *ext, hgv_error *err)
 {
     footprint_fig f;
-    int sym;
-    double *xy;
-    hgv_status st = hgv_footprint_polygon(s, recs, &xy, &f.n, &sym, err);
+    memset(&f, 0, sizeof f);
+    f.recs = recs;
+    hgv_status st = hgv_footprint_shape_of(s, recs, &f.sh, err);
     if (st) return st;
-    f.xy = xy;
-    f.mirrored = sym;
-    f.nsolved = 0;
-    for (int i = 0; i < s->npoints; i++)
-        f.nsolved += converged(&recs[i]) && isfinite(recs[i].crossrange);
-    f.x = hgv_malloc(sizeof(double) * (size_t)(f.n + 1));
-    f.y = hgv_malloc(sizeof(double) * (size_t)(f.n + 1));
+    size_t cap = 2 * (size_t)s->npoints + 2;
+    f.x = hgv_malloc(sizeof(double) * cap);
+    f.y = hgv_malloc(sizeof(double) * cap);
     char path[1100], title[300];
     hgv_plot_options o;
     hgv_plot_options_default(&o);
@@ -290,10 +376,10 @@ static hgv_status footprint_plot(const hgv_study *s, const hgv_study_record *rec
     snprintf(path, sizeof path, "%s/footprint.%s", out, ext);
     if (!f.x || !f.y)
         st = hgv_error_set(err, HGV_ERR_NOMEM, "hgv_study_plot", "no memory");
-    else if (f.n >= 2)
-        st = hgv_plot_page_render(path, &o, 1, draw_footprint, &f, err);
+    else if (f.sh.n >= 2 || f.sh.nmarks > 0)
+        st = hgv_plot_page_render(path, &o, 6, draw_footprint, &f, err);
     hgv_free(f.x), hgv_free(f.y);
-    hgv_footprint_polygon_free(&xy);
+    hgv_footprint_shape_free(&f.sh);
     return st;
 }
 
@@ -349,8 +435,7 @@ static hgv_status compare_plots(const hgv_study *s, const hgv_study_record *recs
     hgv_plot_options o;
     hgv_plot_options_default(&o);
     if (st == HGV_OK) {
-        memcpy(o.limit, p->limit, sizeof o.limit);
-        o.model = &p->model;
+        hgv_plot_options_problem(&o, p);
     }
     char title[200];
     snprintf(title, sizeof title, "%s: heuristic laws and the optimum", p ? p->name : "");

@@ -88,6 +88,7 @@ static uint64_t point_settings_hash(const hgv_study *s, int i)
     h = fnv_str(h, hgv_study_action_name(pt->action));
     h = fnv_num(h, pt->direction);
     h = fnv_str(h, pt->law);
+    if (pt->action == HGV_STUDY_SLICE) h = fnv_num(h, pt->downrange); /* only here: older hashes stand */
     for (int k = 0; k < pt->noverrides; k++)
         h = fnv_num(fnv_str(h, pt->ov[k].key), pt->ov[k].value);
     return h;
@@ -130,13 +131,16 @@ void hgv_study_hash(const hgv_study *s, char out[HGV_STUDY_HASH_LEN])
 
 const char *hgv_study_action_name(hgv_study_action a)
 {
-    return a == HGV_STUDY_DIRECTION ? "direction" : a == HGV_STUDY_FLY ? "fly" : "solve";
+    return a == HGV_STUDY_DIRECTION ? "direction"
+           : a == HGV_STUDY_FLY     ? "fly"
+           : a == HGV_STUDY_SLICE   ? "slice"
+                                    : "solve";
 }
 
 int hgv_study_action_parse(const char *name, hgv_study_action *a)
 {
-    const hgv_study_action all[] = {HGV_STUDY_SOLVE, HGV_STUDY_DIRECTION, HGV_STUDY_FLY};
-    for (int i = 0; i < 3; i++)
+    const hgv_study_action all[] = {HGV_STUDY_SOLVE, HGV_STUDY_DIRECTION, HGV_STUDY_FLY, HGV_STUDY_SLICE};
+    for (int i = 0; i < 4; i++)
         if (name && !strcmp(name, hgv_study_action_name(all[i]))) {
             *a = all[i];
             return 0;
@@ -289,7 +293,9 @@ static json_t *point_json(const hgv_study *s, int i)
     json_t *o =
         json_pack("{s:i, s:s, s:s, s:b, s:s}", "index", i, "hash", h, "action",
                   hgv_study_action_name(pt->action), "chain_start", pt->chain_start, "label", pt->label);
-    if (pt->action == HGV_STUDY_DIRECTION) json_object_set_new(o, "direction_rad", json_real(pt->direction));
+    if (pt->action == HGV_STUDY_DIRECTION || pt->action == HGV_STUDY_SLICE)
+        json_object_set_new(o, "direction_rad", json_real(pt->direction));
+    if (pt->action == HGV_STUDY_SLICE) json_object_set_new(o, "downrange_m", json_real(pt->downrange));
     if (pt->action == HGV_STUDY_FLY) json_object_set_new(o, "law", json_string(pt->law));
     json_object_set_new(o, "overrides", ov);
     return o;
@@ -327,8 +333,9 @@ static hgv_status point_from_json(json_t *o, hgv_study_point *pt, hgv_error *err
     const char *action = NULL, *label = "", *law = "";
     int chain = 0;
     json_t *ov = NULL;
-    if (json_unpack(o, "{s:s, s:b, s?s, s?s, s?F, s:o}", "action", &action, "chain_start", &chain, "label",
-                    &label, "law", &law, "direction_rad", &pt->direction, "overrides", &ov) ||
+    if (json_unpack(o, "{s:s, s:b, s?s, s?s, s?F, s?F, s:o}", "action", &action, "chain_start", &chain,
+                    "label", &label, "law", &law, "direction_rad", &pt->direction, "downrange_m",
+                    &pt->downrange, "overrides", &ov) ||
         hgv_study_action_parse(action, &pt->action) || !json_is_object(ov))
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_study_load", "a point of the manifest is malformed");
     pt->chain_start = chain;

@@ -145,10 +145,12 @@ static hgv_status solve_point(const hgv_study *s, const hgv_study_point *pt, hgv
     o.recheck = s->recheck;
     o.warm = warm;
     o.warm_multipliers = s->warm_multipliers;
-    if (pt->action == HGV_STUDY_DIRECTION) {
+    if (pt->action == HGV_STUDY_DIRECTION || pt->action == HGV_STUDY_SLICE) {
         q->objective = HGV_OBJ_MAX_DOWNRANGE; /* range scales; the weights replace it (entry.h) */
         o.has_direction = 1;
         o.direction = pt->direction;
+        o.has_downrange = pt->action == HGV_STUDY_SLICE;
+        o.downrange = pt->downrange;
     }
     hgv_error err;
     hgv_error_clear(&err);
