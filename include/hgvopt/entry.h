@@ -66,7 +66,49 @@ typedef struct {
     double rate_ref[HGV_NU];  /* the rate limit, or the control's range / time scale */
     double rate_weight;       /* L += rate_weight sum (rate_i / rate_ref_i)^2 [objective unit / s] */
     int heat_lagrange;        /* L includes the heat flux (min-heat-load) */
+    /* Path functions after the npath limits (below, "Keep-out zones" and
+     * "Equilibrium glide"): the equilibrium residual at path_equilibrium
+     * (-1: none), zone z at path_zone + z. */
+    int path_equilibrium, path_zone, nzones;
+    double equilibrium_tol;   /* [limits] equilibrium_glide */
+    struct {
+        double centre[3];     /* unit vector of the centre */
+        double cos_radius;    /* cos(radius / R) */
+        double ceiling, band; /* [m]: relaxed from ceiling to ceiling + band (INFINITY: none) */
+    } zone[HGV_MAX_ZONES];
 } hgv_entry;
+
+/* Keep-out zones ([zone NAME]). Zone z is the path constraint
+ *   g = P . Z - cos(rho / R) - 2 (1 - cos(rho / R)) S((h - ceiling) / band) <= 0
+ * at every collocation point: P and Z the unit vectors of the position and
+ * of the centre (sines and cosines of latitude and longitude: smooth
+ * everywhere, also at zero distance, where P . Z = 1), rho the zone's
+ * radius, R the planet's; scaled by 1 - cos(rho / R), so that g is -1 .. 1
+ * between the edge's far side and the centre. S is 0 without a ceiling;
+ * with one, S(t) = 0 for t <= 0, 6t^5 - 15t^4 + 10t^3 for 0 < t < 1, 1 for
+ * t >= 1 (C2): the zone holds in full below the ceiling and vanishes over
+ * a band of HGV_ENTRY_ZONE_BAND above it (g < 0 everywhere once S = 1).
+ * The side a zone is passed on is chosen by the first guess (entry_guess.c,
+ * hgv_entry_guess_track); `pass = auto` is resolved by hgv_entry_solve (below,
+ * "Sides"). */
+#define HGV_ENTRY_ZONE_BAND 1000.0 /* [m] */
+/* The guess's track passes a zone at this multiple of its radius from the
+ * centre (at the least), and bends back to the straight line over
+ * HGV_ENTRY_GUESS_TAPER radii on either side. */
+#define HGV_ENTRY_GUESS_MARGIN 1.25
+#define HGV_ENTRY_GUESS_TAPER 2.0
+
+/* Equilibrium glide: with [limits] equilibrium_glide = TOL the path
+ * constraint -TOL <= ((g - V^2/r) cos gamma - (L/m) cos sigma) / g0 <= TOL
+ * (g, the density and C_L from the model layer; the planet's rotation
+ * terms are not in it): the vertical force balance of a glide whose
+ * flight-path angle stays constant, V dgamma/dt = 0, within TOL g0.
+ * Scaled by TOL. */
+
+/* One zone's residual g above, unscaled, as a jet (x the OCP's states). */
+hgv_jet hgv_entry_zone_eval(const hgv_entry *e, int z, const hgv_jet *x);
+/* The equilibrium residual above [g0], as a jet. */
+hgv_jet hgv_entry_equilibrium_eval(const hgv_entry *e, const hgv_jet *x, const hgv_jet *c);
 
 /* Rate limits. With [vehicle] bank_rate_max or lift_rate_max, or [solve]
  * control_rate_weight > 0, the controls concerned become OCP states
@@ -106,6 +148,22 @@ hgv_status hgv_entry_setup(const hgv_problem *p, hgv_entry_scaling scaling, hgv_
  * p->time_guess clipped to the final-time bounds. */
 hgv_status hgv_entry_guess_straight_line(const hgv_problem *p, const hgv_entry *e, hgv_colloc *c,
                                          hgv_error *err);
+
+/* With keep-out zones, the straight line's ground track is bent around
+ * each zone (entry.h, "Keep-out zones"): the track in down- and cross-range
+ * angles of the initial great circle gets, at each along-track angle, the
+ * cross-track offset that keeps it HGV_ENTRY_GUESS_MARGIN radii from the
+ * zone's centre on its pass side over the zone's along-track extent, faded
+ * out by a cosine over HGV_ENTRY_GUESS_TAPER radii on either side (never
+ * before the start); zones on the same side take the largest offset. The
+ * heading follows the bent track. This is that table: n >= 2 rows at
+ * tau = k / (n - 1), x[n * HGV_NX], u[n * HGV_NU], *tf. */
+hgv_status hgv_entry_guess_track(const hgv_problem *p, const hgv_entry *e, int n, double *tau, double *x,
+                                 double *u, double *tf, hgv_error *err);
+/* The side the guess passes zone z on: its pass, or for auto the side of
+ * the smaller bend (right when the centre lies on or left of the initial
+ * great circle). */
+hgv_zone_pass hgv_entry_guess_side(const hgv_problem *p, int z);
 
 /* Fly law `law` (a name of laws.h) from p->x0 with the 3-DOF simulator at
  * p->sim_step, stopping at the final altitude / speed targets (the finite
@@ -301,6 +359,27 @@ hgv_status hgv_entry_precheck(const hgv_problem *p, hgv_entry_diagnosis *d, hgv_
 /* "precheck", "solve", "mesh", "recheck" or "none". */
 const char *hgv_entry_diag_stage_name(hgv_diag_stage s);
 
+/* Sides (pass = auto). Each side of a zone is its own local optimum,
+ * chosen by the first guess. When zones have pass = auto (at most
+ * HGV_ENTRY_MAX_AUTO of them), hgv_entry_solve solves every combination of
+ * their sides (2^n <= HGV_ENTRY_MAX_SIDES solves, the other zones as given),
+ * each from its own bent guess, and keeps the best: the best objective
+ * among the solves that passed (recheck included), else among those with a
+ * solution, else the first. Every combination is reported (sides[]). A warm
+ * start or a guess file fixes the sides itself: no combinations then. */
+#define HGV_ENTRY_MAX_AUTO 3
+#define HGV_ENTRY_MAX_SIDES 8
+typedef struct {
+    hgv_zone_pass pass[HGV_MAX_ZONES]; /* the sides solved for (left / right) */
+    hgv_zone_pass side[HGV_MAX_ZONES]; /* the sides the solution took (HGV_PASS_AUTO: no solution) */
+    hgv_status status;
+    double objective_value;            /* natural sign and unit; NAN without a solution */
+    double clearance[HGV_MAX_ZONES];   /* re-flown least clearance [m] (collocation points' without a recheck) */
+    int iterations;
+    double time_s;                     /* wall [s] */
+    int chosen;                        /* 1 for the one kept */
+} hgv_entry_side;
+
 /* A solved problem. Physical units; angles in radians. */
 typedef struct {
     hgv_colloc_result r;     /* the NLP solution (owns its arrays), in the OCP's layout (hgv_entry) */
@@ -331,6 +410,19 @@ typedef struct {
                              totals are the solution's iterations and times */
     hgv_entry_diagnosis diagnosis; /* stage HGV_DIAG_NONE when status is HGV_OK */
     char recovery[256]; /* what recovery did (above), "" when nothing */
+    /* Keep-out zones: the pass each was solved with (auto resolved), the
+     * side the solution took (the side of the initial great circle's
+     * cross-track coordinate at the collocation point nearest the centre,
+     * relative to the centre's), and the least clearance over the
+     * collocation points below the ceiling [m] (INFINITY when none is). */
+    int nzones;
+    hgv_zone_pass zone_pass[HGV_MAX_ZONES], zone_side[HGV_MAX_ZONES];
+    double zone_clearance[HGV_MAX_ZONES];
+    double equilibrium_peak; /* largest |equilibrium residual| [g0] over the collocation points (entry.h) */
+    double altitude_swing;   /* largest altitude change between successive interior local extrema over
+                                the collocation points [m]: the phugoid's swing (0 without one) */
+    int nsides; /* combinations solved for pass = auto (above), 0 when none */
+    hgv_entry_side sides[HGV_ENTRY_MAX_SIDES];
 } hgv_entry_solution;
 
 /* 1 for a failure the library diagnosed (not converged, recheck failed,

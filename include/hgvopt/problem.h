@@ -34,6 +34,19 @@ typedef struct {
     int line;                 /* line of the section header, for messages */
 } hgv_case;
 
+/* Keep-out zones ([zone NAME], problems/README.md "Keep-out zones"): a
+ * circle on the ground, forbidden below its ceiling (a cylinder). */
+#define HGV_MAX_ZONES 6 /* path functions: 3 limits + equilibrium glide + 6 zones + relaxation's 1 <= 16 */
+typedef enum { HGV_PASS_AUTO, HGV_PASS_LEFT, HGV_PASS_RIGHT } hgv_zone_pass;
+typedef struct {
+    char name[HGV_NAME_LEN];
+    double latitude, longitude; /* centre [rad] */
+    double radius;              /* on the ground [m], > 0 */
+    double ceiling;             /* [m]: forbidden only below it; INFINITY = no ceiling */
+    hgv_zone_pass pass;         /* side of the initial great circle it is passed on */
+    int line;                   /* line of the section header, for messages */
+} hgv_zone;
+
 /* A scalar bound pair; -INFINITY / INFINITY when free. Fixed: lo == hi. */
 typedef struct {
     double lo, hi;
@@ -70,6 +83,10 @@ typedef struct {
 
     double limit[HGV_NP];         /* [limits] by path quantity (HGV_P_*): heat flux [W/m^2],
                                      dynamic pressure [Pa], load factor [g0]; INFINITY = none */
+    double equilibrium_glide;     /* [limits] tolerance on |m(g - V^2/r) cos gamma - L cos sigma| / (m g0);
+                                     INFINITY = none (entry.h, "Equilibrium glide") */
+    int nzones;                   /* [zone NAME] sections, in file order */
+    hgv_zone zones[HGV_MAX_ZONES];
 
     /* [simulate] */
     hgv_sim_model sim_model;
@@ -159,6 +176,14 @@ int hgv_problem_control_states(const hgv_problem *p, int state_of[HGV_NU]);
  * HGV_ERR_INPUT naming the case's line for an unknown law. */
 hgv_status hgv_problem_fly_case(const hgv_problem *p, int icase, hgv_model *m, hgv_trajectory *tr,
                                 hgv_sim_result *res, hgv_error *err);
+
+/* Zone geometry (value only; the optimiser's constraint is its jet form in
+ * entry.c): the cosine of the central angle between (theta, phi) and the
+ * zone's centre, and the clearance [m] of that point from the zone's edge
+ * along the ground of a sphere of the given radius: the great-circle
+ * distance to the centre minus the zone's radius, negative inside. */
+double hgv_zone_cos_angle(const hgv_zone *z, double theta, double phi);
+double hgv_zone_clearance(double radius, const hgv_zone *z, double theta, double phi);
 
 /* Names of the objective and method, as written in problem files. */
 const char *hgv_objective_name(hgv_objective o);

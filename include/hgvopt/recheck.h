@@ -25,6 +25,10 @@
  * relative error <= recheck_tolerance and every path and rate violation
  * <= recheck_path_tolerance.
  *
+ * Keep-out zones: the recheck fails when the re-flown track goes deeper
+ * into a zone, below its ceiling, than recheck_path_tolerance times the
+ * zone's radius (zone_violation above).
+ *
  * A control the optimiser flies as a state (entry.h, "Rate limits") is
  * re-flown as its initial value plus the integral of its rate's
  * interpolant (hgv_colloc_control_integral): the rate history itself. */
@@ -62,6 +66,15 @@ typedef struct {
     double peak_rate[HGV_NU];                        /* largest |du_i/dt| between re-flown steps */
     double rate_violation;                           /* largest relative excess of a rate over its
                                                         limit ([vehicle] *_rate_max), 0 if none */
+    /* Keep-out zones (entry.h): the least clearance of the re-flown ground
+     * track from each zone's edge [m] (great-circle distance to the centre
+     * minus the radius, negative inside) over the steps below its ceiling
+     * (INFINITY when none is), when, and the largest depth inside a zone
+     * relative to its radius (0 when outside all). */
+    int nzones;
+    double zone_clearance[HGV_MAX_ZONES];
+    double zone_clearance_time[HGV_MAX_ZONES];
+    double zone_violation;
     int passed;                                      /* 1 when both tolerances are met */
 } hgv_recheck;
 

@@ -261,6 +261,32 @@ static void print_recheck(const hgv_problem *p, const hgv_entry_solution *s)
     printf("\n");
 }
 
+static const char *side_word(hgv_zone_pass z)
+{
+    return z == HGV_PASS_LEFT ? "left" : z == HGV_PASS_RIGHT ? "right" : "-";
+}
+
+/* Each zone's side and clearances; with pass = auto every combination solved (entry.h, "Sides"). */
+static void print_zones(const hgv_problem *p, const hgv_entry_solution *s)
+{
+    for (int z = 0; z < s->nzones; z++) {
+        printf("  %-9s  %s (radius %.4g km): passed %s%s, clearance %.3f km", z ? "" : "zones", p->zones[z].name,
+               p->zones[z].radius / 1e3, side_word(s->zone_side[z]),
+               s->zone_side[z] != s->zone_pass[z] ? " (guessed on the other side)" : "", s->zone_clearance[z] / 1e3);
+        if (s->has_recheck) printf(" (re-flown %.3f km)", s->recheck.zone_clearance[z] / 1e3);
+        printf("\n");
+    }
+    for (int k = 0; k < s->nsides; k++) {
+        const hgv_entry_side *sd = &s->sides[k];
+        printf("  %-9s  ", k ? "" : "sides");
+        for (int z = 0, n = 0; z < s->nzones; z++)
+            if (p->zones[z].pass == HGV_PASS_AUTO) printf("%s%s %s", n++ ? ", " : "", p->zones[z].name, side_word(sd->pass[z]));
+        printf(": %s", hgv_status_str(sd->status));
+        if (isfinite(sd->objective_value)) printf(", objective %.6g %s", sd->objective_value, hgv_entry_objective_unit(s->objective));
+        printf(", %d iterations, %.2f s%s\n", sd->iterations, sd->time_s, sd->chosen ? "  <- best" : "");
+    }
+}
+
 /* One line without refinement, else one row per pass (mesh.h). */
 static void print_mesh(const hgv_entry_solution *s)
 {
@@ -329,6 +355,7 @@ static void print_summary(const hgv_problem *p, const hgv_entry_solution *s)
     printf("\n");
     print_mesh(s);
     print_recheck(p, s);
+    print_zones(p, s);
 }
 
 /* ---- main --------------------------------------------------------------------------- */

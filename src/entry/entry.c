@@ -17,6 +17,39 @@
 
 /* ---- callbacks -------------------------------------------------------------- */
 
+hgv_jet hgv_entry_zone_eval(const hgv_entry *e, int z, const hgv_jet *x)
+{
+    const double *Z = e->zone[z].centre, cr = e->zone[z].cos_radius;
+    hgv_jet cf = hgv_jet_cos(x[HGV_X_PHI]);
+    hgv_jet pz = hgv_jet_add(hgv_jet_mul(cf, hgv_jet_add(hgv_jet_scale(hgv_jet_cos(x[HGV_X_THETA]), Z[0]),
+                                                         hgv_jet_scale(hgv_jet_sin(x[HGV_X_THETA]), Z[1]))),
+                             hgv_jet_scale(hgv_jet_sin(x[HGV_X_PHI]), Z[2]));
+    hgv_jet g = hgv_jet_addc(pz, -cr);
+    double ceil = e->zone[z].ceiling;
+    if (!isfinite(ceil)) return g;
+    /* above the ceiling: subtract 2 (1 - cos) S(t), S the C2 smootherstep (entry.h) */
+    hgv_jet t = hgv_jet_scale(hgv_jet_addc(x[HGV_X_H], -ceil), 1.0 / e->zone[z].band);
+    if (t.v <= 0.0) return g;
+    if (t.v >= 1.0) return hgv_jet_addc(g, -2.0 * (1.0 - cr));
+    static const double smoother[6] = {0.0, 0.0, 0.0, 10.0, -15.0, 6.0};
+    return hgv_jet_axpy(g, -2.0 * (1.0 - cr), hgv_jet_poly(t, smoother, 5));
+}
+
+hgv_jet hgv_entry_equilibrium_eval(const hgv_entry *e, const hgv_jet *x, const hgv_jet *c)
+{
+    const hgv_model *m = &e->model;
+    hgv_jet r = hgv_jet_addc(x[HGV_X_H], m->planet.radius), v = x[HGV_X_V];
+    hgv_jet g = hgv_gravity_accel(&m->planet, r);
+    hgv_jet rho = hgv_atmosphere_density(&m->atmosphere, x[HGV_X_H]);
+    hgv_jet mach = hgv_jet_const(0.0), cl, cd;
+    if (m->vehicle.aero.kind == HGV_AERO_TABLE) mach = hgv_jet_div(v, hgv_atmosphere_sound_speed(&m->atmosphere, x[HGV_X_H]));
+    hgv_aero_coefficients(&m->vehicle.aero, c[HGV_U_LIFT], mach, &cl, &cd);
+    /* L/m = rho V^2 S C_L / (2 m) */
+    hgv_jet lm = hgv_jet_scale(hgv_jet_mul(hgv_jet_mul(rho, hgv_jet_sq(v)), cl), 0.5 * m->vehicle.area / m->vehicle.mass);
+    hgv_jet gc = hgv_jet_mul(hgv_jet_sub(g, hgv_jet_div(hgv_jet_sq(v), r)), hgv_jet_cos(x[HGV_X_GAMMA]));
+    return hgv_jet_scale(hgv_jet_sub(gc, hgv_jet_mul(lm, hgv_jet_cos(c[HGV_U_BANK]))), 1.0 / HGV_G0);
+}
+
 /* f = hgv_dynamics_eval (the simulator's code) with the controls taken from
  * their states where they are states (whose rates are then the OCP's
  * controls), path = the finite limits' quantities, L = heat flux
@@ -31,9 +64,13 @@ static int entry_dynamics(void *ctx, const hgv_jet *x, const hgv_jet *u, hgv_jet
     hgv_dynamics_eval(&e->model, x, c, f, (path || lagrange) ? q : NULL);
     for (int i = 0; i < HGV_NU; i++)
         if (e->control_state[i] >= 0) f[e->control_state[i]] = u[i];
-    if (path)
+    if (path) {
         for (int j = 0; j < e->npath; j++)
             path[j] = q[e->path_quantity[j]];
+        if (e->path_equilibrium >= 0) path[e->path_equilibrium] = hgv_entry_equilibrium_eval(e, x, c);
+        for (int z = 0; z < e->nzones; z++)
+            path[e->path_zone + z] = hgv_entry_zone_eval(e, z, x);
+    }
     if (!lagrange) return 0;
     *lagrange = hgv_jet_scale(q[HGV_P_HEAT], e->heat_lagrange ? 1.0 : 0.0);
     for (int i = 0; i < HGV_NU && e->rate_weight > 0.0; i++)
@@ -135,7 +172,34 @@ static void path_constraints(const hgv_problem *p, hgv_entry *e, hgv_ocp *o)
         o->path_scale[j] = lim > 0.0 ? lim : 1.0;
         snprintf(o->path_name[j], HGV_OCP_NAME_LEN, "%s", path_names[q]);
     }
-    o->npath = e->npath;
+    int j = e->npath;
+    e->path_equilibrium = -1;
+    if (isfinite(p->equilibrium_glide)) {
+        e->path_equilibrium = j;
+        e->equilibrium_tol = p->equilibrium_glide;
+        o->path_lo[j] = -p->equilibrium_glide;
+        o->path_hi[j] = p->equilibrium_glide;
+        o->path_scale[j] = p->equilibrium_glide;
+        snprintf(o->path_name[j++], HGV_OCP_NAME_LEN, "equilibrium glide");
+    }
+    e->path_zone = j;
+    e->nzones = p->nzones;
+    double R = p->model.planet.radius;
+    for (int z = 0; z < p->nzones; z++, j++) {
+        const hgv_zone *zn = &p->zones[z];
+        double *c = e->zone[z].centre;
+        c[0] = cos(zn->latitude) * cos(zn->longitude);
+        c[1] = cos(zn->latitude) * sin(zn->longitude);
+        c[2] = sin(zn->latitude);
+        e->zone[z].cos_radius = cos(zn->radius / R);
+        e->zone[z].ceiling = zn->ceiling;
+        e->zone[z].band = HGV_ENTRY_ZONE_BAND;
+        o->path_lo[j] = -INFINITY;
+        o->path_hi[j] = 0.0;
+        o->path_scale[j] = 1.0 - e->zone[z].cos_radius;
+        snprintf(o->path_name[j], HGV_OCP_NAME_LEN, "zone %s", zn->name);
+    }
+    o->npath = j;
 }
 
 /* ---- scales ------------------------------------------------------------------- */

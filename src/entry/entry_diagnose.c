@@ -375,7 +375,9 @@ static void function_name(const hgv_entry *e, const hgv_colloc_eval_failure *f, 
         snprintf(buf, n, "%s", f->index >= 0 ? rate_name[f->index] : "state rate (the dynamics failed)");
         break;
     case HGV_EVALF_PATH:
-        snprintf(buf, n, "%s", path_name[e->path_quantity[f->index]]);
+        snprintf(buf, n, "%s", f->index < e->npath ? path_name[e->path_quantity[f->index]]
+                               : f->index == e->path_equilibrium ? "equilibrium glide residual"
+                                                                  : "keep-out zone constraint");
         break;
     case HGV_EVALF_LAGRANGE:
         snprintf(buf, n, "heat-load integrand");
@@ -456,6 +458,13 @@ static void describe(const hgv_problem *p, const hgv_entry *e, const hgv_ocp *o,
                  show(f->unit, v->value, a, sizeof a));
         break;
     case HGV_VIOL_PATH:
+        if (v->index >= e->npath) { /* equilibrium glide (in g0) or a zone (its cosine residual) */
+            f->unit = Q_NONE;
+            snprintf(name, sizeof f->constraint, "%s", o->path_name[v->index]);
+            snprintf(buf, n, "%s constraint at t = %.6g s is %s its bound by %.3g (%s)", name, v->t, side(v),
+                     v->excess, v->index == e->path_equilibrium ? "in g0" : "in cos(central angle)");
+            break;
+        }
         f->unit = path_kind[e->path_quantity[v->index]];
         snprintf(name, sizeof f->constraint, "%s", path_name[e->path_quantity[v->index]]);
         snprintf(buf, n, "%s %s at t = %.6g s is %s its limit %s by %s (%.3g%%)", name,
@@ -543,6 +552,15 @@ void hgv_entry_diagnose_recheck(const hgv_problem *p, const hgv_recheck *rc, hgv
     if (rc->reason != HGV_STOP_TIME) {
         snprintf(f.constraint, sizeof f.constraint, "re-flown trajectory");
         f.value = f.limit = f.excess = NAN;
+    } else if (rc->relative_error <= p->recheck_tolerance && rc->zone_violation > p->recheck_path_tolerance &&
+               rc->zone_violation >= rc->max_path_violation) {
+        int z = 0;
+        for (int j = 1; j < rc->nzones; j++)
+            if (rc->zone_clearance[j] / p->zones[j].radius < rc->zone_clearance[z] / p->zones[z].radius) z = j;
+        double lim = -p->recheck_path_tolerance * p->zones[z].radius; /* the clearance allowed */
+        f = fields(HGV_DIAG_RECHECK, "keep-out zone", rc->zone_clearance_time[z], rc->zone_clearance[z], lim,
+                   lim - rc->zone_clearance[z], Q_LENGTH);
+        snprintf(f.constraint, sizeof f.constraint, "zone %s", p->zones[z].name);
     } else if (rc->relative_error <= p->recheck_tolerance) {
         int q = 0;
         for (int j = 1; j < HGV_NP; j++)

@@ -68,9 +68,134 @@ static void great_circle_point(double theta0, double phi0, double psi0, double d
         *theta += 2.0 * M_PI;
 }
 
+/* ---- the track around keep-out zones ---------------------------------------- */
+
+/* Down- and cross-range angles [rad] of (theta, phi) from the initial great circle of p. */
+static void track_coords(const hgv_problem *p, double theta, double phi, double *s, double *c)
+{
+    hgv_jet d, x;
+    hgv_range_eval(1.0, p->x0[HGV_X_THETA], p->x0[HGV_X_PHI], p->x0[HGV_X_PSI], hgv_jet_const(theta),
+                   hgv_jet_const(phi), &d, &x);
+    *s = d.v;
+    *c = x.v;
+}
+
+/* The inverse: p = cos c (cos s p0 + sin s e0) + sin c n0, n0 = p0 x e0 (left). */
+static void track_point(const hgv_problem *p, double s, double c, double *theta, double *phi)
+{
+    double t0 = p->x0[HGV_X_THETA], f0 = p->x0[HGV_X_PHI], psi0 = p->x0[HGV_X_PSI];
+    double p0[3] = {cos(f0) * cos(t0), cos(f0) * sin(t0), sin(f0)};
+    double east[3] = {-sin(t0), cos(t0), 0.0}, north[3] = {-sin(f0) * cos(t0), -sin(f0) * sin(t0), cos(f0)};
+    double e0[3], n0[3], q[3];
+    for (int i = 0; i < 3; i++)
+        e0[i] = cos(psi0) * east[i] + sin(psi0) * north[i];
+    n0[0] = p0[1] * e0[2] - p0[2] * e0[1];
+    n0[1] = p0[2] * e0[0] - p0[0] * e0[2];
+    n0[2] = p0[0] * e0[1] - p0[1] * e0[0];
+    for (int i = 0; i < 3; i++)
+        q[i] = cos(c) * (cos(s) * p0[i] + sin(s) * e0[i]) + sin(c) * n0[i];
+    *phi = asin(clip(q[2], -1.0, 1.0));
+    *theta = atan2(q[1], q[0]);
+    while (*theta - t0 > M_PI)
+        *theta -= 2.0 * M_PI;
+    while (*theta - t0 < -M_PI)
+        *theta += 2.0 * M_PI;
+}
+
+hgv_zone_pass hgv_entry_guess_side(const hgv_problem *p, int z)
+{
+    const hgv_zone *zn = &p->zones[z];
+    if (zn->pass != HGV_PASS_AUTO) return zn->pass;
+    double sz, cz;
+    track_coords(p, zn->longitude, zn->latitude, &sz, &cz);
+    return cz >= 0.0 ? HGV_PASS_RIGHT : HGV_PASS_LEFT; /* the side of the smaller bend */
+}
+
+/* Cross-track offset [rad] of the guess at along-track angle s: for each
+ * zone, the offset that clears it by HGV_ENTRY_GUESS_MARGIN radii on its
+ * side, held over the zone's along-track extent (at that margin) and
+ * faded out by a cosine over HGV_ENTRY_GUESS_TAPER radii either side; the
+ * largest leftward and the largest rightward offsets add. */
+static double bend(const hgv_problem *p, double s, double s_end)
+{
+    double left = 0.0, right = 0.0, R = p->model.planet.radius;
+    for (int z = 0; z < p->nzones; z++) {
+        const hgv_zone *zn = &p->zones[z];
+        double sz, cz, rho = zn->radius / R, core = HGV_ENTRY_GUESS_MARGIN * rho;
+        track_coords(p, zn->longitude, zn->latitude, &sz, &cz);
+        double taper = HGV_ENTRY_GUESS_TAPER * rho;
+        /* the bend must not move the start (nor a start-side zone's taper past it) */
+        if (sz - core - taper < 0.0) taper = fmax(sz - core, 0.0);
+        (void)s_end;
+        double a = fabs(s - sz), w = a <= core ? 1.0 : a >= core + taper ? 0.0 : 0.5 * (1.0 + cos(M_PI * (a - core) / taper));
+        if (hgv_entry_guess_side(p, z) == HGV_PASS_LEFT)
+            left = fmax(left, w * fmax(0.0, cz + core));
+        else
+            right = fmin(right, w * fmin(0.0, cz - core));
+    }
+    return left + right;
+}
+
+hgv_status hgv_entry_guess_track(const hgv_problem *p, const hgv_entry *e, int n, double *tau, double *x,
+                                 double *u, double *tf, hgv_error *err)
+{
+    double x0[HGV_NX], xf[HGV_NX];
+    if (n < 2) return hgv_error_set(err, HGV_ERR_INPUT, __func__, "need 2 rows or more, got %d", n);
+    for (int i = 0; i < HGV_NX; i++)
+        x0[i] = p->x0[i];
+    for (int i = 0; i < HGV_NX; i++)
+        xf[i] = final_value(p->xf[i], x0[i]);
+    *tf = clip(p->time_guess, p->final_time.lo, p->final_time.hi);
+    double delta = 0.5 * (x0[HGV_X_V] + xf[HGV_X_V]) * *tf / p->model.planet.radius, th, ph;
+    great_circle_point(x0[HGV_X_THETA], x0[HGV_X_PHI], x0[HGV_X_PSI], delta, &th, &ph);
+    xf[HGV_X_THETA] = final_value(p->xf[HGV_X_THETA], th);
+    xf[HGV_X_PHI] = final_value(p->xf[HGV_X_PHI], ph);
+    double s_end, c_end;
+    track_coords(p, xf[HGV_X_THETA], xf[HGV_X_PHI], &s_end, &c_end);
+    double lift = best_lift_control(p), bank = clip(0.0, p->bank_min, p->bank_max);
+    for (int k = 0; k < n; k++) {
+        double t = (double)k / (n - 1), *xk = x + (size_t)k * HGV_NX, sk, ck;
+        tau[k] = t;
+        for (int i = 0; i < HGV_NX; i++)
+            xk[i] = x0[i] + t * (xf[i] - x0[i]);
+        track_coords(p, xk[HGV_X_THETA], xk[HGV_X_PHI], &sk, &ck);
+        if (k > 0) track_point(p, sk, ck + bend(p, sk, s_end), &xk[HGV_X_THETA], &xk[HGV_X_PHI]);
+        u[(size_t)k * HGV_NU + HGV_U_LIFT] = lift;
+        u[(size_t)k * HGV_NU + HGV_U_BANK] = bank;
+    }
+    /* heading along the bent track (central differences; the start keeps its own) */
+    for (int k = 1; k < n; k++) {
+        const double *a = x + (size_t)(k - 1) * HGV_NX, *b = x + (size_t)(k + 1 < n ? k + 1 : k) * HGV_NX;
+        double dth = b[HGV_X_THETA] - a[HGV_X_THETA], dph = b[HGV_X_PHI] - a[HGV_X_PHI];
+        double phi = x[(size_t)k * HGV_NX + HGV_X_PHI];
+        if (dth == 0.0 && dph == 0.0) continue;
+        double psi = atan2(dph, dth * cos(phi)), prev = x[(size_t)(k - 1) * HGV_NX + HGV_X_PSI];
+        while (psi - prev > M_PI)
+            psi -= 2.0 * M_PI;
+        while (psi - prev < -M_PI)
+            psi += 2.0 * M_PI;
+        x[(size_t)k * HGV_NX + HGV_X_PSI] = isfinite(p->xf[HGV_X_PSI].lo) || isfinite(p->xf[HGV_X_PSI].hi)
+                                                ? x[(size_t)k * HGV_NX + HGV_X_PSI] /* a bounded final heading: keep the line */
+                                                : psi;
+    }
+    (void)e;
+    return HGV_OK;
+}
+
+#define TRACK_ROWS 401 /* rows of the bent guess, interpolated onto the collocation points */
+
 hgv_status hgv_entry_guess_straight_line(const hgv_problem *p, const hgv_entry *e, hgv_colloc *c,
                                          hgv_error *err)
 {
+    if (p->nzones > 0) { /* bent around the zones (entry.h) */
+        double *tau = hgv_malloc(sizeof(double) * TRACK_ROWS * (1 + HGV_NX + HGV_NU)), tf;
+        if (!tau) return hgv_error_set(err, HGV_ERR_NOMEM, __func__, "no memory for the guess");
+        double *x = tau + TRACK_ROWS, *u = x + TRACK_ROWS * HGV_NX;
+        hgv_status st = hgv_entry_guess_track(p, e, TRACK_ROWS, tau, x, u, &tf, err);
+        if (st == HGV_OK) st = hgv_entry_guess_table(e, c, tf, TRACK_ROWS, tau, x, u, err);
+        hgv_free(tau);
+        return st;
+    }
     double x0[HGV_JET_MAX], xf[HGV_JET_MAX], u[HGV_NU];
     for (int i = 0; i < HGV_NX; i++)
         x0[i] = p->x0[i];

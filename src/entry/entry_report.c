@@ -209,6 +209,56 @@ static json_t *file_name(const char *path, const char *file)
     return json_string(name);
 }
 
+static json_t *side_json(hgv_zone_pass z)
+{
+    return z == HGV_PASS_LEFT ? json_string("left") : z == HGV_PASS_RIGHT ? json_string("right") : json_null();
+}
+
+/* "zones": each zone, its sides and clearances [km] (entry.h, "Keep-out zones"). */
+static json_t *zones_json(const hgv_problem *p, const hgv_entry_solution *s)
+{
+    static const char *const pass[] = {"auto", "left", "right"};
+    json_t *a = json_array();
+    for (int z = 0; z < p->nzones; z++) {
+        const hgv_zone *zn = &p->zones[z];
+        int have = z < s->nzones && hgv_entry_has_solution(s);
+        json_t *o = json_pack("{s:s, s:o, s:o, s:o, s:o, s:s}", "name", zn->name, "latitude_deg",
+                              num(zn->latitude * 180.0 / M_PI), "longitude_deg", num(zn->longitude * 180.0 / M_PI),
+                              "radius_km", num(zn->radius / 1e3), "ceiling_km",
+                              isfinite(zn->ceiling) ? num(zn->ceiling / 1e3) : json_null(), "pass", pass[zn->pass]);
+        json_object_set_new(o, "solved_pass", have ? side_json(s->zone_pass[z]) : json_null());
+        json_object_set_new(o, "side", have ? side_json(s->zone_side[z]) : json_null());
+        json_object_set_new(o, "clearance_km", have ? num(s->zone_clearance[z] / 1e3) : json_null());
+        json_object_set_new(o, "recheck_clearance_km",
+                            s->has_recheck ? num(s->recheck.zone_clearance[z] / 1e3) : json_null());
+        json_object_set_new(o, "recheck_clearance_time_s",
+                            s->has_recheck ? num(s->recheck.zone_clearance_time[z]) : json_null());
+        json_array_append_new(a, o);
+    }
+    return a;
+}
+
+/* "sides": every combination pass = auto solved, null when none was. */
+static json_t *sides_json(const hgv_problem *p, const hgv_entry_solution *s)
+{
+    if (!s->nsides) return json_null();
+    json_t *a = json_array();
+    for (int k = 0; k < s->nsides; k++) {
+        const hgv_entry_side *sd = &s->sides[k];
+        json_t *pass = json_object(), *side = json_object(), *cl = json_object();
+        for (int z = 0; z < p->nzones; z++) {
+            json_object_set_new(pass, p->zones[z].name, side_json(sd->pass[z]));
+            json_object_set_new(side, p->zones[z].name, side_json(sd->side[z]));
+            json_object_set_new(cl, p->zones[z].name, num(sd->clearance[z] / 1e3));
+        }
+        json_array_append_new(a, json_pack("{s:o, s:o, s:s, s:o, s:o, s:i, s:o, s:b}", "pass", pass, "side", side,
+                                           "status", status_token(sd->status), "objective_value",
+                                           num(sd->objective_value), "clearance_km", cl, "iterations",
+                                           sd->iterations, "time_s", num(sd->time_s), "chosen", sd->chosen));
+    }
+    return a;
+}
+
 /* A solution's keys. Without a solution (entry.h "Failure diagnosis":
  * Ipopt did not converge, or the precheck stopped it) final, peak and
  * objective_value are null and the point Ipopt stopped at, if any, is
@@ -253,6 +303,13 @@ static json_t *summary_json(const char *path, const hgv_problem *p, const hgv_en
         lim[q] = p->limit[q];
     json_object_set_new(o, "limits", path_json(lim, NULL));
     json_object_set_new(o, "recheck", s->has_recheck ? recheck_json(p, &s->recheck) : json_null());
+    json_object_set_new(o, "zones", zones_json(p, s));
+    json_object_set_new(o, "sides", sides_json(p, s));
+    json_object_set_new(o, "equilibrium_glide",
+                        json_pack("{s:o, s:o}", "tolerance",
+                                  isfinite(p->equilibrium_glide) ? num(p->equilibrium_glide) : json_null(), "peak",
+                                  ok ? num(s->equilibrium_peak) : json_null()));
+    json_object_set_new(o, "altitude_swing_m", ok ? num(s->altitude_swing) : json_null());
     json_object_set_new(o, "timing", timing_json(s));
     return o;
 }

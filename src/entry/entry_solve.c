@@ -87,6 +87,35 @@ static hgv_status unpack(const hgv_entry *e, hgv_entry_solution *s, hgv_error *e
     return HGV_OK;
 }
 
+/* Each zone's least clearance over the collocation points and the side
+ * taken (entry.h). */
+static void zone_sides(const hgv_problem *p, hgv_entry_solution *s)
+{
+    const hgv_colloc_result *r = &s->r;
+    double R = p->model.planet.radius;
+    s->nzones = p->nzones;
+    for (int z = 0; z < p->nzones; z++) {
+        const hgv_zone *zn = &p->zones[z];
+        double best = INFINITY, nearest = INFINITY;
+        int at = 0;
+        for (int k = 0; k < r->npoints; k++) {
+            const double *x = s->x + (size_t)k * HGV_NX;
+            double c = hgv_zone_clearance(R, zn, x[HGV_X_THETA], x[HGV_X_PHI]);
+            if (c < nearest) nearest = c, at = k;
+            if (x[HGV_X_H] < zn->ceiling && c < best) best = c;
+        }
+        s->zone_clearance[z] = best;
+        const double *x = s->x + (size_t)at * HGV_NX;
+        hgv_jet d, ck, cz;
+        hgv_range_eval(R, p->x0[HGV_X_THETA], p->x0[HGV_X_PHI], p->x0[HGV_X_PSI], hgv_jet_const(x[HGV_X_THETA]),
+                       hgv_jet_const(x[HGV_X_PHI]), &d, &ck);
+        hgv_range_eval(R, p->x0[HGV_X_THETA], p->x0[HGV_X_PHI], p->x0[HGV_X_PSI], hgv_jet_const(zn->longitude),
+                       hgv_jet_const(zn->latitude), &d, &cz);
+        s->zone_side[z] = ck.v > cz.v ? HGV_PASS_LEFT : HGV_PASS_RIGHT;
+        s->zone_pass[z] = hgv_entry_guess_side(p, z);
+    }
+}
+
 /* All three path quantities at every collocation point, their peaks, the
  * final ranges and the objective in its natural sign. */
 static hgv_status derive(const hgv_problem *p, const hgv_entry *e, hgv_entry_solution *s, hgv_error *err)
@@ -115,6 +144,25 @@ static hgv_status derive(const hgv_problem *p, const hgv_entry *e, hgv_entry_sol
     s->npath = e->npath;
     for (int j = 0; j < e->npath; j++)
         s->path_quantity[j] = e->path_quantity[j];
+    zone_sides(p, s);
+    s->equilibrium_peak = 0.0;
+    double last_ext = NAN; /* the previous interior local extremum of h */
+    s->altitude_swing = 0.0;
+    for (int k = 0; k < r->npoints; k++) {
+        hgv_jet xj[HGV_NX], cj[HGV_NU];
+        const double *x = s->x + (size_t)k * HGV_NX;
+        for (int i = 0; i < HGV_NX; i++)
+            xj[i] = hgv_jet_const(x[i]);
+        for (int i = 0; i < HGV_NU; i++)
+            cj[i] = hgv_jet_const(s->u[(size_t)k * HGV_NU + i]);
+        s->equilibrium_peak = fmax(s->equilibrium_peak, fabs(hgv_entry_equilibrium_eval(e, xj, cj).v));
+        if (k == 0 || k + 1 == r->npoints) continue;
+        double dl = x[HGV_X_H] - x[HGV_X_H - HGV_NX], dr = x[HGV_X_H + HGV_NX] - x[HGV_X_H];
+        if (dl * dr < 0.0) { /* a local extremum: the swing from the last one */
+            if (isfinite(last_ext)) s->altitude_swing = fmax(s->altitude_swing, fabs(x[HGV_X_H] - last_ext));
+            last_ext = x[HGV_X_H];
+        }
+    }
     return HGV_OK;
 }
 
@@ -274,8 +322,99 @@ static hgv_status recover(const hgv_problem *p, const hgv_entry_options *o, hgv_
     return st;
 }
 
+static hgv_status solve_one(const hgv_problem *p, const hgv_entry_options *o, hgv_entry_solution *s,
+                            hgv_error *err);
+
+/* Zones with pass = auto, into idx[]; their count. */
+static int auto_zones(const hgv_problem *p, int idx[HGV_MAX_ZONES])
+{
+    int n = 0;
+    for (int z = 0; z < p->nzones; z++)
+        if (p->zones[z].pass == HGV_PASS_AUTO) idx[n++] = z;
+    return n;
+}
+
+/* a better than b (entry.h, "Sides"): passed first, then a solution, then the objective. */
+static int better(const hgv_problem *p, const hgv_entry_solution *a, const hgv_entry_solution *b)
+{
+    int ra = a->status == HGV_OK ? 2 : hgv_entry_has_solution(a), rb = b->status == HGV_OK ? 2 : hgv_entry_has_solution(b);
+    if (ra != rb) return ra > rb;
+    if (!ra) return 0;
+    int maximise = p->objective != HGV_OBJ_MIN_HEAT_LOAD && p->objective != HGV_OBJ_MIN_TIME;
+    return maximise ? a->objective_value > b->objective_value : a->objective_value < b->objective_value;
+}
+
+/* pass = auto: every combination of sides (entry.h, "Sides"). */
+static hgv_status solve_sides(const hgv_problem *p, const hgv_entry_options *o, hgv_entry_solution *s,
+                              hgv_error *err)
+{
+    int idx[HGV_MAX_ZONES], na = auto_zones(p, idx), ncombo = 1 << na, best_k = -1;
+    if (ncombo > HGV_ENTRY_MAX_SIDES)
+        return hgv_error_set_at(err, HGV_ERR_INPUT, "hgv_entry_solve", p->file, p->zones[idx[na - 1]].line, "zone",
+                                "at most %d zones may have pass = auto (%d combinations of sides)", HGV_ENTRY_MAX_AUTO,
+                                HGV_ENTRY_MAX_SIDES);
+    hgv_problem *q = hgv_malloc(sizeof *q);
+    hgv_entry_solution *cur = hgv_malloc(sizeof *cur);
+    hgv_entry_side sides[HGV_ENTRY_MAX_SIDES];
+    hgv_error best_err, e1;
+    hgv_status best_st = HGV_OK;
+    if (!q || !cur) {
+        hgv_free(q), hgv_free(cur);
+        return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_entry_solve", "no memory");
+    }
+    memset(s, 0, sizeof *s);
+    memset(sides, 0, sizeof sides);
+    for (int k = 0; k < ncombo; k++) {
+        memcpy(q, p, sizeof *q);
+        for (int a = 0; a < na; a++)
+            q->zones[idx[a]].pass = (k >> a) & 1 ? HGV_PASS_RIGHT : HGV_PASS_LEFT;
+        double t0 = hgv_clock_s();
+        hgv_error_clear(&e1);
+        hgv_status st = solve_one(q, o, cur, &e1);
+        if (st == HGV_ERR_NOMEM || st == HGV_ERR_INPUT) {
+            if (best_k >= 0) hgv_entry_solution_free(s);
+            hgv_entry_solution_free(cur);
+            hgv_free(q), hgv_free(cur);
+            if (err) *err = e1;
+            return st;
+        }
+        hgv_entry_side *sd = &sides[k];
+        sd->status = st;
+        sd->time_s = hgv_clock_s() - t0;
+        sd->iterations = cur->mesh.iterations_total;
+        sd->objective_value = hgv_entry_has_solution(cur) ? cur->objective_value : NAN;
+        for (int z = 0; z < p->nzones; z++) {
+            sd->pass[z] = hgv_entry_guess_side(q, z);
+            sd->side[z] = cur->nzones ? cur->zone_side[z] : HGV_PASS_AUTO;
+            sd->clearance[z] = cur->has_recheck ? cur->recheck.zone_clearance[z] : cur->nzones ? cur->zone_clearance[z] : NAN;
+        }
+        if (best_k < 0 || better(p, cur, s)) {
+            if (best_k >= 0) hgv_entry_solution_free(s);
+            *s = *cur;
+            best_k = k, best_st = st, best_err = e1;
+        } else {
+            hgv_entry_solution_free(cur);
+        }
+    }
+    sides[best_k].chosen = 1;
+    s->nsides = ncombo;
+    memcpy(s->sides, sides, sizeof sides);
+    if (err) *err = best_err;
+    hgv_free(q), hgv_free(cur);
+    return best_st;
+}
+
 hgv_status hgv_entry_solve(const hgv_problem *p, const hgv_entry_options *o, hgv_entry_solution *s,
                            hgv_error *err)
+{
+    int idx[HGV_MAX_ZONES];
+    if (p && o && s && auto_zones(p, idx) && !o->warm && !hgv_entry_guess_is_file(o->guess))
+        return solve_sides(p, o, s, err);
+    return solve_one(p, o, s, err);
+}
+
+static hgv_status solve_one(const hgv_problem *p, const hgv_entry_options *o, hgv_entry_solution *s,
+                            hgv_error *err)
 {
     hgv_status st = solve_once(p, o, s, err);
     if (st == HGV_ERR_RECHECK && o && o->recover && s->r.npoints > 0) st = recover(p, o, s, st, err);

@@ -84,6 +84,25 @@ static hgv_status locate_peaks(const hgv_problem *p, const flown *fl, const hgv_
     return st;
 }
 
+/* Least clearance from each zone over the re-flown steps below its ceiling. */
+static void zone_clearances(const hgv_problem *p, const hgv_trajectory *tr, hgv_recheck *rc)
+{
+    rc->nzones = p->nzones;
+    rc->zone_violation = 0.0;
+    for (int z = 0; z < p->nzones; z++) {
+        const hgv_zone *zn = &p->zones[z];
+        rc->zone_clearance[z] = INFINITY;
+        rc->zone_clearance_time[z] = NAN;
+        for (int k = 0; k < tr->n; k++) {
+            const double *x = tr->s[k].x;
+            if (!(x[HGV_X_H] < zn->ceiling)) continue;
+            double c = hgv_zone_clearance(p->model.planet.radius, zn, x[HGV_X_THETA], x[HGV_X_PHI]);
+            if (c < rc->zone_clearance[z]) rc->zone_clearance[z] = c, rc->zone_clearance_time[z] = tr->s[k].t;
+        }
+        if (rc->zone_clearance[z] < 0.0) rc->zone_violation = fmax(rc->zone_violation, -rc->zone_clearance[z] / zn->radius);
+    }
+}
+
 hgv_status hgv_recheck_run(const hgv_problem *p, const hgv_colloc_result *r, hgv_recheck *out,
                            hgv_trajectory *traj, hgv_error *err)
 {
@@ -97,7 +116,10 @@ hgv_status hgv_recheck_run(const hgv_problem *p, const hgv_colloc_result *r, hgv
     /* the solution's own controls, rate limits included: no simulator limiter */
     hgv_sim_options o = {HGV_SIM_3DOF, p->recheck_step, r->tf, -INFINITY, RECHECK_MIN_SPEED, 1, {0.0, 0.0}, {NAN, NAN}, 0};
     hgv_sim_result res;
-    hgv_status st = hgv_sim_run(&p->model, &o, r->x, solution_law, &fl, traj, &res, err);
+    hgv_trajectory own = {0, 0, NULL}, *tr = traj ? traj : p->nzones ? &own : NULL; /* zones need every step */
+    hgv_status st = hgv_sim_run(&p->model, &o, r->x, solution_law, &fl, tr, &res, err);
+    if (st == HGV_OK && tr) zone_clearances(p, tr, out);
+    hgv_trajectory_free(&own);
     if (st != HGV_OK) return st;
     out->step = p->recheck_step;
     out->steps = res.steps;
@@ -113,7 +135,8 @@ hgv_status hgv_recheck_run(const hgv_problem *p, const hgv_colloc_result *r, hgv
     }
     out->passed = out->relative_error <= p->recheck_tolerance &&
                   out->max_path_violation <= p->recheck_path_tolerance &&
-                  out->rate_violation <= p->recheck_path_tolerance;
+                  out->rate_violation <= p->recheck_path_tolerance &&
+                  out->zone_violation <= p->recheck_path_tolerance;
     for (int q = 0; q < HGV_NP; q++)
         out->peak_time[q] = NAN;
     if (out->max_path_violation > p->recheck_path_tolerance) return locate_peaks(p, &fl, &o, out, err);
@@ -158,6 +181,17 @@ void hgv_recheck_explain(const hgv_problem *p, const hgv_recheck *rc, char *buf,
                  i == HGV_U_BANK ? "bank" : "lift-control", rc->peak_rate[i] * (deg ? 180.0 / M_PI : 1.0),
                  deg ? "deg/s" : "1/s", rate[i] * (deg ? 180.0 / M_PI : 1.0), deg ? "deg/s" : "1/s",
                  100.0 * rc->rate_violation, 100.0 * p->recheck_path_tolerance);
+        return;
+    }
+    if (rc->zone_violation > p->recheck_path_tolerance && rc->zone_violation >= rc->max_path_violation) {
+        int z = 0;
+        for (int j = 1; j < rc->nzones; j++)
+            if (rc->zone_clearance[j] / p->zones[j].radius < rc->zone_clearance[z] / p->zones[z].radius) z = j;
+        snprintf(buf, size,
+                 "the re-flown track enters zone %s at t = %.3f s, %.4g km inside its edge (%.3g%% of its radius; "
+                 "tolerance %.3g%%)",
+                 p->zones[z].name, rc->zone_clearance_time[z], -rc->zone_clearance[z] / 1e3,
+                 100.0 * rc->zone_violation, 100.0 * p->recheck_path_tolerance);
         return;
     }
     int q = 0;

@@ -10,7 +10,7 @@
 
 const char *const hgv_problem_sec_names[SEC_COUNT] = {
     "problem", "vehicle", "heating",  "planet", "atmosphere", "initial", "final",
-    "bounds",  "limits",  "simulate", "case",   "solve",      "ipopt",
+    "bounds",  "limits",  "simulate", "case",   "solve",      "ipopt",  "zone",
 };
 /* Sections a problem must have. */
 int hgv_problem_sec_required(int sec)
@@ -36,6 +36,8 @@ static const enum_word objective_words[] = {{"max-downrange", HGV_OBJ_MAX_DOWNRA
                                             {"max-time", HGV_OBJ_MAX_TIME},
                                             {"max-velocity", HGV_OBJ_MAX_VELOCITY},
                                             {0, 0}};
+static const enum_word pass_words[] = {
+    {"auto", HGV_PASS_AUTO}, {"left", HGV_PASS_LEFT}, {"right", HGV_PASS_RIGHT}, {0, 0}};
 static const enum_word method_words[] = {{"hermite-simpson", HGV_METHOD_HERMITE_SIMPSON},
                                          {"hermite-simpson-mean", HGV_METHOD_HERMITE_SIMPSON_MEAN},
                                          {"trapezoidal", HGV_METHOD_TRAPEZOIDAL},
@@ -45,13 +47,14 @@ static const enum_word method_words[] = {{"hermite-simpson", HGV_METHOD_HERMITE_
 _Static_assert(sizeof(hgv_aero_kind) == sizeof(int) && sizeof(hgv_heating_kind) == sizeof(int) &&
                    sizeof(hgv_gravity_kind) == sizeof(int) && sizeof(hgv_atmosphere_kind) == sizeof(int) &&
                    sizeof(hgv_sim_model) == sizeof(int) && sizeof(hgv_objective) == sizeof(int) &&
-                   sizeof(hgv_method) == sizeof(int),
+                   sizeof(hgv_method) == sizeof(int) && sizeof(hgv_zone_pass) == sizeof(int),
                "enum fields are stored as int");
 
 /* ---- the key table ------------------------------------------------------- */
 // clang-format off
 #define P(m) offsetof(hgv_problem, m)
 #define C(m) offsetof(hgv_case, m)
+#define Z(m) offsetof(hgv_zone, m)
 #define NUM(s, k, d, c, m, def) {s, k, K_NUM, d, c, P(m), 0, 0, def, NULL, NULL}
 #define REQ(s, k, d, c, m) {s, k, K_NUM, d, c, P(m), 0, 1, NAN, NULL, NULL}
 #define ENUM(s, k, m, w, req) {s, k, K_ENUM, HGV_DIM_NONE, C_ANY, P(m), 0, req, NAN, w, NULL}
@@ -118,6 +121,7 @@ const key_def hgv_problem_keys[] = {
     NUM(SEC_LIMITS, "heat_flux", HGV_DIM_HEAT_FLUX, C_POS, limit[HGV_P_HEAT], INFINITY),
     NUM(SEC_LIMITS, "dynamic_pressure", HGV_DIM_PRESSURE, C_POS, limit[HGV_P_QBAR], INFINITY),
     NUM(SEC_LIMITS, "load_factor", HGV_DIM_LOAD, C_POS, limit[HGV_P_LOAD], INFINITY),
+    NUM(SEC_LIMITS, "equilibrium_glide", HGV_DIM_NONE, C_POS, equilibrium_glide, INFINITY),
 
     ENUM(SEC_SIMULATE, "model", sim_model, sim_words, 0),
     NUM(SEC_SIMULATE, "step", HGV_DIM_TIME, C_POS, sim_step, 0.5),
@@ -129,6 +133,12 @@ const key_def hgv_problem_keys[] = {
     {SEC_CASE, "lift_to_drag", K_NUM, HGV_DIM_NONE, C_POS, C(lift_to_drag), 0, 0, NAN, NULL, NULL},
     {SEC_CASE, "nose_radius", K_NUM, HGV_DIM_LENGTH, C_POS, C(nose_radius), 0, 0, NAN, NULL, NULL},
     {SEC_CASE, "scale_height", K_NUM, HGV_DIM_LENGTH, C_POS, C(scale_height), 0, 0, NAN, NULL, NULL},
+
+    {SEC_ZONE, "latitude", K_NUM, HGV_DIM_ANGLE, C_LATITUDE, Z(latitude), 0, 1, NAN, NULL, NULL},
+    {SEC_ZONE, "longitude", K_NUM, HGV_DIM_ANGLE, C_ANY, Z(longitude), 0, 1, NAN, NULL, NULL},
+    {SEC_ZONE, "radius", K_NUM, HGV_DIM_LENGTH, C_POS, Z(radius), 0, 1, NAN, NULL, NULL},
+    {SEC_ZONE, "ceiling", K_NUM, HGV_DIM_LENGTH, C_ANY, Z(ceiling), 0, 0, INFINITY, NULL, NULL},
+    {SEC_ZONE, "pass", K_ENUM, HGV_DIM_NONE, C_ANY, Z(pass), 0, 0, NAN, pass_words, NULL},
 
     ENUM(SEC_SOLVE, "objective", objective, objective_words, 1),
     ENUM(SEC_SOLVE, "method", method, method_words, 0),
@@ -219,7 +229,7 @@ void hgv_problem_defaults(hgv_problem *p)
 {
     memset(p, 0, sizeof *p);
     for (int i = 0; i < hgv_problem_nkeys; i++)
-        if (hgv_problem_keys[i].sec != SEC_CASE) hgv_problem_key_default(p, &hgv_problem_keys[i]);
+        if (!SEC_NAMED(hgv_problem_keys[i].sec)) hgv_problem_key_default(p, &hgv_problem_keys[i]);
 }
 
 /* Value check of key d; returns the requirement violated, or NULL. */
@@ -234,6 +244,8 @@ const char *hgv_problem_value_check(key_check c, double v)
         return v >= 0.0 ? NULL : "must be >= 0";
     case C_BELOW_90:
         return fabs(v) < 90.0 * DEG ? NULL : "must lie strictly between -90 deg and 90 deg";
+    case C_LATITUDE:
+        return fabs(v) <= 90.0 * DEG ? NULL : "must lie between -90 deg and 90 deg";
     case C_INTERVALS:
         return v >= 2 && v <= MAX_INTERVALS ? NULL : "must be an integer from 2 to 100000";
     case C_PASSES:

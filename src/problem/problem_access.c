@@ -6,23 +6,48 @@
 #include <stdio.h>
 #include <string.h>
 
-/* Index of the numeric key "section.key" of the problem (not of a case), or -1. */
-static int find_numeric(const char *key)
+/* Index of the numeric key "section.key" of the problem (not of a case),
+ * or "zone.NAME.key" (*zone = the zone's index, else -1), or -1. */
+static int find_numeric_in(const hgv_problem *p, const char *key, int *zone)
 {
     char sec[HGV_NAME_LEN];
+    *zone = -1;
     const char *dot = strchr(key, '.');
     if (!dot || dot - key >= (long)sizeof sec) return -1;
     snprintf(sec, sizeof sec, "%.*s", (int)(dot - key), key);
-    int s = hgv_problem_sec_find(sec), i = s >= 0 && s != SEC_CASE ? hgv_problem_key_find(s, dot + 1) : -1;
+    int s = hgv_problem_sec_find(sec);
+    const char *k = dot + 1;
+    if (s == SEC_ZONE) { /* zone.NAME.key: NAME may hold dots, the key does not */
+        const char *last = strrchr(k, '.');
+        if (!p || !last) return -1;
+        for (int z = 0; z < p->nzones; z++)
+            if (strlen(p->zones[z].name) == (size_t)(last - k) && !strncmp(p->zones[z].name, k, (size_t)(last - k)))
+                *zone = z;
+        if (*zone < 0) return -1;
+        k = last + 1;
+    }
+    int i = s >= 0 && s != SEC_CASE ? hgv_problem_key_find(s, k) : -1;
     if (i < 0 || hgv_problem_keys[i].kind == K_STR || hgv_problem_keys[i].kind == K_ENUM || hgv_problem_keys[i].kind == K_LAW) return -1;
     return i;
+}
+
+static int find_numeric(const hgv_problem *p, const char *key)
+{
+    int z;
+    return find_numeric_in(p, key, &z);
+}
+
+/* The struct key i of zone z (or of the problem, z < 0) lives in. */
+static char *key_base(hgv_problem *p, int z)
+{
+    return z >= 0 ? (char *)&p->zones[z] : (char *)p;
 }
 
 hgv_status hgv_problem_set_number(hgv_problem *p, const char *key, double value, hgv_error *err)
 {
     hgv_error_clear(err);
     if (!p || !key) return hgv_error_set(err, HGV_ERR_INTERNAL, __func__, "p and key must not be NULL");
-    int i = find_numeric(key);
+    int z, i = find_numeric_in(p, key, &z);
     if (i < 0)
         return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p->file, 0, key, "not a numeric problem key");
     const key_def *d = &hgv_problem_keys[i];
@@ -30,7 +55,7 @@ hgv_status hgv_problem_set_number(hgv_problem *p, const char *key, double value,
     if (!why && d->kind == K_INT && value != floor(value)) why = "must be an integer";
     if (why)
         return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p->file, 0, key, "%s, got %.9g", why, value);
-    void *field = str_at(p, d);
+    void *field = key_base(p, z) + d->off;
     size_t size = d->kind == K_INT ? sizeof(int) : d->kind == K_FIXED ? sizeof(hgv_bound) : sizeof(double);
     unsigned char saved[sizeof(hgv_bound)];
     memcpy(saved, field, size);
@@ -60,11 +85,11 @@ hgv_status hgv_problem_get_number(const hgv_problem *p, const char *key, double 
     if (!p || !key || !si)
         return hgv_error_set(err, HGV_ERR_INTERNAL, __func__, "p, key and si must not be NULL");
     *si = NAN;
-    int i = find_numeric(key);
+    int z, i = find_numeric_in(p, key, &z);
     if (i < 0)
         return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p->file, 0, key, "not a numeric problem key");
     const key_def *d = &hgv_problem_keys[i];
-    const void *field = (const char *)p + d->off;
+    const void *field = (z >= 0 ? (const char *)&p->zones[z] : (const char *)p) + d->off;
     if (d->kind == K_INT) {
         int n;
         memcpy(&n, field, sizeof n);
@@ -74,7 +99,7 @@ hgv_status hgv_problem_get_number(const hgv_problem *p, const char *key, double 
         memcpy(&b, field, sizeof b);
         *si = b.lo == b.hi ? b.lo : NAN; /* KEY = v is lo = hi = v */
     } else {
-        *si = num_get(p, d);
+        memcpy(si, field, sizeof *si);
     }
     return HGV_OK;
 }
@@ -85,7 +110,7 @@ hgv_status hgv_problem_parse_number(const hgv_problem *p, const char *key, const
                                     hgv_error *err)
 {
     hgv_error_clear(err);
-    int i = p && key && text && si ? find_numeric(key) : -1;
+    int i = p && key && text && si ? find_numeric(p, key) : -1;
     if (i < 0)
         return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p ? p->file : "", 0, key ? key : "",
                                 "not a numeric problem key");
@@ -98,7 +123,7 @@ hgv_status hgv_problem_parse_number(const hgv_problem *p, const char *key, const
 
 const char *hgv_problem_key_unit(const hgv_problem *p, const char *key)
 {
-    int i = p && key ? find_numeric(key) : -1;
+    int i = p && key ? find_numeric(p, key) : -1;
     if (i < 0) return NULL;
     return hgv_units_si((hgv_dim)hgv_problem_key_dim(p, hgv_problem_keys[i].dim));
 }

@@ -43,7 +43,7 @@ static hgv_status check_pairs(const hgv_problem *p, const int *lines, hgv_error 
 {
     for (int i = 0; i < hgv_problem_nkeys; i++) {
         size_t n = strlen(hgv_problem_keys[i].key);
-        if (hgv_problem_keys[i].kind != K_NUM || hgv_problem_keys[i].sec == SEC_CASE || n < 5 || strcmp(hgv_problem_keys[i].key + n - 4, "_min"))
+        if (hgv_problem_keys[i].kind != K_NUM || SEC_NAMED(hgv_problem_keys[i].sec) || n < 5 || strcmp(hgv_problem_keys[i].key + n - 4, "_min"))
             continue;
         char hi_key[HGV_NAME_LEN];
         snprintf(hi_key, sizeof hi_key, "%.*s_max", (int)(n - 4), hgv_problem_keys[i].key);
@@ -153,6 +153,47 @@ static hgv_status check_initial_model(const hgv_problem *p, hgv_error *err)
     return HGV_OK;
 }
 
+/* Zones: smaller than a hemisphere's quarter (a circle of radius < pi R / 2,
+ * so that its two sides are distinct), and the start outside every zone
+ * below its ceiling (the path constraint would hold at no start). Messages
+ * name the zone's header line. */
+static hgv_status check_zones(const hgv_problem *p, hgv_error *err)
+{
+    double R = p->model.planet.radius;
+    for (int z = 0; z < p->nzones; z++) {
+        const hgv_zone *zn = &p->zones[z];
+        char key[KEYBUF];
+        snprintf(key, sizeof key, "zone.%s.radius", zn->name);
+        if (!(zn->radius > 0.0) || !(zn->radius < 0.5 * M_PI * R))
+            return hgv_error_set_at(err, HGV_ERR_INPUT, "hgv_problem_parse", p->file, zn->line, key,
+                                    "must be > 0 and below a quarter of the planet's circumference (%.9g m), got %.9g m",
+                                    0.5 * M_PI * R, zn->radius);
+        snprintf(key, sizeof key, "zone.%s.latitude", zn->name);
+        if (!(fabs(zn->latitude) <= 90.0 * DEG))
+            return hgv_error_set_at(err, HGV_ERR_INPUT, "hgv_problem_parse", p->file, zn->line, key,
+                                    "must lie between -90 deg and 90 deg, got %.9g deg", zn->latitude / DEG);
+        double c = hgv_zone_clearance(R, zn, p->x0[HGV_X_THETA], p->x0[HGV_X_PHI]);
+        if (c < 0.0 && p->x0[HGV_X_H] < zn->ceiling) {
+            snprintf(key, sizeof key, "zone.%s", zn->name);
+            return hgv_error_set_at(err, HGV_ERR_INPUT, "hgv_problem_parse", p->file, zn->line, key,
+                                    "the initial position lies %.6g km inside the zone, below its ceiling",
+                                    -c / 1e3);
+        }
+    }
+    return HGV_OK;
+}
+
+double hgv_zone_cos_angle(const hgv_zone *z, double theta, double phi)
+{
+    return cos(phi) * cos(z->latitude) * cos(theta - z->longitude) + sin(phi) * sin(z->latitude);
+}
+
+double hgv_zone_clearance(double radius, const hgv_zone *z, double theta, double phi)
+{
+    double c = hgv_zone_cos_angle(z, theta, phi);
+    return radius * acos(c > 1.0 ? 1.0 : c < -1.0 ? -1.0 : c) - z->radius;
+}
+
 hgv_status hgv_problem_check_values(const hgv_problem *p, const int *lines, hgv_error *err)
 {
     hgv_status st = check_pairs(p, lines, err);
@@ -161,5 +202,6 @@ hgv_status hgv_problem_check_values(const hgv_problem *p, const int *lines, hgv_
     if (!st) st = check_steps(p, lines, err, SEC_SIMULATE, "max_time", "step");
     if (!st) st = check_steps(p, lines, err, SEC_SOLVE, "final_time_max", "recheck_step");
     if (!st) st = check_initial_model(p, err);
+    if (!st) st = check_zones(p, err);
     return st;
 }

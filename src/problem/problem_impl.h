@@ -10,7 +10,9 @@
 #include <stddef.h>
 
 #define DEG (M_PI / 180.0)
-#define KEYBUF 200 /* "case.NAME.key" */
+#define KEYBUF 200 /* "case.NAME.key", "zone.NAME.key" */
+/* A section of its own per NAME ([case NAME], [zone NAME]): its keys are not the problem's. */
+#define SEC_NAMED(s) ((s) == SEC_CASE || (s) == SEC_ZONE)
 #define HGV_PROBLEM_MAX_KEYS 256
 
 /* ---- sections ------------------------------------------------------------ */
@@ -28,6 +30,7 @@ enum {
     SEC_CASE,
     SEC_SOLVE,
     SEC_IPOPT,
+    SEC_ZONE,
     SEC_COUNT
 };
 extern const char *const hgv_problem_sec_names[SEC_COUNT];
@@ -55,6 +58,7 @@ typedef enum {
     C_POS,      /* > 0 */
     C_NONNEG,   /* >= 0 */
     C_BELOW_90, /* |v| < 90 deg */
+    C_LATITUDE, /* |v| <= 90 deg */
     C_INTERVALS, /* 2 .. 100000 */
     C_PASSES,    /* 1 .. 100 (HGV_MESH_MAX_PASSES) */
     C_COARSE     /* 0, or 2 .. 100000 */
@@ -70,7 +74,7 @@ typedef struct {
     key_kind kind;
     int dim; /* hgv_dim, DIM_LIFT or DIM_LIFT_RATE (known once aero is: hgv_problem_key_dim) */
     key_check check;
-    size_t off;             /* into hgv_problem (hgv_case for SEC_CASE) */
+    size_t off;             /* into hgv_problem (hgv_case for SEC_CASE, hgv_zone for SEC_ZONE) */
     size_t size;            /* K_STR: buffer size */
     int required;           /* must be present (when its section is, or always for required sections) */
     double def;             /* K_NUM / K_INT default (NAN: none / decided later) */

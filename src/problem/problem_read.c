@@ -146,6 +146,7 @@ typedef struct {
     const entry *e;
     int sec;                 /* current section, -1 before any */
     hgv_case *cs;            /* current [case NAME], or NULL */
+    hgv_zone *zs;            /* current [zone NAME], or NULL */
     int sec_line[SEC_COUNT]; /* header line of each section present (cases: the first) */
     int key_line[HGV_PROBLEM_MAX_KEYS];     /* line where each key was set, 0 if unset (case keys: current case) */
     int deferred[HGV_PROBLEM_MAX_KEYS];     /* entry index + 1 of a DIM_LIFT(_RATE) key, applied once aero is known */
@@ -171,6 +172,8 @@ static void key_text(const interp *s, int sec, const char *k, char *buf, size_t 
 {
     if (sec == SEC_CASE && s->cs)
         snprintf(buf, size, "case.%s.%s", s->cs->name, k);
+    else if (sec == SEC_ZONE && s->zs)
+        snprintf(buf, size, "zone.%s.%s", s->zs->name, k);
     else
         snprintf(buf, size, "%s.%s", hgv_problem_sec_names[sec], k);
 }
@@ -245,7 +248,7 @@ static hgv_status apply_word(const interp *s, int i, const entry *e, void *base,
 static hgv_status apply_key(const interp *s, int i, const entry *e)
 {
     const key_def *d = &hgv_problem_keys[i];
-    void *base = d->sec == SEC_CASE ? (void *)s->cs : (void *)s->p;
+    void *base = d->sec == SEC_CASE ? (void *)s->cs : d->sec == SEC_ZONE ? (void *)s->zs : (void *)s->p;
     char fk[KEYBUF];
     full_key(s, i, fk, sizeof fk);
     if (!e->text[0]) return bad_at(s, e->line, fk, "empty value");
@@ -370,9 +373,11 @@ static hgv_status missing(const interp *s, int i, const char *why)
     const key_def *d = &hgv_problem_keys[i];
     full_key(s, i, fk, sizeof fk);
     describe(s, d, what, sizeof what);
-    int line = d->sec == SEC_CASE && s->cs ? s->cs->line : s->sec_line[d->sec];
+    int line = d->sec == SEC_CASE && s->cs ? s->cs->line : d->sec == SEC_ZONE && s->zs ? s->zs->line : s->sec_line[d->sec];
     if (d->sec == SEC_CASE && s->cs)
         snprintf(sec, sizeof sec, "case %s", s->cs->name);
+    else if (d->sec == SEC_ZONE && s->zs)
+        snprintf(sec, sizeof sec, "zone %s", s->zs->name);
     else
         snprintf(sec, sizeof sec, "%s", hgv_problem_sec_names[d->sec]);
     if (!line)
@@ -381,15 +386,18 @@ static hgv_status missing(const interp *s, int i, const char *why)
     return bad_at(s, line, fk, "missing required key '%s' (%s) in [%s]%s", d->key, what, sec, why);
 }
 
-/* End of a [case NAME]: its law is required; its key lines start afresh. */
+/* End of a [case NAME] or [zone NAME]: its required keys (a case's law, a
+ * zone's centre and radius) must be set; its key lines start afresh. */
 static hgv_status close_case(interp *s)
 {
-    if (!s->cs) return HGV_OK;
+    int sec = s->cs ? SEC_CASE : s->zs ? SEC_ZONE : -1;
+    if (sec < 0) return HGV_OK;
     for (int i = 0; i < hgv_problem_nkeys; i++)
-        if (hgv_problem_keys[i].sec == SEC_CASE && hgv_problem_keys[i].required && !s->key_line[i]) return missing(s, i, "");
+        if (hgv_problem_keys[i].sec == sec && hgv_problem_keys[i].required && !s->key_line[i]) return missing(s, i, "");
     for (int i = 0; i < hgv_problem_nkeys; i++)
-        if (hgv_problem_keys[i].sec == SEC_CASE) s->key_line[i] = 0;
+        if (hgv_problem_keys[i].sec == sec) s->key_line[i] = 0;
     s->cs = NULL;
+    s->zs = NULL;
     return HGV_OK;
 }
 
@@ -427,6 +435,32 @@ static hgv_status open_case(interp *s, const entry *e, const char *name)
     return HGV_OK;
 }
 
+static hgv_status open_zone(interp *s, const entry *e, const char *name)
+{
+    hgv_problem *p = s->p;
+    char fk[HGV_NAME_LEN + 8];
+    snprintf(fk, sizeof fk, "zone.%.*s", HGV_NAME_LEN, name);
+    if (!case_name_ok(name))
+        return bad_at(s, e->line, fk, "a zone needs a name of letters, digits and . _ + - ([zone NAME])");
+    if (strlen(name) >= HGV_NAME_LEN)
+        return bad_at(s, e->line, fk, "zone name too long (at most %d characters)", HGV_NAME_LEN - 1);
+    for (int z = 0; z < p->nzones; z++)
+        if (!strcmp(p->zones[z].name, name))
+            return bad_at(s, e->line, fk, "zone names must be unique: '%s' is also at line %d", name,
+                          p->zones[z].line);
+    if (p->nzones == HGV_MAX_ZONES)
+        return bad_at(s, e->line, fk, "too many zones (at most %d)", HGV_MAX_ZONES);
+    hgv_zone *zs = &p->zones[p->nzones++];
+    memset(zs, 0, sizeof *zs);
+    for (int i = 0; i < hgv_problem_nkeys; i++)
+        if (hgv_problem_keys[i].sec == SEC_ZONE) hgv_problem_key_default(zs, &hgv_problem_keys[i]);
+    snprintf(zs->name, sizeof zs->name, "%s", name);
+    zs->line = e->line;
+    s->zs = zs;
+    if (!s->sec_line[SEC_ZONE]) s->sec_line[SEC_ZONE] = e->line;
+    return HGV_OK;
+}
+
 static hgv_status on_entry_header(interp *s, const entry *e)
 {
     hgv_status st = close_case(s);
@@ -439,13 +473,20 @@ static hgv_status on_entry_header(interp *s, const entry *e)
         s->sec = SEC_CASE;
         return open_case(s, e, name);
     }
+    if (!strncmp(e->text, "zone", 4) && (!e->text[4] || isspace((unsigned char)e->text[4]))) {
+        const char *name = e->text + 4;
+        while (isspace((unsigned char)*name))
+            name++;
+        s->sec = SEC_ZONE;
+        return open_zone(s, e, name);
+    }
     int sec = hgv_problem_sec_find(e->text);
-    if (sec < 0 || sec == SEC_CASE) {
+    if (sec < 0 || SEC_NAMED(sec)) {
         char list[300];
         size_t n = 0;
         for (int k = 0; k < SEC_COUNT; k++)
             n += (size_t)snprintf(list + n, sizeof list - n, "%s%s%s", k ? ", " : "", hgv_problem_sec_names[k],
-                                  k == SEC_CASE ? " NAME" : "");
+                                  SEC_NAMED(k) ? " NAME" : "");
         return bad_at(s, e->line, e->text, "unknown section [%s]; expected one of %s", e->text, list);
     }
     if (s->sec_line[sec])
@@ -549,7 +590,7 @@ static hgv_status check_required(const interp *s)
 {
     for (int i = 0; i < hgv_problem_nkeys; i++) {
         const key_def *d = &hgv_problem_keys[i];
-        if (!d->required || d->sec == SEC_CASE || s->key_line[i]) continue;
+        if (!d->required || SEC_NAMED(d->sec) || s->key_line[i]) continue;
         if (s->sec_line[d->sec] || hgv_problem_sec_required(d->sec)) return missing(s, i, "");
     }
     return HGV_OK;
@@ -583,6 +624,7 @@ static hgv_status finish(interp *s)
     hgv_status st;
     if ((st = close_case(s))) return st;
     s->cs = NULL;
+    s->zs = NULL;
     if ((st = check_required(s))) return st;
     if ((st = check_models(s))) return st;
     if ((st = apply_lift(s))) return st;
