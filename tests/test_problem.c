@@ -594,7 +594,7 @@ static void readme_keys(const char *readme, const char *section, char *out, size
 static void parser_keys(const char *sec, char *out, size_t size)
 {
     char text[2048];
-    snprintf(text, sizeof text, "%s[%s%s]\n%szzz = 1\n", base, sec, strcmp(sec, "case") ? "" : " a",
+    snprintf(text, sizeof text, "%s[%s%s]\n%szzz = 1\n", base, sec, strcmp(sec, "case") && strcmp(sec, "zone") ? "" : " a",
              strcmp(sec, "case") ? "" : "law = glide\n");
     if (!strcmp(sec, "problem") || !strcmp(sec, "vehicle") || !strcmp(sec, "initial"))
         snprintf(text, sizeof text, "[%s]\nzzz = 1\n", sec); /* first section: the unknown key comes first */
@@ -710,8 +710,8 @@ static void test_get_number(void **state)
     }
     /* the numeric keys of the schema (problems/README.md), section by section:
      * vehicle 12, heating 4, planet 4, atmosphere 2, initial 8, final 18,
-     * bounds 12, limits 3, simulate 4, solve 12 */
-    assert_int_equal(nnum, 79);
+     * bounds 12, limits 4, simulate 4, solve 12 */
+    assert_int_equal(nnum, 80);
 }
 
 static void test_readme_documents_every_key(void **state)
@@ -722,7 +722,8 @@ static void test_readme_documents_every_key(void **state)
     const char *readme = slurp(path);
     static const char *const sections[] = {"problem",    "vehicle",  "heating", "planet",
                                            "atmosphere", "initial",  "final",   "bounds",
-                                           "limits",     "simulate", "case",    "solve"};
+                                           "limits",     "simulate", "case",    "solve",
+                                           "zone"};
     for (size_t i = 0; i < sizeof sections / sizeof sections[0]; i++) {
         const char *sec = sections[i];
         parser_keys(sec, parsed, sizeof parsed);

@@ -36,13 +36,15 @@ typedef struct {
 
 /* Keep-out zones ([zone NAME], problems/README.md "Keep-out zones"): a
  * circle on the ground, forbidden below its ceiling (a cylinder). */
-#define HGV_MAX_ZONES 6 /* path functions: 3 limits + equilibrium glide + 6 zones + relaxation's 1 <= 16 */
+#define HGV_MAX_ZONES 5 /* path functions: 3 limits + equilibrium glide + 5 zones (+ 5 side constraints) + relaxation's 1 <= 16 */
 typedef enum { HGV_PASS_AUTO, HGV_PASS_LEFT, HGV_PASS_RIGHT } hgv_zone_pass;
 typedef struct {
     char name[HGV_NAME_LEN];
     double latitude, longitude; /* centre [rad] */
     double radius;              /* on the ground [m], > 0 */
     double ceiling;             /* [m]: forbidden only below it; INFINITY = no ceiling */
+    double margin;              /* [m] >= 0: the optimiser keeps radius + margin from the centre at its
+                                   points, so that the track between them stays outside radius */
     hgv_zone_pass pass;         /* side of the initial great circle it is passed on */
     int line;                   /* line of the section header, for messages */
 } hgv_zone;

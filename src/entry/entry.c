@@ -191,7 +191,7 @@ static void path_constraints(const hgv_problem *p, hgv_entry *e, hgv_ocp *o)
         c[0] = cos(zn->latitude) * cos(zn->longitude);
         c[1] = cos(zn->latitude) * sin(zn->longitude);
         c[2] = sin(zn->latitude);
-        e->zone[z].cos_radius = cos(zn->radius / R);
+        e->zone[z].cos_radius = cos((zn->radius + zn->margin) / R); /* the margin keeps chords outside */
         e->zone[z].ceiling = zn->ceiling;
         e->zone[z].band = HGV_ENTRY_ZONE_BAND;
         o->path_lo[j] = -INFINITY;

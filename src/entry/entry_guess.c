@@ -121,7 +121,7 @@ static double bend(const hgv_problem *p, double s, double s_end)
     double left = 0.0, right = 0.0, R = p->model.planet.radius;
     for (int z = 0; z < p->nzones; z++) {
         const hgv_zone *zn = &p->zones[z];
-        double sz, cz, rho = zn->radius / R, core = HGV_ENTRY_GUESS_MARGIN * rho;
+        double sz, cz, rho = (zn->radius + zn->margin) / R, core = HGV_ENTRY_GUESS_MARGIN * rho;
         track_coords(p, zn->longitude, zn->latitude, &sz, &cz);
         double taper = HGV_ENTRY_GUESS_TAPER * rho;
         /* the bend must not move the start (nor a start-side zone's taper past it) */

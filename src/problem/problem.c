@@ -138,6 +138,7 @@ const key_def hgv_problem_keys[] = {
     {SEC_ZONE, "longitude", K_NUM, HGV_DIM_ANGLE, C_ANY, Z(longitude), 0, 1, NAN, NULL, NULL},
     {SEC_ZONE, "radius", K_NUM, HGV_DIM_LENGTH, C_POS, Z(radius), 0, 1, NAN, NULL, NULL},
     {SEC_ZONE, "ceiling", K_NUM, HGV_DIM_LENGTH, C_ANY, Z(ceiling), 0, 0, INFINITY, NULL, NULL},
+    {SEC_ZONE, "margin", K_NUM, HGV_DIM_LENGTH, C_NONNEG, Z(margin), 0, 0, 0.0, NULL, NULL},
     {SEC_ZONE, "pass", K_ENUM, HGV_DIM_NONE, C_ANY, Z(pass), 0, 0, NAN, pass_words, NULL},
 
     ENUM(SEC_SOLVE, "objective", objective, objective_words, 1),
