@@ -438,6 +438,10 @@ static void test_transcription_hs_mean(void **state)
  * scaled by a length ~R; the final speed's diagonal): 1.5e-6 of the Hessian's size,
  * above FD_TOL; at 1e-5 it is 100
  * times smaller and the rounding error (1e-16 |L| / h) stays near 1e-9. */
+/* Edits the problem after reading it (NULL: none), and the step. */
+static void (*problem_edit)(hgv_problem *p);
+static double entry_fd_step = 1e-5;
+
 static void check_entry_transcription_w(const char *file, double rate_weight)
 {
     char path[512];
@@ -448,6 +452,7 @@ static void check_entry_transcription_w(const char *file, double rate_weight)
     hgv_ocp o;
     assert_int_equal(hgv_problem_read(path, p, &err), HGV_OK);
     if (rate_weight > 0.0) p->control_rate_weight = rate_weight;
+    if (problem_edit) problem_edit(p);
     assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, &o, &err), HGV_OK);
     hgv_colloc *c = NULL;
     assert_int_equal(hgv_colloc_create(&o, HGV_METHOD_HERMITE_SIMPSON, 3, NULL, &c, &err), HGV_OK);
@@ -458,7 +463,7 @@ static void check_entry_transcription_w(const char *file, double rate_weight)
     double *z0 = malloc(sizeof(double) * (size_t)n), *z = malloc(sizeof(double) * (size_t)n);
     double *lam = malloc(sizeof(double) * (size_t)m);
     hgv_colloc_get_guess(c, z0);
-    fd_step = 1e-5;
+    fd_step = entry_fd_step;
     for (int t = 0; t < 2; t++) {
         for (int i = 0; i < n; i++) z[i] = z0[i] + urand(-1e-2, 1e-2);
         for (int r = 0; r < m; r++) lam[r] = urand(-2.0, 2.0);
@@ -473,6 +478,21 @@ static void check_entry_transcription_w(const char *file, double rate_weight)
 
 static void check_entry_transcription(const char *file) { check_entry_transcription_w(file, 0.0); }
 
+/* Keep-out zones with ceilings whose smoothing band holds guess points (the
+ * 7 points of 3 HS intervals descend 80 -> 25 km by 9.17 km: 61.67 km lies
+ * halfway up zone b's band from 61.17 km, 43.33 km a third up zone a's from
+ * 43 km), and the equilibrium-glide constraint. The band is 1 km in an
+ * altitude scaled by 80 km: the smootherstep's third derivative in scaled
+ * units is ~(80)^3 x 60 x 2 / (1 - cos) ~ 1e10 relative, so the 1e-5 step's
+ * truncation error (h^2 f''' / 6) reaches 2e-6 of the Jacobian; a 1e-6 step
+ * brings it to 2e-8, with rounding (1e-16 |f| / h) at 3e-8. */
+static void zones_and_equilibrium(hgv_problem *p)
+{
+    p->zones[0].ceiling = 43.0e3;
+    p->zones[1].ceiling = 61.167e3;
+    p->equilibrium_glide = 0.1;
+}
+
 static void test_transcription_entry(void **state)
 {
     (void)state;
@@ -481,6 +501,13 @@ static void test_transcription_entry(void **state)
     /* rate limits: the controls as states, their rates the controls; and the rate penalty */
     check_entry_transcription("shuttle-max-crossrange-rate.ini");
     check_entry_transcription_w("hgv-a1-max-range.ini", 0.5);
+    check_entry_transcription("hgv-a1-keep-out.ini"); /* two zones, no ceiling */
+    problem_edit = zones_and_equilibrium;
+    entry_fd_step = 1e-6;
+    check_entry_transcription("hgv-a1-keep-out.ini");
+    entry_fd_step = 1e-5;
+    check_entry_transcription_w("shuttle-max-crossrange-rate.ini", 0.0); /* equilibrium with control states */
+    problem_edit = NULL;
 }
 
 /* Sizes of the separated and mean HS forms (design.md: the Shuttle at
