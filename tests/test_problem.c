@@ -710,8 +710,8 @@ static void test_get_number(void **state)
     }
     /* the numeric keys of the schema (problems/README.md), section by section:
      * vehicle 12, heating 4, planet 4, atmosphere 2, initial 8, final 18,
-     * bounds 12, limits 4, simulate 4, solve 12 */
-    assert_int_equal(nnum, 80);
+     * bounds 12, limits 5, simulate 4, solve 12 */
+    assert_int_equal(nnum, 81);
 }
 
 static void test_readme_documents_every_key(void **state)

@@ -71,6 +71,7 @@ typedef struct {
      * (-1: none), zone z at path_zone + z. */
     int path_equilibrium, path_zone, nzones;
     double equilibrium_tol;   /* [limits] equilibrium_glide */
+    double equilibrium_altitude; /* it holds below this [m], fading over HGV_ENTRY_ZONE_BAND x 5 above */
     struct {
         double centre[3];     /* unit vector of the centre */
         double cos_radius;    /* cos(radius / R) */

@@ -87,6 +87,7 @@ typedef struct {
                                      dynamic pressure [Pa], load factor [g0]; INFINITY = none */
     double equilibrium_glide;     /* [limits] tolerance on |m(g - V^2/r) cos gamma - L cos sigma| / (m g0);
                                      INFINITY = none (entry.h, "Equilibrium glide") */
+    double equilibrium_altitude;  /* [limits] equilibrium_glide_altitude: it holds below this [m] */
     int nzones;                   /* [zone NAME] sections, in file order */
     hgv_zone zones[HGV_MAX_ZONES];
 

@@ -47,7 +47,14 @@ hgv_jet hgv_entry_equilibrium_eval(const hgv_entry *e, const hgv_jet *x, const h
     /* L/m = rho V^2 S C_L / (2 m) */
     hgv_jet lm = hgv_jet_scale(hgv_jet_mul(hgv_jet_mul(rho, hgv_jet_sq(v)), cl), 0.5 * m->vehicle.area / m->vehicle.mass);
     hgv_jet gc = hgv_jet_mul(hgv_jet_sub(g, hgv_jet_div(hgv_jet_sq(v), r)), hgv_jet_cos(x[HGV_X_GAMMA]));
-    return hgv_jet_scale(hgv_jet_sub(gc, hgv_jet_mul(lm, hgv_jet_cos(c[HGV_U_BANK]))), 1.0 / HGV_G0);
+    hgv_jet res = hgv_jet_scale(hgv_jet_sub(gc, hgv_jet_mul(lm, hgv_jet_cos(c[HGV_U_BANK]))), 1.0 / HGV_G0);
+    /* held below equilibrium_altitude, faded out by 1 - S over 5 km above it (thin air cannot hold it) */
+    if (!isfinite(e->equilibrium_altitude)) return res;
+    hgv_jet t = hgv_jet_scale(hgv_jet_addc(x[HGV_X_H], -e->equilibrium_altitude), 1.0 / (5.0 * HGV_ENTRY_ZONE_BAND));
+    if (t.v <= 0.0) return res;
+    if (t.v >= 1.0) return hgv_jet_scale(res, 0.0);
+    static const double fade[6] = {1.0, 0.0, 0.0, -10.0, 15.0, -6.0};
+    return hgv_jet_mul(res, hgv_jet_poly(t, fade, 5));
 }
 
 /* f = hgv_dynamics_eval (the simulator's code) with the controls taken from
@@ -177,6 +184,7 @@ static void path_constraints(const hgv_problem *p, hgv_entry *e, hgv_ocp *o)
     if (isfinite(p->equilibrium_glide)) {
         e->path_equilibrium = j;
         e->equilibrium_tol = p->equilibrium_glide;
+        e->equilibrium_altitude = p->equilibrium_altitude;
         o->path_lo[j] = -p->equilibrium_glide;
         o->path_hi[j] = p->equilibrium_glide;
         o->path_scale[j] = p->equilibrium_glide;

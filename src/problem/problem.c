@@ -122,6 +122,7 @@ const key_def hgv_problem_keys[] = {
     NUM(SEC_LIMITS, "dynamic_pressure", HGV_DIM_PRESSURE, C_POS, limit[HGV_P_QBAR], INFINITY),
     NUM(SEC_LIMITS, "load_factor", HGV_DIM_LOAD, C_POS, limit[HGV_P_LOAD], INFINITY),
     NUM(SEC_LIMITS, "equilibrium_glide", HGV_DIM_NONE, C_POS, equilibrium_glide, INFINITY),
+    NUM(SEC_LIMITS, "equilibrium_glide_altitude", HGV_DIM_LENGTH, C_ANY, equilibrium_altitude, 60e3),
 
     ENUM(SEC_SIMULATE, "model", sim_model, sim_words, 0),
     NUM(SEC_SIMULATE, "step", HGV_DIM_TIME, C_POS, sim_step, 0.5),
