@@ -34,6 +34,21 @@ typedef struct {
     int line;                 /* line of the section header, for messages */
 } hgv_case;
 
+/* Keep-out zones ([zone NAME], problems/README.md "Keep-out zones"): a
+ * circle on the ground, forbidden below its ceiling (a cylinder). */
+#define HGV_MAX_ZONES 5 /* path functions: 3 limits + equilibrium glide + 5 zones (+ 5 side constraints) + relaxation's 1 <= 16 */
+typedef enum { HGV_PASS_AUTO, HGV_PASS_LEFT, HGV_PASS_RIGHT } hgv_zone_pass;
+typedef struct {
+    char name[HGV_NAME_LEN];
+    double latitude, longitude; /* centre [rad] */
+    double radius;              /* on the ground [m], > 0 */
+    double ceiling;             /* [m]: forbidden only below it; INFINITY = no ceiling */
+    double margin;              /* [m] >= 0: the optimiser keeps radius + margin from the centre at its
+                                   points, so that the track between them stays outside radius */
+    hgv_zone_pass pass;         /* side of the initial great circle it is passed on */
+    int line;                   /* line of the section header, for messages */
+} hgv_zone;
+
 /* A scalar bound pair; -INFINITY / INFINITY when free. Fixed: lo == hi. */
 typedef struct {
     double lo, hi;
@@ -70,6 +85,11 @@ typedef struct {
 
     double limit[HGV_NP];         /* [limits] by path quantity (HGV_P_*): heat flux [W/m^2],
                                      dynamic pressure [Pa], load factor [g0]; INFINITY = none */
+    double equilibrium_glide;     /* [limits] tolerance on |m(g - V^2/r) cos gamma - L cos sigma| / (m g0);
+                                     INFINITY = none (entry.h, "Equilibrium glide") */
+    double equilibrium_altitude;  /* [limits] equilibrium_glide_altitude: it holds below this [m] */
+    int nzones;                   /* [zone NAME] sections, in file order */
+    hgv_zone zones[HGV_MAX_ZONES];
 
     /* [simulate] */
     hgv_sim_model sim_model;
@@ -159,6 +179,14 @@ int hgv_problem_control_states(const hgv_problem *p, int state_of[HGV_NU]);
  * HGV_ERR_INPUT naming the case's line for an unknown law. */
 hgv_status hgv_problem_fly_case(const hgv_problem *p, int icase, hgv_model *m, hgv_trajectory *tr,
                                 hgv_sim_result *res, hgv_error *err);
+
+/* Zone geometry (value only; the optimiser's constraint is its jet form in
+ * entry.c): the cosine of the central angle between (theta, phi) and the
+ * zone's centre, and the clearance [m] of that point from the zone's edge
+ * along the ground of a sphere of the given radius: the great-circle
+ * distance to the centre minus the zone's radius, negative inside. */
+double hgv_zone_cos_angle(const hgv_zone *z, double theta, double phi);
+double hgv_zone_clearance(double radius, const hgv_zone *z, double theta, double phi);
 
 /* Names of the objective and method, as written in problem files. */
 const char *hgv_objective_name(hgv_objective o);
