@@ -1,6 +1,5 @@
 #!/usr/bin/env bash
-# End-to-end: what `hgvopt` writes (README "Outputs"), issue 12 "works the
-# first time: outputs".
+# End-to-end: what `hgvopt` writes (README "Outputs").
 #   usage: bash tests/e2e_outputs.sh HGVOPT_BIN SOURCE_DIR
 # Checks:
 #  A. a failed recheck loses no solution: HGV-A1 on N = 25 converges but

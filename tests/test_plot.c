@@ -526,6 +526,29 @@ static void check_roundtrip(const hgv_trajectory *a, const hgv_trajectory *b, in
     }
 }
 
+/* A zone's circle: every point at central angle radius / R from the centre
+ * (spherical law of cosines, to 1e-12 rad), closed, and reaching
+ * latitude centre +- radius / R due north and south (bearings 0 and 180
+ * deg, points 0 and n/2 of an odd n), for a zone at 40 deg N. */
+static void test_zone_circle(void **state)
+{
+    (void)state;
+    const double R = 6371e3, D = M_PI / 180.0;
+    hgv_zone z;
+    memset(&z, 0, sizeof z);
+    z.latitude = 40.0 * D, z.longitude = 25.0 * D, z.radius = 500e3;
+    enum { N = 41 };
+    double lon[N], lat[N], rho = z.radius / R;
+    hgv_plot_zone_circle(&z, R, N, lon, lat);
+    for (int k = 0; k < N; k++) {
+        double c = sin(z.latitude) * sin(lat[k] * D) + cos(z.latitude) * cos(lat[k] * D) * cos(lon[k] * D - z.longitude);
+        hgv_test_close("central angle", acos(fmin(1.0, c)), rho, 0.0, 1e-12);
+    }
+    hgv_test_close("closed (lon)", lon[N - 1], lon[0], 0.0, 1e-9);
+    hgv_test_close("north point", lat[0] * D, z.latitude + rho, 0.0, 1e-12);
+    hgv_test_close("south point", lat[N / 2] * D, z.latitude - rho, 0.0, 1e-12);
+}
+
 static void test_csv_roundtrip(void **state)
 {
     fixture *f = *state;
@@ -623,6 +646,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_nonfinite_samples, setup, teardown),
         cmocka_unit_test_setup_teardown(test_silent, setup, teardown),
         cmocka_unit_test_setup_teardown(test_csv_roundtrip, setup, teardown),
+        cmocka_unit_test(test_zone_circle),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

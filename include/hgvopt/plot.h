@@ -46,6 +46,9 @@ typedef struct {
     double target_lon[2];   /* the final longitude's bounds [rad] (lo, hi; equal: fixed), marked on
                                the ground track; -INFINITY / INFINITY = none */
     double target_lat[2];   /* the same for the final latitude */
+    const hgv_zone *zones;  /* keep-out zones drawn to scale on the ground track (nzones; NULL: none) */
+    int nzones;
+    double planet_radius;   /* [m]: a zone's radius on the ground as a central angle */
     int width, height;      /* page size: pixels (PNG), points (PDF, SVG) */
 } hgv_plot_options;
 
@@ -54,6 +57,12 @@ void hgv_plot_options_default(hgv_plot_options *o);
 /* The limits, the model and the target ([final] longitude and latitude) of
  * problem p (which must outlive the options); the rest untouched. */
 void hgv_plot_options_problem(hgv_plot_options *o, const hgv_problem *p);
+
+/* Zone z's circle on a sphere of radius R [m]: n >= 2 points at central
+ * angle z->radius / R from its centre, by bearing from north through
+ * east, the last equal to the first; lon[n], lat[n] in degrees (lon
+ * continuous through the centre's). */
+void hgv_plot_zone_circle(const hgv_zone *z, double R, int n, double *lon, double *lat);
 
 /* Format of path from its extension (.png, .pdf, .svg; case-insensitive).
  * HGV_ERR_INPUT for anything else. */
@@ -87,7 +96,9 @@ hgv_status hgv_plot_path(const char *path, const hgv_plot_series *s, int n, cons
 /* Latitude against longitude [deg] (paper mode: the paper's phi against
  * theta), each end circled; the target (o->target_lon / target_lat, when
  * either is bounded; not in paper mode) dashed: its box, the lines of its
- * bounds, or a ringed cross where both are fixed. */
+ * bounds, or a ringed cross where both are fixed. Keep-out zones
+ * (o->zones) as their circles on the sphere, to scale (their ceiling, if
+ * any, in the label), shaded. */
 hgv_status hgv_plot_ground_track(const char *path, const hgv_plot_series *s, int n, const hgv_plot_options *o,
                                  hgv_error *err);
 

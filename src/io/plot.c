@@ -127,6 +127,9 @@ void hgv_plot_options_problem(hgv_plot_options *o, const hgv_problem *p)
     o->model = &p->model;
     o->target_lon[0] = p->xf[HGV_X_THETA].lo, o->target_lon[1] = p->xf[HGV_X_THETA].hi;
     o->target_lat[0] = p->xf[HGV_X_PHI].lo, o->target_lat[1] = p->xf[HGV_X_PHI].hi;
+    o->zones = p->zones;
+    o->nzones = p->nzones;
+    o->planet_radius = p->model.planet.radius;
 }
 
 static const char *const format_ext[] = {"png", "pdf", "svg"};
@@ -923,6 +926,53 @@ static void draw_target(const figure *f, range wx, range wy, double x0, double x
     pllsty(1);
 }
 
+#define ZONE_POINTS 121
+_Static_assert(sizeof(PLFLT) == sizeof(double), "zone circles are drawn from double arrays");
+void hgv_plot_zone_circle(const hgv_zone *z, double R, int n, double *lon, double *lat)
+{
+    double rho = z->radius / R, sf = sin(z->latitude), cf = cos(z->latitude);
+    for (int k = 0; k < n; k++) {
+        double b = 2.0 * M_PI * k / (n - 1);
+        double sl = sf * cos(rho) + cf * sin(rho) * cos(b), phi = asin(fmax(-1.0, fmin(1.0, sl)));
+        lat[k] = phi * DEG;
+        lon[k] = (z->longitude + atan2(sin(b) * sin(rho) * cf, cos(rho) - sf * sl)) * DEG;
+    }
+}
+
+/* Every zone shaded and outlined, its name (and ceiling) at its centre. */
+static void draw_zones(const figure *f)
+{
+    double lon[ZONE_POINTS], lat[ZONE_POINTS];
+    for (int i = 0; i < f->o.nzones; i++) {
+        const hgv_zone *z = &f->o.zones[i];
+        char label[HGV_NAME_LEN + 40];
+        hgv_plot_zone_circle(z, f->o.planet_radius, ZONE_POINTS, lon, lat);
+        plcol0(C_HEAT_FILL);
+        plfill(ZONE_POINTS, lon, lat);
+        plcol0(C_HEAT);
+        plwidth(LIMIT_WIDTH);
+        plline(ZONE_POINTS, lon, lat);
+        if (isfinite(z->ceiling))
+            snprintf(label, sizeof label, "%s (below %.4g km)", z->name, z->ceiling / 1e3);
+        else
+            snprintf(label, sizeof label, "%s", z->name);
+        plptex(z->longitude * DEG, z->latitude * DEG, 1.0, 0.0, 0.5, label);
+    }
+}
+
+/* The data's range widened to the zones' circles. */
+static void zones_range(const figure *f, range *rx, range *ry)
+{
+    double lon[ZONE_POINTS], lat[ZONE_POINTS];
+    for (int i = 0; i < f->o.nzones; i++) {
+        hgv_plot_zone_circle(&f->o.zones[i], f->o.planet_radius, ZONE_POINTS, lon, lat);
+        for (int k = 0; k < ZONE_POINTS; k++) {
+            rx->lo = fmin(rx->lo, lon[k]), rx->hi = fmax(rx->hi, lon[k]);
+            ry->lo = fmin(ry->lo, lat[k]), ry->hi = fmax(ry->hi, lat[k]);
+        }
+    }
+}
+
 /* 1 when v is finite and within two spans (plus 1 unit) of range r. */
 static int near_data(double v, range r)
 {
@@ -948,6 +998,8 @@ static void draw_ground_track(figure *f)
     int point = f->o.target_lon[0] == f->o.target_lon[1] && f->o.target_lat[0] == f->o.target_lat[1];
     if (target && point) legend_add_symbol(f, "target (final position)", C_FG, "⊕");
     if (target && !point) legend_add(f, "target (final position)", C_FG, 2, LIMIT_WIDTH);
+    int zones = !paper && f->o.zones && f->o.nzones > 0 && f->o.planet_radius > 0.0;
+    if (zones) legend_add(f, "keep-out zone", C_HEAT, 1, LIMIT_WIDTH);
     layout(f);
     page_title(f);
     /* the data's window, widened to the target's finite bounds that lie
@@ -958,8 +1010,10 @@ static void draw_ground_track(figure *f)
         if (near_data(lon, dx)) rx.lo = fmin(rx.lo, lon), rx.hi = fmax(rx.hi, lon);
         if (near_data(lat, dy)) ry.lo = fmin(ry.lo, lat), ry.hi = fmax(ry.hi, lat);
     }
+    if (zones) zones_range(f, &rx, &ry);
     range wx = padded(rx, p.xpad, 0), wy = padded(ry, 0.06, 0);
     draw_panel_in(f, &p, AREA_X0, f->x1, f->y0, AREA_Y1, wx, wy);
+    if (zones) draw_zones(f);
     if (target) draw_target(f, wx, wy, AREA_X0, f->x1, f->y0, AREA_Y1);
     plwidth(SERIES_WIDTH);
     for (int i = 0; i < f->n; i++) { /* a circle at each end: tracks that overlap still show where they end */
