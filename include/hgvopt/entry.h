@@ -66,6 +66,14 @@ typedef struct {
     double rate_ref[HGV_NU];  /* the rate limit, or the control's range / time scale */
     double rate_weight;       /* L += rate_weight sum (rate_i / rate_ref_i)^2 [objective unit / s] */
     int heat_lagrange;        /* L includes the heat flux (min-heat-load) */
+    /* Waypoints (entry_phases.c): leg k < nlegs - 1 ends over waypoint k
+     * (its unit vector w, chord^2 bound); leg[k] is that phase's
+     * end-point ctx. */
+    int nlegs;
+    struct {
+        double w[3];
+        double chord2; /* (2 sin(capture_radius / 2R))^2 */
+    } leg[HGV_MAX_PHASES];
 } hgv_entry;
 
 /* Rate limits. With [vehicle] bank_rate_max or lift_rate_max, or [solve]
@@ -338,6 +346,13 @@ typedef struct {
                              totals are the solution's iterations and times */
     hgv_entry_diagnosis diagnosis; /* stage HGV_DIAG_NONE when status is HGV_OK */
     char recovery[512]; /* what recovery did (above), "" when nothing */
+    /* Waypoints (problems/README.md): per waypoint the time the optimiser's
+     * leg ends [s], its distance there [m] (great circle on the planet's
+     * surface), and the re-flown RK4 track's closest approach [m] and its
+     * time [s] (NAN without a recheck). */
+    int nwaypoints;
+    double waypoint_time[HGV_MAX_WAYPOINTS], waypoint_miss[HGV_MAX_WAYPOINTS];
+    double waypoint_flown_miss[HGV_MAX_WAYPOINTS], waypoint_flown_time[HGV_MAX_WAYPOINTS];
 } hgv_entry_solution;
 
 /* 1 for a failure the library diagnosed (not converged, recheck failed,

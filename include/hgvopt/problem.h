@@ -34,6 +34,30 @@ typedef struct {
     int line;                 /* line of the section header, for messages */
 } hgv_case;
 
+/* [waypoint NAME] (problems/README.md, "Waypoints"): the track passes over
+ * the waypoints in file order, each within capture_radius, at free times
+ * (the ends of the legs, entry.h "Waypoints"). */
+#define HGV_MAX_WAYPOINTS 8
+typedef struct {
+    char name[HGV_NAME_LEN];
+    double latitude, longitude;         /* [rad] */
+    double capture_radius;              /* [m], default 1 km */
+    double altitude_min, altitude_max;  /* [m] at the pass, -INFINITY / INFINITY when free */
+    int line;                           /* of the section header */
+} hgv_waypoint;
+
+/* [phase NAME]: leg k of the flight (one per leg when the file has
+ * waypoints). NAN = the problem's value; a limit of INFINITY = none in
+ * this phase (the word none). */
+#define HGV_MAX_PHASES 16
+typedef struct {
+    char name[HGV_NAME_LEN];
+    int intervals;                      /* 0: the problem's intervals split by leg length */
+    double duration_min, duration_max;  /* [s], NAN = 0 .. final_time_max */
+    double limit[HGV_NP];               /* NAN = [limits]'s */
+    int line;
+} hgv_phase;
+
 /* A scalar bound pair; -INFINITY / INFINITY when free. Fixed: lo == hi. */
 typedef struct {
     double lo, hi;
@@ -98,7 +122,17 @@ typedef struct {
     double control_rate_weight;   /* smoothness penalty on the control rates (entry.h), 0 = none */
     int nsolver_options;
     hgv_solver_option solver_options[HGV_MAX_SOLVER_OPTIONS];
+
+    /* [waypoint NAME] and [phase NAME] sections, in file order (0 when none) */
+    int nwaypoints;
+    hgv_waypoint waypoints[HGV_MAX_WAYPOINTS];
+    int nphases;
+    hgv_phase phases[HGV_MAX_PHASES];
 } hgv_problem;
+
+/* Legs of p's flight: nwaypoints + 1, or nphases when larger (1 for a
+ * file with neither). */
+int hgv_problem_nlegs(const hgv_problem *p);
 
 /* Read and validate a problem file. On error returns HGV_ERR_INPUT (or
  * HGV_ERR_IO when the file cannot be opened) and fills err with the file,

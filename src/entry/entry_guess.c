@@ -2,6 +2,7 @@
  * the boundary conditions, or a heuristic-law flight interpolated onto the
  * collocation points. */
 #include "hgvopt/entry.h"
+#include "entry/entry_phases.h"
 #include "base/alloc.h"
 #include "hgvopt/laws.h"
 
@@ -195,3 +196,5 @@ int hgv_entry_guess_known(const char *guess)
 {
     return guess && (!strcmp(guess, "straight-line") || hgv_law_find(guess));
 }
+
+double hgv_entry_guess_lift(const hgv_problem *p) { return best_lift_control(p); }

@@ -215,6 +215,27 @@ static json_t *file_name(const char *path, const char *file)
  * under last_iterate; a solution that failed a later check (recheck, mesh
  * tolerance) keeps them, with has_solution true and the status and reason
  * saying what failed. */
+/* Waypoints (problems/README.md): per waypoint its leg's end time, the
+ * miss there and the re-flown closest approach, in km. */
+static json_t *waypoints_json(const hgv_problem *p, const hgv_entry_solution *s)
+{
+    json_t *a = json_array();
+    for (int k = 0; k < p->nwaypoints && k < s->nwaypoints; k++) {
+        const hgv_waypoint *w = &p->waypoints[k];
+        json_t *o = json_object();
+        json_object_set_new(o, "name", json_string(w->name));
+        json_object_set_new(o, "latitude_deg", num(w->latitude * DEG));
+        json_object_set_new(o, "longitude_deg", num(w->longitude * DEG));
+        json_object_set_new(o, "capture_radius_km", num(w->capture_radius / 1e3));
+        json_object_set_new(o, "time_s", num(s->waypoint_time[k]));
+        json_object_set_new(o, "miss_km", num(s->waypoint_miss[k] / 1e3));
+        json_object_set_new(o, "flown_miss_km", num(s->waypoint_flown_miss[k] / 1e3));
+        json_object_set_new(o, "flown_time_s", num(s->waypoint_flown_time[k]));
+        json_array_append_new(a, o);
+    }
+    return a;
+}
+
 static json_t *summary_json(const char *path, const hgv_problem *p, const hgv_entry_solution *s,
                             const hgv_entry_files *files)
 {
@@ -254,6 +275,7 @@ static json_t *summary_json(const char *path, const hgv_problem *p, const hgv_en
     json_object_set_new(o, "limits", path_json(lim, NULL));
     json_object_set_new(o, "recheck", s->has_recheck ? recheck_json(p, &s->recheck) : json_null());
     json_object_set_new(o, "timing", timing_json(s));
+    if (p->nwaypoints) json_object_set_new(o, "waypoints", waypoints_json(p, s));
     return o;
 }
 

@@ -11,6 +11,7 @@
 #include "hgvopt/laws.h"
 #include "base/alloc.h"
 #include "problem/aero_table_file.h"
+#include "problem/problem_waypoints.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -149,6 +150,7 @@ typedef struct {
     int sec_line[SEC_COUNT]; /* header line of each section present (cases: the first) */
     int key_line[HGV_PROBLEM_MAX_KEYS];     /* line where each key was set, 0 if unset (case keys: current case) */
     int deferred[HGV_PROBLEM_MAX_KEYS];     /* entry index + 1 of a DIM_LIFT(_RATE) key, applied once aero is known */
+    int wp;                  /* an open [waypoint NAME] / [phase NAME] (problem_waypoints.h), or WP_NONE */
 } interp;
 
 static hgv_status bad_at(const interp *s, int line, const char *key, const char *fmt, ...)
@@ -307,6 +309,7 @@ static hgv_status on_entry_key(interp *s, int idx)
     const entry *e = &s->e[idx];
     if (s->sec < 0)
         return bad_at(s, e->line, e->key, "key outside any section (add a [section] header above it)");
+    if (s->wp) return hgv_problem_wp_key(s->p, s->wp, e->key, e->text, e->line, s->file, s->err);
     if (!e->key[0]) return bad_at(s, e->line, hgv_problem_sec_names[s->sec], "missing key name before '='");
     if (e->bad) {
         char fk[KEYBUF];
@@ -431,7 +434,13 @@ static hgv_status on_entry_header(interp *s, const entry *e)
 {
     hgv_status st = close_case(s);
     if (st) return st;
+    if (s->wp && (st = hgv_problem_wp_close(s->p, s->wp, s->file, s->err))) return st;
+    s->wp = WP_NONE;
     if (e->bad) return bad_at(s, e->line, e->text, "unexpected text after ']' of [%s]", e->text);
+    if (hgv_problem_wp_header(s->p, e->text, e->line, s->file, &s->wp, &st, s->err)) {
+        s->sec = SEC_COUNT; /* not a table section: its keys go to problem_waypoints.c */
+        return st;
+    }
     if (!strncmp(e->text, "case", 4) && (!e->text[4] || isspace((unsigned char)e->text[4]))) {
         const char *name = e->text + 4;
         while (isspace((unsigned char)*name))
@@ -583,6 +592,8 @@ static hgv_status finish(interp *s)
     hgv_status st;
     if ((st = close_case(s))) return st;
     s->cs = NULL;
+    if (s->wp && (st = hgv_problem_wp_close(s->p, s->wp, s->file, s->err))) return st;
+    s->wp = WP_NONE;
     if ((st = check_required(s))) return st;
     if ((st = check_models(s))) return st;
     if ((st = apply_lift(s))) return st;
@@ -593,6 +604,7 @@ static hgv_status finish(interp *s)
     if (!s->key_line[hgv_problem_key_find(SEC_SOLVE, "method")] && hgv_problem_control_states(s->p, state_of))
         s->p->method = HGV_METHOD_HERMITE_SIMPSON_MEAN;
     if ((st = check_initial_controls(s))) return st;
+    if ((st = hgv_problem_wp_finish(s->p, s->file, s->err))) return st;
     return hgv_problem_check_values(s->p, s->key_line, s->err);
 }
 
