@@ -32,7 +32,7 @@ done
 for answer in results/answers/*.json; do
     [ -f "$(json_get "$answer" problem)" ] || fail "$answer: no problem $(json_get "$answer" problem)"
 done
-[ "$n" -eq 10 ] || fail "$n bundled problems checked, want 10 (8 solves, 2 simulate files)"
+[ "$n" -eq 11 ] || fail "$n bundled problems checked, want 11 (9 solves, 2 simulate files)"
 if ((failures)); then
     echo "$HGV_NAME: $failures failure(s)" >&2
     exit 1

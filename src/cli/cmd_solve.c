@@ -261,6 +261,15 @@ static void print_recheck(const hgv_problem *p, const hgv_entry_solution *s)
     printf("\n");
 }
 
+/* Per waypoint: the leg's end time, the miss there, the re-flown closest approach. */
+static void print_waypoints(const hgv_problem *p, const hgv_entry_solution *s)
+{
+    for (int k = 0; k < p->nwaypoints && k < s->nwaypoints; k++)
+        printf("  %-9s  %-10s at t = %.3f s: miss %.3f km, re-flown closest %.3f km at t = %.3f s (radius %.3f km)\n",
+               k ? "" : "waypoints", p->waypoints[k].name, s->waypoint_time[k], s->waypoint_miss[k] / 1e3,
+               s->waypoint_flown_miss[k] / 1e3, s->waypoint_flown_time[k], p->waypoints[k].capture_radius / 1e3);
+}
+
 /* One line without refinement, else one row per pass (mesh.h). */
 static void print_mesh(const hgv_entry_solution *s)
 {
@@ -329,6 +338,7 @@ static void print_summary(const hgv_problem *p, const hgv_entry_solution *s)
     printf("\n");
     print_mesh(s);
     print_recheck(p, s);
+    print_waypoints(p, s);
 }
 
 /* ---- main --------------------------------------------------------------------------- */
