@@ -376,6 +376,13 @@ static int run(const void *args, const hgv_problem *p)
                 p->file);
         return 2;
     }
+    if (p->nwaypoints || p->nphases) { /* entry.h: sensitivities of one-phase problems only */
+        fprintf(stderr,
+                "hgvopt sensitivity: %s: sensitivities need a one-phase problem; this one has [waypoint] / "
+                "[phase] sections (%d legs): not supported yet\n",
+                p->file, hgv_problem_nlegs(p));
+        return 2;
+    }
     hgv_entry_options o;
     hgv_entry_options_default(p, &o);
     hgv_entry_solution s;

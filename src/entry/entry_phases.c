@@ -290,12 +290,37 @@ static double segment_angle(const double a[3], const double b[3], const double w
     return angle_between(q, w);
 }
 
+/* The recheck's path limits per leg ([phase] overrides): each re-flown
+ * step against the limit of the leg it lies in (by the optimiser's leg
+ * times). Replaces the recheck's peaks' violations and its verdict. */
+static void legs_path_check(const hgv_problem *p, hgv_entry_solution *s, const hgv_trajectory *tr)
+{
+    hgv_recheck *rc = &s->recheck;
+    int K = s->r.nphases > 0 ? s->r.nphases : 1;
+    double v[HGV_NP] = {0.0, 0.0, 0.0};
+    for (int i = 0, k = 0; i < tr->n; i++) {
+        while (k + 1 < K && tr->s[i].t > s->r.phase_t[k + 1])
+            k++;
+        for (int q = 0; q < HGV_NP; q++) {
+            double l = k < p->nphases && !isnan(p->phases[k].limit[q]) ? p->phases[k].limit[q] : p->limit[q];
+            if (isfinite(l) && l > 0.0) v[q] = fmax(v[q], tr->s[i].path[q] / l - 1.0);
+        }
+    }
+    rc->max_path_violation = 0.0;
+    for (int q = 0; q < HGV_NP; q++) {
+        rc->path_violation[q] = v[q];
+        rc->max_path_violation = fmax(rc->max_path_violation, v[q]);
+    }
+    rc->passed = rc->relative_error <= p->recheck_tolerance && rc->max_path_violation <= p->recheck_path_tolerance &&
+                 rc->rate_violation <= p->recheck_path_tolerance;
+}
+
 hgv_status hgv_entry_waypoint_recheck(const hgv_problem *p, hgv_entry_solution *s, int fly, hgv_error *err)
 {
     int W = p->nwaypoints;
     double R = p->model.planet.radius;
     s->nwaypoints = W;
-    if (!W || s->r.npoints < 2) return HGV_OK;
+    if ((!W && !p->nphases) || s->r.npoints < 2) return HGV_OK;
     for (int k = 0; k < W; k++) {
         double w[3], q[3];
         const double *xb = s->r.x + (size_t)s->r.phase_point[k + 1] * s->r.nx;
@@ -313,6 +338,7 @@ hgv_status hgv_entry_waypoint_recheck(const hgv_problem *p, hgv_entry_solution *
         hgv_trajectory_free(&tr);
         return st;
     }
+    legs_path_check(p, s, &tr);
     int worst = -1;
     double worst_excess = 0.0;
     for (int k = 0; k < W; k++) {

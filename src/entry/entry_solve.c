@@ -136,7 +136,7 @@ static hgv_status start_point(const hgv_problem *p, const hgv_entry_options *o, 
                               hgv_colloc *c, hgv_error *err)
 {
     const hgv_colloc_result *w = o->warm;
-    if (!w && e->nlegs > 1 && (!o->guess || !o->guess[0] || !strcmp(o->guess, "straight-line")))
+    if (!w && e->nlegs >= 1 && (!o->guess || !o->guess[0] || !strcmp(o->guess, "straight-line")))
         return hgv_entry_guess_legs(p, e, c, err); /* through the waypoints (entry_phases.c) */
     if (!w) return hgv_entry_guess(p, e, o->guess, c, err);
     if (o->warm_multipliers) return hgv_colloc_set_guess_result(c, w, 1, err);
@@ -155,7 +155,7 @@ static hgv_status prepare(const hgv_problem *p, const hgv_entry_options *o, hgv_
     hgv_status st = hgv_entry_setup(p, o->scaling, e, &ocp, err);
     if (st == HGV_OK && o->has_direction) st = set_direction(p, o->direction, e, err);
     if (st == HGV_OK)
-        st = hgv_problem_nlegs(p) > 1 ? hgv_entry_create_legs(p, o->intervals, o->method, e, &ocp, c, err)
+        st = (p->nwaypoints || p->nphases) ? hgv_entry_create_legs(p, o->intervals, o->method, e, &ocp, c, err)
                                       : hgv_colloc_create(&ocp, o->method, o->intervals, NULL, c, err);
     if (st == HGV_OK) st = start_point(p, o, e, *c, err);
     if (st == HGV_OK && o->progress) hgv_colloc_set_progress(*c, o->progress, o->progress_ctx);
@@ -166,7 +166,7 @@ static hgv_status recheck(const hgv_problem *p, hgv_entry_solution *s, hgv_error
 {
     double t0 = hgv_clock_s();
     hgv_status st = hgv_recheck_run(p, &s->r, &s->recheck, NULL, err);
-    if (st == HGV_OK && p->nwaypoints) { /* waypoint misses along the re-flown track (entry_phases.c) */
+    if (st == HGV_OK && (p->nwaypoints || p->nphases)) { /* waypoint misses, per-leg limits (entry_phases.c) */
         s->has_recheck = 1;
         hgv_status wst = hgv_entry_waypoint_recheck(p, s, 1, err);
         if (wst == HGV_ERR_RECHECK && s->recheck.relative_error <= p->recheck_tolerance) {
@@ -346,7 +346,7 @@ static hgv_status solve_once(const hgv_problem *p, const hgv_entry_options *o, h
     if (st == HGV_OK) {
         st = solve_nlp(p, o, e, &c, s, err);
         hgv_status dst = s->r.npoints > 0 ? derive(p, e, s, err) : HGV_OK;
-        if (dst == HGV_OK && s->r.npoints > 0) hgv_entry_waypoint_recheck(p, s, 0, err);
+        if (dst == HGV_OK && s->r.npoints > 0 && p->nwaypoints) hgv_entry_waypoint_recheck(p, s, 0, err);
         if (st == HGV_OK || dst == HGV_ERR_NOMEM) st = dst;
         if (st == HGV_OK && o->recheck) st = recheck(p, s, err);
     }

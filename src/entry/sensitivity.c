@@ -333,7 +333,7 @@ hgv_status hgv_entry_sensitivity(const hgv_problem *p, hgv_entry_scaling scaling
     if (res) memset(res, 0, sizeof *res);
     /* the KKT solve and point_derivatives read one duration column (c->tfcol) as tf: a
      * multi-phase transcription (waypoints, [phase]s) has one per phase */
-    if ((p && hgv_problem_nlegs(p) > 1) || (s && s->r.nphases > 1))
+    if ((p && (p->nwaypoints || p->nphases)) || (s && s->r.nphases > 1))
         return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p ? p->file : "", 0, "waypoint",
                                 "sensitivities need a one-phase problem; this one is flown as %d legs "
                                 "([waypoint] / [phase] sections): not supported yet",

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# End-to-end test of [waypoint NAME] and [phase NAME] (problems/README.md,
+# "Waypoints and phases"):   usage: e2e_waypoints.sh HGVOPT_BIN SOURCE_DIR
+#  - problems/cavh-waypoints.ini solves with default settings (exit 0, the
+#    RK4 recheck passed) with both waypoints' constraints active: the miss at
+#    the leg's end point within capture_radius (1 + 1e-6) (the constraint is
+#    the chord^2 scaled to 1, Ipopt's tol 1e-8, so 1e-6 is slack) and at
+#    least 0.99 capture_radius (an active constraint, not a guess that
+#    happened to be near); the re-flown closest approach within
+#    capture_radius (1 + recheck_path_tolerance) + 100 m (entry_phases.h);
+#    the leg end times increasing; each miss equal, within 1 mm, to the
+#    haversine distance (an independent formula) of the CSV node at the
+#    waypoint's time;
+#  - a [phase] per leg with heat_flux = 7 MW/m2 in the first leg (8 in
+#    [limits]): every point of leg 1 within 7 MW/m2 (1 + 1e-6), while the
+#    problem without it peaks at 8 MW/m2 there (so the override is what holds);
+#  - hgvopt sensitivity refuses the multi-leg problem (exit 2) before solving.
+set -u
+bin=${1:?usage: e2e_waypoints.sh HGVOPT_BIN SOURCE_DIR}
+src=${2:?usage: e2e_waypoints.sh HGVOPT_BIN SOURCE_DIR}
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+HGV_KEEP_GOING=1
+cd "$src"
+export OMP_NUM_THREADS=1 SCOTCH_PTHREAD_NUMBER=1
+p=problems/cavh-waypoints.ini
+
+"$bin" solve "$p" --quiet --json "$HGV_TMP/w.json" --csv "$HGV_TMP/w.csv" || fail "hgvopt solve $p exited $?"
+check() { # JSON CSV LEG1_HEAT_LIMIT
+python3 - "$@" <<'PY' || fail "$1: waypoint checks failed"
+import csv, json, math, sys
+d = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(l for l in open(sys.argv[2]) if not l.startswith('#')))
+R = 6371e3
+ok = True
+def bad(msg):
+    global ok
+    print("  " + msg, file=sys.stderr)
+    ok = False
+if d["status"] != "ok" or not d["recheck"]["passed"]:
+    bad("status %s, recheck passed %s" % (d["status"], d["recheck"]["passed"]))
+wps = d["waypoints"]
+if len(wps) != 2: bad("%d waypoints, want 2" % len(wps))
+prev = 0.0
+for w in wps:
+    r = w["capture_radius_km"]
+    if not (0.99 * r <= w["miss_km"] <= r * (1 + 1e-6)): bad("%s miss %.9f km, want 0.99 .. 1 x %g" % (w["name"], w["miss_km"], r))
+    if not w["flown_miss_km"] <= r * 1.01 + 0.1: bad("%s re-flown miss %.6f km" % (w["name"], w["flown_miss_km"]))
+    if not w["time_s"] > prev: bad("%s time %g not after %g" % (w["name"], w["time_s"], prev))
+    prev = w["time_s"]
+    row = min(rows, key=lambda q: abs(float(q["time_s"]) - w["time_s"]))
+    if abs(float(row["time_s"]) - w["time_s"]) > 1e-6: bad("%s: no CSV point at t = %g" % (w["name"], w["time_s"]))
+    la1, lo1 = math.radians(float(row["latitude_deg"])), math.radians(float(row["longitude_deg"]))
+    la2, lo2 = math.radians(w["latitude_deg"]), math.radians(w["longitude_deg"])
+    h = math.sin((la2 - la1) / 2) ** 2 + math.cos(la1) * math.cos(la2) * math.sin((lo2 - lo1) / 2) ** 2
+    hav = 2 * R * math.asin(math.sqrt(h)) / 1e3
+    if abs(hav - w["miss_km"]) > 1e-6: bad("%s haversine %.9f km, JSON %.9f km" % (w["name"], hav, w["miss_km"]))
+t1 = wps[0]["time_s"]
+q1 = max(float(q["heat_flux_W_m2"]) for q in rows if float(q["time_s"]) <= t1)
+lim = float(sys.argv[3])
+if lim > 0 and q1 > lim * (1 + 1e-6): bad("leg 1 heat flux %.6g W/m2 above its phase limit %g" % (q1, lim))
+if lim < 0 and not q1 > 7.9e6: bad("leg 1 heat flux peaks at %.6g W/m2 only: the phase test would prove nothing" % q1)
+sys.exit(0 if ok else 1)
+PY
+}
+check "$HGV_TMP/w.json" "$HGV_TMP/w.csv" -1
+
+{ cat "$p"; printf '\n[phase first]\nheat_flux = 7 MW/m2\n[phase second]\n[phase third]\n'; } |
+    sed 's|\.\./data/|'"$src"'/data/|' >"$HGV_TMP/phases.ini"
+"$bin" solve "$HGV_TMP/phases.ini" --quiet --json "$HGV_TMP/p.json" --csv "$HGV_TMP/p.csv" ||
+    fail "hgvopt solve with [phase]s exited $?"
+check "$HGV_TMP/p.json" "$HGV_TMP/p.csv" 7e6
+
+"$bin" sensitivity "$p" --quiet >/dev/null 2>"$HGV_TMP/err"
+rc=$?
+[ $rc -eq 2 ] || fail "sensitivity of $p exited $rc, want 2"
+grep -q "one-phase problem" "$HGV_TMP/err" || fail "sensitivity's message: $(cat "$HGV_TMP/err")"
+
+if ((failures)); then
+    echo "$HGV_NAME: $failures failure(s)" >&2
+    exit 1
+fi
+echo "$HGV_NAME: waypoints hit, phase limit held, sensitivity refused"
