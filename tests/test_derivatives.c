@@ -20,6 +20,7 @@
 
 #include "hgvopt/hgvopt.h"
 #include "ocp_examples.h"
+#include "entry/entry_phases.h"
 
 #define FD_STEP 1e-4
 #define FD_TOL 1e-6
@@ -537,6 +538,46 @@ static void test_transcription_entry(void **state)
     check_entry_transcription_w("hgv-a1-max-range.ini", 0.5);
 }
 
+/* The waypoint legs (entry_phases.c) of problems/cavh-waypoints.ini as the
+ * solver sees them: three phases of 4 intervals (the split of 9 by leg
+ * length, at least 4 each), the waypoints' chord^2 end-point constraints
+ * and the last leg's total-time constraint, at the piecewise great-circle
+ * guess plus noise, against central differences as above. */
+static void test_transcription_waypoints(void **state)
+{
+    (void)state;
+    hgv_problem *p = malloc(sizeof *p);
+    hgv_entry *e = malloc(sizeof *e);
+    hgv_error err;
+    hgv_ocp o;
+    assert_int_equal(hgv_problem_read(HGV_SOURCE_DIR "/problems/cavh-waypoints.ini", p, &err), HGV_OK);
+    assert_int_equal(p->nwaypoints, 2);
+    assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, &o, &err), HGV_OK);
+    hgv_colloc *c = NULL;
+    if (hgv_entry_create_legs(p, 9, HGV_METHOD_HERMITE_SIMPSON, e, &o, &c, &err)) fail_msg("%s", err.message);
+    assert_int_equal(hgv_colloc_get_nphases(c), 3);
+    for (int k = 0; k < 3; k++)
+        assert_int_equal(hgv_colloc_get_phase_intervals(c, k), 4);
+    assert_int_equal(hgv_entry_guess_legs(p, e, c, &err), HGV_OK);
+    hgv_colloc_sizes s;
+    hgv_colloc_get_sizes(c, &s);
+    int n = s.nvars, m = s.ncons;
+    double *z0 = malloc(sizeof(double) * (size_t)n), *z = malloc(sizeof(double) * (size_t)n);
+    double *lam = malloc(sizeof(double) * (size_t)m);
+    hgv_colloc_get_guess(c, z0);
+    fd_step = 1e-5;
+    for (int t = 0; t < 2; t++) {
+        for (int i = 0; i < n; i++) z[i] = z0[i] + urand(-1e-2, 1e-2);
+        for (int r = 0; r < m; r++) lam[r] = urand(-2.0, 2.0);
+        check_first(c, z, n, m);
+        check_second(c, z, n, m, urand(0.5, 2.0), lam);
+    }
+    fd_step = FD_STEP;
+    free(z0), free(z), free(lam);
+    hgv_colloc_free(&c);
+    free(e), free(p);
+}
+
 /* Sizes of the separated and mean HS forms (design.md: the Shuttle at
  * N = 100 with HS has 201 * (6 + 2) + 1 = 1609 variables). */
 static void test_sizes(void **state)
@@ -660,6 +701,7 @@ int main(void)
         cmocka_unit_test(test_transcription_hs),
         cmocka_unit_test(test_transcription_hs_mean),
         cmocka_unit_test(test_transcription_entry),
+        cmocka_unit_test(test_transcription_waypoints),
         cmocka_unit_test(test_ipopt_derivative_checker),
         cmocka_unit_test(test_ipopt_checker_catches_error),
     };
