@@ -143,6 +143,8 @@ static hgv_status start_point(const hgv_problem *p, const hgv_entry_options *o, 
     if (!w->tau || (w->nx != e->nx && w->nx != HGV_NX) || w->nu != HGV_NU)
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_entry_solve",
                              "the warm start is not an entry solution");
+    if (w->nx == e->nx && w->nphases > 1 && w->nphases == e->nlegs && w->t) /* the same legs: where they end */
+        return hgv_colloc_set_guess_times(c, w->phase_t + 1, w->npoints, w->t, w->x, w->u, err);
     if (w->nx == e->nx) return hgv_colloc_set_guess(c, w->tf, w->npoints, w->tau, w->x, w->u, err);
     return hgv_entry_guess_table(e, c, w->tf, w->npoints, w->tau, w->x, w->u, err); /* gains control states */
 }
