@@ -117,28 +117,20 @@ hgv_status hgv_entry_create_legs(const hgv_problem *p, int intervals, hgv_method
     static const char *pn[HGV_NP] = {"heat flux", "dynamic pressure", "load factor"};
     leg_points(p, pts, len);
     e->nlegs = K;
-    /* path functions: every quantity limited in any leg */
+    /* path functions: the setup's (the [limits] ones first, any others after them untouched);
+     * a leg overrides the upper bound of a limit's function, so a [phase] limit needs the
+     * same quantity limited in [limits] (problems/README.md) */
     double lim[HGV_MAX_PHASES][HGV_NP];
-    int any[HGV_NP] = {0};
     for (int k = 0; k < K; k++)
         for (int q = 0; q < HGV_NP; q++) {
             double l = k < p->nphases && !isnan(p->phases[k].limit[q]) ? p->phases[k].limit[q] : p->limit[q];
             lim[k][q] = l;
-            if (isfinite(l)) any[q] = 1;
+            if (isfinite(l) && !isfinite(p->limit[q]))
+                return hgv_error_set_at(err, HGV_ERR_INPUT, "hgv_entry_solve", p->file, p->phases[k].line, "phase",
+                                        "[phase %s] limits %s, which [limits] does not: set it there too (a "
+                                        "loose value), and lower it here",
+                                        p->phases[k].name, pn[q]);
         }
-    e->npath = 0;
-    for (int q = 0; q < HGV_NP; q++) {
-        if (!any[q]) continue;
-        int j = e->npath++;
-        double s = isfinite(p->limit[q]) ? p->limit[q] : NAN;
-        for (int k = 0; k < K && isnan(s); k++)
-            if (isfinite(lim[k][q])) s = lim[k][q];
-        e->path_quantity[j] = q;
-        base->path_lo[j] = -INFINITY;
-        base->path_scale[j] = s > 0.0 ? s : 1.0;
-        snprintf(base->path_name[j], HGV_OCP_NAME_LEN, "%s", pn[q]);
-    }
-    base->npath = e->npath;
     hgv_ocp *ocp = hgv_malloc(sizeof *ocp * (size_t)K);
     if (!ocp) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_entry_solve", "no memory for %d legs", K);
     int nk[HGV_MAX_PHASES], fixed = 0;
