@@ -77,6 +77,14 @@ typedef struct {
         double cos_radius;    /* cos(radius / R) */
         double ceiling, band; /* [m]: relaxed from ceiling to ceiling + band (INFINITY: none) */
     } zone[HGV_MAX_ZONES];
+    /* Waypoints (entry_phases.c): leg k < nlegs - 1 ends over waypoint k
+     * (its unit vector w, chord^2 bound); leg[k] is that phase's
+     * end-point ctx. */
+    int nlegs;
+    struct {
+        double w[3];
+        double chord2; /* (2 sin(capture_radius / 2R))^2 */
+    } leg[HGV_MAX_PHASES];
 } hgv_entry;
 
 /* Keep-out zones ([zone NAME]). Zone z is the path constraint
@@ -438,6 +446,13 @@ typedef struct {
                                 the collocation points [m]: the phugoid's swing (0 without one) */
     int nsides; /* combinations solved for pass = auto (above), 0 when none */
     hgv_entry_side sides[HGV_ENTRY_MAX_SIDES];
+    /* Waypoints (problems/README.md): per waypoint the time the optimiser's
+     * leg ends [s], its distance there [m] (great circle on the planet's
+     * surface), and the re-flown RK4 track's closest approach [m] and its
+     * time [s] (NAN without a recheck). */
+    int nwaypoints;
+    double waypoint_time[HGV_MAX_WAYPOINTS], waypoint_miss[HGV_MAX_WAYPOINTS];
+    double waypoint_flown_miss[HGV_MAX_WAYPOINTS], waypoint_flown_time[HGV_MAX_WAYPOINTS];
 } hgv_entry_solution;
 
 /* 1 for a failure the library diagnosed (not converged, recheck failed,
