@@ -25,25 +25,15 @@
 #include <cmocka.h>
 
 #include "hgvopt/hgvopt.h"
+#include "test_helpers.h"
 
 #define MESH_TOL 1e-7
 #define REL_TOL 1e-6
 
-static hgv_problem *read_problem(const char *name)
-{
-    char path[512];
-    hgv_error err;
-    hgv_problem *p = malloc(sizeof *p);
-    assert_non_null(p);
-    snprintf(path, sizeof path, HGV_SOURCE_DIR "/problems/%s", name);
-    if (hgv_problem_read(path, p, &err) != HGV_OK) fail_msg("%s: %s", path, err.message);
-    return p;
-}
-
 static void test_two_phase_split(void **state)
 {
     (void)state;
-    hgv_problem *p = read_problem("shuttle-max-crossrange.ini");
+    hgv_problem *p = hgv_test_problem("shuttle-max-crossrange.ini");
     hgv_entry_options o;
     hgv_entry_solution one;
     hgv_error err;

@@ -68,23 +68,26 @@ static hgv_status unpack(const hgv_entry *e, hgv_entry_solution *s, hgv_error *e
         return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_entry_solve", "no memory for the solution's states");
     s->u = s->x + P * HGV_NX;
     memcpy(s->control_state, e->control_state, sizeof s->control_state);
-    double *pen = s->rate ? s->rate : s->u; /* scratch for the penalty's integrand, overwritten below */
     for (size_t k = 0; k < P; k++) {
-        const double *x = r->x + k * (size_t)r->nx, *u = r->u + k * HGV_NU;
-        double L = 0.0;
-        memcpy(s->x + k * HGV_NX, x, sizeof(double) * HGV_NX);
-        for (int i = 0; i < HGV_NU; i++) {
-            int cs = e->control_state[i];
-            if (cs >= 0) L += e->rate_weight * (u[i] / e->rate_ref[i]) * (u[i] / e->rate_ref[i]);
-        }
-        pen[k * HGV_NU] = L;
-    }
-    s->rate_penalty = e->rate_weight > 0.0 ? integrate(r, pen, HGV_NU) : 0.0;
-    for (size_t k = 0; k < P; k++) {
+        memcpy(s->x + k * HGV_NX, r->x + k * (size_t)r->nx, sizeof(double) * HGV_NX);
         hgv_entry_controls(e, r->x + k * (size_t)r->nx, r->u + k * HGV_NU, s->u + k * HGV_NU);
         for (int i = 0; i < HGV_NU && s->rate; i++)
             s->rate[k * HGV_NU + i] = e->control_state[i] >= 0 ? r->u[k * HGV_NU + i] : NAN;
     }
+    s->rate_penalty = 0.0;
+    if (!(e->rate_weight > 0.0)) return HGV_OK;
+    double *pen = hgv_malloc(sizeof(double) * P); /* the penalty's integrand (entry.h "Rate limits") */
+    if (!pen) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_entry_solve", "no memory for the rate penalty");
+    for (size_t k = 0; k < P; k++) {
+        pen[k] = 0.0;
+        for (int i = 0; i < HGV_NU; i++)
+            if (e->control_state[i] >= 0) {
+                double v = s->rate[k * HGV_NU + i] / e->rate_ref[i];
+                pen[k] += e->rate_weight * v * v;
+            }
+    }
+    s->rate_penalty = integrate(r, pen, 1);
+    hgv_free(pen);
     return HGV_OK;
 }
 
