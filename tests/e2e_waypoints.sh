@@ -14,6 +14,9 @@
 #  - a [phase] per leg with heat_flux = 7 MW/m2 in the first leg (8 in
 #    [limits]): every point of leg 1 within 7 MW/m2 (1 + 1e-6), while the
 #    problem without it peaks at 8 MW/m2 there (so the override is what holds);
+#  - its zone: every CSV point at least the 1 km margin outside (haversine),
+#    passed on the left as asked, the re-flown track outside, and the side
+#    constraint never near binding (entry.h, "Holding a side": 0.84 or more);
 #  - hgvopt sensitivity refuses the multi-leg problem (exit 2) before solving.
 set -u
 bin=${1:?usage: e2e_waypoints.sh HGVOPT_BIN SOURCE_DIR}
@@ -54,6 +57,25 @@ for w in wps:
     h = math.sin((la2 - la1) / 2) ** 2 + math.cos(la1) * math.cos(la2) * math.sin((lo2 - lo1) / 2) ** 2
     hav = 2 * R * math.asin(math.sqrt(h)) / 1e3
     if abs(hav - w["miss_km"]) > 1e-6: bad("%s haversine %.9f km, JSON %.9f km" % (w["name"], hav, w["miss_km"]))
+# zone delta, passed on its left (north, travelling east): every CSV point 1 km
+# (its margin) or more outside by haversine (the constraint is exact at the
+# points, so 1e-6 km is slack), the nearest point north of the centre, and the
+# re-flown track outside
+zs = d["zones"]
+if len(zs) != 1: bad("%d zones, want 1" % len(zs))
+for z in zs:
+    la2, lo2 = math.radians(z["latitude_deg"]), math.radians(z["longitude_deg"])
+    best, near = float("inf"), None
+    for q in rows:
+        la1, lo1 = math.radians(float(q["latitude_deg"])), math.radians(float(q["longitude_deg"]))
+        h = math.sin((la2 - la1) / 2) ** 2 + math.cos(la1) * math.cos(la2) * math.sin((lo2 - lo1) / 2) ** 2
+        dist = 2 * R * math.asin(math.sqrt(h)) / 1e3 - z["radius_km"]
+        if dist < best: best, near = dist, q
+    if not best >= 1.0 - 1e-6: bad("zone %s: a point %.6f km from its edge, want 1 km or more" % (z["name"], best))
+    if not (z["side"] == z["pass"] == "left" and float(near["latitude_deg"]) > z["latitude_deg"]):
+        bad("zone %s passed %s (nearest point at latitude %s)" % (z["name"], z["side"], near["latitude_deg"]))
+    if not z["recheck_clearance_km"] >= 0.0: bad("zone %s: re-flown clearance %g km" % (z["name"], z["recheck_clearance_km"]))
+    if not z["side_constraint_min"] >= 0.84: bad("zone %s: side constraint down to %g" % (z["name"], z["side_constraint_min"]))
 t1 = wps[0]["time_s"]
 q1 = max(float(q["heat_flux_W_m2"]) for q in rows if float(q["time_s"]) <= t1)
 lim = float(sys.argv[3])

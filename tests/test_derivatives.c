@@ -548,6 +548,13 @@ static void zones_and_equilibrium(hgv_problem *p)
     p->equilibrium_glide = 0.1;
 }
 
+/* Both zones held on a side (entry.h, "Holding a side"): their side constraints too. */
+static void zones_held(hgv_problem *p)
+{
+    p->zones[0].pass = HGV_PASS_LEFT;
+    p->zones[1].pass = HGV_PASS_RIGHT;
+}
+
 static void test_transcription_entry(void **state)
 {
     (void)state;
@@ -561,6 +568,8 @@ static void test_transcription_entry(void **state)
     entry_fd_step = 1e-6;
     check_entry_transcription("hgv-a1-keep-out.ini");
     entry_fd_step = 1e-5;
+    problem_edit = zones_held;
+    check_entry_transcription("hgv-a1-keep-out.ini");
     check_entry_transcription_w("shuttle-max-crossrange-rate.ini", 0.0); /* equilibrium with control states */
     problem_edit = NULL;
 }

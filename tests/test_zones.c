@@ -97,6 +97,55 @@ static void test_zone_ceiling(void **state)
     free(e), free(p);
 }
 
+/* The side constraint (entry.h, "Holding a side") at points built in the
+ * zone's frame, P = sqrt(1 - x^2 - y^2) Z + x A + y C: with zone b held on
+ * the left, s y + 2 S(t) is -y abeam on the right (|x| <= a: S = 0), +y on
+ * the left, y + 2 past the band (|x| >= b: S = 1), and y + 1 where t = 1/2
+ * (S(1/2) = 1/2). Rounding of the frame's vectors and of the angles
+ * theta, phi: 1e-15 in x and y; in the band t = (x^2 - a^2) / (b^2 - a^2)
+ * multiplies x's by 2x / (b^2 - a^2) ~ 30 and 2 S' = 15/4 by that: 1e-13. */
+static double side_at(const hgv_entry *e, int z, double x, double y)
+{
+    const double *Z = e->zone[z].centre, *A = e->zone[z].along, *C = e->zone[z].cross;
+    double w = sqrt(1.0 - x * x - y * y), q[3];
+    for (int i = 0; i < 3; i++)
+        q[i] = w * Z[i] + x * A[i] + y * C[i];
+    hgv_jet xs[HGV_NX];
+    seed(xs, 30e3, atan2(q[1], q[0]), asin(q[2]));
+    return hgv_entry_zone_side_eval(e, z, xs).v;
+}
+
+static void test_zone_side(void **state)
+{
+    (void)state;
+    hgv_problem *p = read_keep_out();
+    p->zones[1].pass = HGV_PASS_LEFT;
+    hgv_entry *e = malloc(sizeof *e);
+    hgv_ocp o;
+    hgv_error err;
+    assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, &o, &err), HGV_OK);
+    assert_int_equal(o.npath, 3 + 2 + 1); /* zone b's side after the zones */
+    assert_int_equal(e->zone[0].side, 0);
+    assert_int_equal(e->zone[1].side, 1);
+    assert_int_equal(e->zone[1].side_path, 5);
+    double rho = p->zones[1].radius / p->model.planet.radius, a = sin(0.5 * rho), b = sin(0.9 * rho);
+    double y = sin(1.1 * rho);
+    /* A and C: unit, orthogonal to Z and each other; C on the left of the initial great circle (north here) */
+    const double *Z = e->zone[1].centre, *A = e->zone[1].along, *C = e->zone[1].cross;
+    double aa = 0, cc = 0, az = 0, cz = 0, ac = 0;
+    for (int i = 0; i < 3; i++)
+        aa += A[i] * A[i], cc += C[i] * C[i], az += A[i] * Z[i], cz += C[i] * Z[i], ac += A[i] * C[i];
+    assert_true(fabs(aa - 1) < 1e-15 && fabs(cc - 1) < 1e-15 && fabs(az) < 1e-15 && fabs(cz) < 1e-15 && fabs(ac) < 1e-15);
+    assert_true(C[2] > 0.99);
+    assert_true(fabs(side_at(e, 1, 0.0, -y) + y) < 1e-15);
+    assert_true(fabs(side_at(e, 1, 0.9 * a, -y) + y) < 1e-15);
+    assert_true(fabs(side_at(e, 1, 0.0, y) - y) < 1e-15);
+    assert_true(fabs(side_at(e, 1, 1.01 * b, -y) - (2.0 - y)) < 1e-15);
+    double xm = sqrt(0.5 * (a * a + b * b)); /* t = 1/2 */
+    assert_true(fabs(side_at(e, 1, -xm, -y) - (1.0 - y)) < 1e-13);
+    free(e), free(p);
+}
+
 /* The residual (g - V^2/r) cos gamma - (L/m) cos sigma, over g0, is 0 when C_L
  * makes L/m = g - V^2/r at gamma = 0, sigma = 0 (hand: exponential density,
  * inverse-square gravity), and (g - V^2/r)(1 - cos sigma)/g0 at bank sigma. */
@@ -248,6 +297,20 @@ static void test_keep_out_solves(void **state)
     assert_int_equal(l->side[0], HGV_PASS_LEFT);
     assert_int_equal(r->side[0], HGV_PASS_RIGHT);
     assert_true(fabs(l->objective_value - r->objective_value) > 1e-6 * l->objective_value);
+    /* each side held: a combination either took the sides it was solved for,
+     * or stopped against a side constraint and failed (entry.h, "Holding a side") */
+    for (int k = 0; k < 4; k++) {
+        const hgv_entry_side *sd = &s->sides[k];
+        if (sd->stopped_at >= 0) {
+            assert_int_not_equal(sd->status, HGV_OK);
+            assert_false(sd->chosen);
+            continue;
+        }
+        for (int z = 0; z < 2; z++)
+            assert_int_equal(sd->side[z], sd->pass[z]);
+    }
+    for (int z = 0; z < 2; z++) /* on its own side the constraint stays at 0.84 or more */
+        assert_true(s->zone_fence[z] >= 0.84);
     /* dearer than the unconstrained optimum (8681.5 km, problems/hgv-a1-max-range.ini) */
     assert_true(s->objective_value < 8681e3);
     hgv_entry_solution_free(s);
@@ -257,7 +320,7 @@ static void test_keep_out_solves(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_zone_geometry),     cmocka_unit_test(test_zone_ceiling),
+        cmocka_unit_test(test_zone_geometry),     cmocka_unit_test(test_zone_ceiling), cmocka_unit_test(test_zone_side),
         cmocka_unit_test(test_equilibrium_residual), cmocka_unit_test(test_guess_avoids_zones),
         cmocka_unit_test(test_bad_zone_input),    cmocka_unit_test(test_zone_keys),
         cmocka_unit_test(test_keep_out_solves),

@@ -68,7 +68,8 @@ typedef struct {
     int heat_lagrange;        /* L includes the heat flux (min-heat-load) */
     /* Path functions after the npath limits (below, "Keep-out zones" and
      * "Equilibrium glide"): the equilibrium residual at path_equilibrium
-     * (-1: none), zone z at path_zone + z. */
+     * (-1: none), zone z at path_zone + z, and after the zones the side
+     * constraint of each zone with a side to hold (zone[z].side_path). */
     int path_equilibrium, path_zone, nzones;
     double equilibrium_tol;   /* [limits] equilibrium_glide */
     double equilibrium_altitude; /* it holds below this [m], fading over HGV_ENTRY_ZONE_BAND x 5 above */
@@ -76,6 +77,10 @@ typedef struct {
         double centre[3];     /* unit vector of the centre */
         double cos_radius;    /* cos(radius / R) */
         double ceiling, band; /* [m]: relaxed from ceiling to ceiling + band (INFINITY: none) */
+        /* the side held ("Sides" below): +1 left, -1 right, 0 none; the along- and
+         * cross-track unit vectors at the centre; the fence's half-widths (sines) */
+        int side, side_path;
+        double along[3], cross[3], fence_in, fence_out;
     } zone[HGV_MAX_ZONES];
     /* Waypoints (entry_phases.c): leg k < nlegs - 1 ends over waypoint k
      * (its unit vector w, chord^2 bound); leg[k] is that phase's
@@ -116,6 +121,8 @@ typedef struct {
 
 /* One zone's residual g above, unscaled, as a jet (x the OCP's states). */
 hgv_jet hgv_entry_zone_eval(const hgv_entry *e, int z, const hgv_jet *x);
+/* Zone z's side constraint (below, "Holding a side"); zone[z].side != 0. */
+hgv_jet hgv_entry_zone_side_eval(const hgv_entry *e, int z, const hgv_jet *x);
 /* The equilibrium residual above [g0], as a jet. */
 hgv_jet hgv_entry_equilibrium_eval(const hgv_entry *e, const hgv_jet *x, const hgv_jet *c);
 
@@ -390,6 +397,26 @@ const char *hgv_entry_diag_stage_name(hgv_diag_stage s);
  * among the solves that passed (recheck included), else among those with a
  * solution, else the first. Every combination is reported (sides[]). A warm
  * start or a guess file fixes the sides itself: no combinations then. */
+/* Holding a side. A zone solved for a side (pass = left or right, or one
+ * combination of auto) also gets the path constraint
+ *   s y + 2 (1 - (1 - S(t)) (1 - S_h)) >= 0,   t = (x^2 - a^2) / (b^2 - a^2),
+ * x = P . A and y = P . C the along- and cross-track components of the
+ * position in the zone's frame (A along the frame's great circle at the
+ * centre, C = Z x A to its left; hgv_entry_zone_frame), s = +1 for left,
+ * -1 for right, a = sin(rho / 2R), b = sin(0.9 rho / R) (rho the radius,
+ * no margin), S the smootherstep, S_h the ceiling's (0 without one). It
+ * forbids the wrong side over the fence |x| <= a, and fades out by |x| = b.
+ * A point outside the zone with |x| < sin(rho / R) has y^2 > sin^2(rho / R)
+ * - x^2 > 0, so on its own side it satisfies the constraint strictly: it
+ * never binds on the side it holds, and keeps the optimiser from drifting
+ * to the other side, which is then another local optimum. Scaled by
+ * sin(rho / R). On its own side, outside the zone, it is then at least
+ * 0.84 in that scale (the least of sqrt(1 - u) + 2 S((u - 1/4) / 0.56),
+ * u = x^2 / sin^2(rho / R), over the band); a solution where it is below
+ * HGV_ENTRY_SIDE_HELD stopped against it (a maximum range pressed against
+ * the fence, say) and is not a track of that side: hgv_entry_solve fails
+ * it (HGV_ERR_NOT_CONVERGED). */
+#define HGV_ENTRY_SIDE_HELD 0.5
 #define HGV_ENTRY_MAX_AUTO 3
 #define HGV_ENTRY_MAX_SIDES 8
 typedef struct {
@@ -401,6 +428,7 @@ typedef struct {
     int iterations;
     double time_s;                     /* wall [s] */
     int chosen;                        /* 1 for the one kept */
+    int stopped_at;                    /* the zone whose side constraint stopped it ("Holding a side"), or -1 */
 } hgv_entry_side;
 
 /* A solved problem. Physical units; angles in radians. */
@@ -441,6 +469,9 @@ typedef struct {
     int nzones;
     hgv_zone_pass zone_pass[HGV_MAX_ZONES], zone_side[HGV_MAX_ZONES];
     double zone_clearance[HGV_MAX_ZONES];
+    /* the side constraint's least value over the collocation points in units
+     * of sin(radius / R) (NAN when the zone holds no side; "Holding a side") */
+    double zone_fence[HGV_MAX_ZONES];
     double equilibrium_peak; /* largest |equilibrium residual| [g0] over the collocation points (entry.h) */
     double altitude_swing;   /* largest altitude change between successive interior local extrema over
                                 the collocation points [m]: the phugoid's swing (0 without one) */

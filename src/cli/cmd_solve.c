@@ -281,7 +281,10 @@ static void print_zones(const hgv_problem *p, const hgv_entry_solution *s)
         printf("  %-9s  ", k ? "" : "sides");
         for (int z = 0, n = 0; z < s->nzones; z++)
             if (p->zones[z].pass == HGV_PASS_AUTO) printf("%s%s %s", n++ ? ", " : "", p->zones[z].name, side_word(sd->pass[z]));
-        printf(": %s", hgv_status_str(sd->status));
+        if (sd->stopped_at >= 0)
+            printf(": stopped against zone %s's side constraint (no track on that side)", p->zones[sd->stopped_at].name);
+        else
+            printf(": %s", hgv_status_str(sd->status));
         if (isfinite(sd->objective_value)) printf(", objective %.6g %s", sd->objective_value, hgv_entry_objective_unit(s->objective));
         printf(", %d iterations, %.2f s%s\n", sd->iterations, sd->time_s, sd->chosen ? "  <- best" : "");
     }

@@ -3,6 +3,7 @@
  * [solve] section. Guesses are in entry_guess.c, the solve driver in
  * entry_solve.c. */
 #include "hgvopt/entry.h"
+#include "entry/entry_phases.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -17,21 +18,47 @@
 
 /* ---- callbacks -------------------------------------------------------------- */
 
+static const double smoother[6] = {0.0, 0.0, 0.0, 10.0, -15.0, 6.0};
+
+/* P . v for the position's unit vector P and a constant vector v. */
+static hgv_jet position_dot(const hgv_jet *x, const double *v)
+{
+    hgv_jet cf = hgv_jet_cos(x[HGV_X_PHI]);
+    return hgv_jet_add(hgv_jet_mul(cf, hgv_jet_add(hgv_jet_scale(hgv_jet_cos(x[HGV_X_THETA]), v[0]),
+                                                   hgv_jet_scale(hgv_jet_sin(x[HGV_X_THETA]), v[1]))),
+                       hgv_jet_scale(hgv_jet_sin(x[HGV_X_PHI]), v[2]));
+}
+
+/* The smootherstep S(t) (0 for t <= 0, 1 for t >= 1) as a jet. */
+static hgv_jet smoothstep(hgv_jet t)
+{
+    if (t.v <= 0.0) return hgv_jet_scale(t, 0.0);
+    if (t.v >= 1.0) return hgv_jet_addc(hgv_jet_scale(t, 0.0), 1.0);
+    return hgv_jet_poly(t, smoother, 5);
+}
+
+hgv_jet hgv_entry_zone_side_eval(const hgv_entry *e, int z, const hgv_jet *x)
+{
+    double a2 = e->zone[z].fence_in * e->zone[z].fence_in, b2 = e->zone[z].fence_out * e->zone[z].fence_out;
+    hgv_jet along = position_dot(x, e->zone[z].along), y = position_dot(x, e->zone[z].cross);
+    hgv_jet open = smoothstep(hgv_jet_scale(hgv_jet_addc(hgv_jet_sq(along), -a2), 1.0 / (b2 - a2)));
+    if (isfinite(e->zone[z].ceiling)) { /* 1 - (1 - S)(1 - S_h): open above the ceiling too */
+        hgv_jet sh = smoothstep(hgv_jet_scale(hgv_jet_addc(x[HGV_X_H], -e->zone[z].ceiling), 1.0 / e->zone[z].band));
+        open = hgv_jet_sub(hgv_jet_add(open, sh), hgv_jet_mul(open, sh));
+    }
+    return hgv_jet_axpy(hgv_jet_scale(y, (double)e->zone[z].side), 2.0, open);
+}
+
 hgv_jet hgv_entry_zone_eval(const hgv_entry *e, int z, const hgv_jet *x)
 {
-    const double *Z = e->zone[z].centre, cr = e->zone[z].cos_radius;
-    hgv_jet cf = hgv_jet_cos(x[HGV_X_PHI]);
-    hgv_jet pz = hgv_jet_add(hgv_jet_mul(cf, hgv_jet_add(hgv_jet_scale(hgv_jet_cos(x[HGV_X_THETA]), Z[0]),
-                                                         hgv_jet_scale(hgv_jet_sin(x[HGV_X_THETA]), Z[1]))),
-                             hgv_jet_scale(hgv_jet_sin(x[HGV_X_PHI]), Z[2]));
-    hgv_jet g = hgv_jet_addc(pz, -cr);
+    double cr = e->zone[z].cos_radius;
+    hgv_jet g = hgv_jet_addc(position_dot(x, e->zone[z].centre), -cr);
     double ceil = e->zone[z].ceiling;
     if (!isfinite(ceil)) return g;
     /* above the ceiling: subtract 2 (1 - cos) S(t), S the C2 smootherstep (entry.h) */
     hgv_jet t = hgv_jet_scale(hgv_jet_addc(x[HGV_X_H], -ceil), 1.0 / e->zone[z].band);
     if (t.v <= 0.0) return g;
     if (t.v >= 1.0) return hgv_jet_addc(g, -2.0 * (1.0 - cr));
-    static const double smoother[6] = {0.0, 0.0, 0.0, 10.0, -15.0, 6.0};
     return hgv_jet_axpy(g, -2.0 * (1.0 - cr), hgv_jet_poly(t, smoother, 5));
 }
 
@@ -75,8 +102,10 @@ static int entry_dynamics(void *ctx, const hgv_jet *x, const hgv_jet *u, hgv_jet
         for (int j = 0; j < e->npath; j++)
             path[j] = q[e->path_quantity[j]];
         if (e->path_equilibrium >= 0) path[e->path_equilibrium] = hgv_entry_equilibrium_eval(e, x, c);
-        for (int z = 0; z < e->nzones; z++)
+        for (int z = 0; z < e->nzones; z++) {
             path[e->path_zone + z] = hgv_entry_zone_eval(e, z, x);
+            if (e->zone[z].side) path[e->zone[z].side_path] = hgv_entry_zone_side_eval(e, z, x);
+        }
     }
     if (!lagrange) return 0;
     *lagrange = hgv_jet_scale(q[HGV_P_HEAT], e->heat_lagrange ? 1.0 : 0.0);
@@ -206,6 +235,37 @@ static void path_constraints(const hgv_problem *p, hgv_entry *e, hgv_ocp *o)
         o->path_hi[j] = 0.0;
         o->path_scale[j] = 1.0 - e->zone[z].cos_radius;
         snprintf(o->path_name[j], HGV_OCP_NAME_LEN, "zone %s", zn->name);
+    }
+    for (int z = 0; z < p->nzones; z++) { /* the sides held (entry.h, "Holding a side") */
+        const hgv_zone *zn = &p->zones[z];
+        e->zone[z].side = zn->pass == HGV_PASS_LEFT ? 1 : zn->pass == HGV_PASS_RIGHT ? -1 : 0;
+        e->zone[z].side_path = -1;
+        if (!e->zone[z].side) continue;
+        hgv_zone_frame f;
+        hgv_entry_zone_frame(p, z, &f);
+        const double *Z = e->zone[z].centre;
+        double *a = e->zone[z].along, *c = e->zone[z].cross, n = 0.0;
+        a[0] = f.n0[1] * Z[2] - f.n0[2] * Z[1]; /* A = n0 x Z, C = Z x A */
+        a[1] = f.n0[2] * Z[0] - f.n0[0] * Z[2];
+        a[2] = f.n0[0] * Z[1] - f.n0[1] * Z[0];
+        for (int i = 0; i < 3; i++)
+            n += a[i] * a[i];
+        if (!(n > 1e-24)) { /* the centre at the frame's pole: no sides to tell */
+            e->zone[z].side = 0;
+            continue;
+        }
+        for (int i = 0; i < 3; i++)
+            a[i] /= sqrt(n);
+        c[0] = Z[1] * a[2] - Z[2] * a[1];
+        c[1] = Z[2] * a[0] - Z[0] * a[2];
+        c[2] = Z[0] * a[1] - Z[1] * a[0];
+        e->zone[z].fence_in = sin(0.5 * zn->radius / R);
+        e->zone[z].fence_out = sin(0.9 * zn->radius / R);
+        e->zone[z].side_path = j;
+        o->path_lo[j] = 0.0;
+        o->path_hi[j] = INFINITY;
+        o->path_scale[j] = sin(zn->radius / R);
+        snprintf(o->path_name[j++], HGV_OCP_NAME_LEN, "zone %s side", zn->name);
     }
     o->npath = j;
 }

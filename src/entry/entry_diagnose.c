@@ -368,6 +368,14 @@ hgv_status hgv_entry_precheck(const hgv_problem *p, hgv_entry_diagnosis *d, hgv_
 
 /* ---- evaluation failures ------------------------------------------------------------------- */
 
+/* Path function j is a zone's side constraint (entry.h, "Holding a side"). */
+static int side_path(const hgv_entry *e, int j)
+{
+    for (int z = 0; z < e->nzones; z++)
+        if (e->zone[z].side && e->zone[z].side_path == j) return 1;
+    return 0;
+}
+
 static void function_name(const hgv_entry *e, const hgv_colloc_eval_failure *f, char *buf, size_t n)
 {
     switch (f->kind) {
@@ -377,6 +385,7 @@ static void function_name(const hgv_entry *e, const hgv_colloc_eval_failure *f, 
     case HGV_EVALF_PATH:
         snprintf(buf, n, "%s", f->index < e->npath ? path_name[e->path_quantity[f->index]]
                                : f->index == e->path_equilibrium ? "equilibrium glide residual"
+                               : side_path(e, f->index)           ? "keep-out zone side constraint"
                                                                   : "keep-out zone constraint");
         break;
     case HGV_EVALF_LAGRANGE:
@@ -462,7 +471,9 @@ static void describe(const hgv_problem *p, const hgv_entry *e, const hgv_ocp *o,
             f->unit = Q_NONE;
             snprintf(name, sizeof f->constraint, "%s", o->path_name[v->index]);
             snprintf(buf, n, "%s constraint at t = %.6g s is %s its bound by %.3g (%s)", name, v->t, side(v),
-                     v->excess, v->index == e->path_equilibrium ? "in g0" : "in cos(central angle)");
+                     v->excess, v->index == e->path_equilibrium ? "in g0"
+                     : side_path(e, v->index)         ? "in sin(cross-track angle)"
+                                                      : "in cos(central angle)");
             break;
         }
         f->unit = path_kind[e->path_quantity[v->index]];

@@ -71,63 +71,34 @@ static void great_circle_point(double theta0, double phi0, double psi0, double d
 
 /* ---- the track around keep-out zones ---------------------------------------- */
 
-/* Down- and cross-range angles [rad] of (theta, phi) from the initial great circle of p. */
-static void track_coords(const hgv_problem *p, double theta, double phi, double *s, double *c)
-{
-    hgv_jet d, x;
-    hgv_range_eval(1.0, p->x0[HGV_X_THETA], p->x0[HGV_X_PHI], p->x0[HGV_X_PSI], hgv_jet_const(theta),
-                   hgv_jet_const(phi), &d, &x);
-    *s = d.v;
-    *c = x.v;
-}
-
-/* The inverse: p = cos c (cos s p0 + sin s e0) + sin c n0, n0 = p0 x e0 (left). */
-static void track_point(const hgv_problem *p, double s, double c, double *theta, double *phi)
-{
-    double t0 = p->x0[HGV_X_THETA], f0 = p->x0[HGV_X_PHI], psi0 = p->x0[HGV_X_PSI];
-    double p0[3] = {cos(f0) * cos(t0), cos(f0) * sin(t0), sin(f0)};
-    double east[3] = {-sin(t0), cos(t0), 0.0}, north[3] = {-sin(f0) * cos(t0), -sin(f0) * sin(t0), cos(f0)};
-    double e0[3], n0[3], q[3];
-    for (int i = 0; i < 3; i++)
-        e0[i] = cos(psi0) * east[i] + sin(psi0) * north[i];
-    n0[0] = p0[1] * e0[2] - p0[2] * e0[1];
-    n0[1] = p0[2] * e0[0] - p0[0] * e0[2];
-    n0[2] = p0[0] * e0[1] - p0[1] * e0[0];
-    for (int i = 0; i < 3; i++)
-        q[i] = cos(c) * (cos(s) * p0[i] + sin(s) * e0[i]) + sin(c) * n0[i];
-    *phi = asin(clip(q[2], -1.0, 1.0));
-    *theta = atan2(q[1], q[0]);
-    while (*theta - t0 > M_PI)
-        *theta -= 2.0 * M_PI;
-    while (*theta - t0 < -M_PI)
-        *theta += 2.0 * M_PI;
-}
-
 hgv_zone_pass hgv_entry_guess_side(const hgv_problem *p, int z)
 {
     const hgv_zone *zn = &p->zones[z];
     if (zn->pass != HGV_PASS_AUTO) return zn->pass;
+    hgv_zone_frame f;
     double sz, cz;
-    track_coords(p, zn->longitude, zn->latitude, &sz, &cz);
+    hgv_entry_zone_frame(p, z, &f);
+    hgv_zone_frame_coords(&f, zn->longitude, zn->latitude, &sz, &cz);
     return cz >= 0.0 ? HGV_PASS_RIGHT : HGV_PASS_LEFT; /* the side of the smaller bend */
 }
 
-/* Cross-track offset [rad] of the guess at along-track angle s: for each
- * zone, the offset that clears it by HGV_ENTRY_GUESS_MARGIN radii on its
- * side, held over the zone's along-track extent (at that margin) and
- * faded out by a cosine over HGV_ENTRY_GUESS_TAPER radii either side; the
- * largest leftward and the largest rightward offsets add. */
-static double bend(const hgv_problem *p, double s, double s_end)
+/* Cross-track offset [rad] of the guess at along-track angle s of frame f:
+ * for each zone z with that frame (mine[z]), the offset that clears it by
+ * HGV_ENTRY_GUESS_MARGIN radii on its side, held over the zone's
+ * along-track extent (at that margin) and faded out by a cosine over
+ * HGV_ENTRY_GUESS_TAPER radii either side, never past the start nor past
+ * s_end; the largest leftward and the largest rightward offsets add. */
+static double bend(const hgv_problem *p, const hgv_zone_frame *f, const int *mine, double s, double s_end)
 {
     double left = 0.0, right = 0.0, R = p->model.planet.radius;
     for (int z = 0; z < p->nzones; z++) {
+        if (!mine[z]) continue;
         const hgv_zone *zn = &p->zones[z];
         double sz, cz, rho = (zn->radius + zn->margin) / R, core = HGV_ENTRY_GUESS_MARGIN * rho;
-        track_coords(p, zn->longitude, zn->latitude, &sz, &cz);
+        hgv_zone_frame_coords(f, zn->longitude, zn->latitude, &sz, &cz);
         double taper = HGV_ENTRY_GUESS_TAPER * rho;
-        /* the bend must not move the start (nor a start-side zone's taper past it) */
         if (sz - core - taper < 0.0) taper = fmax(sz - core, 0.0);
-        (void)s_end;
+        if (sz + core + taper > s_end) taper = fmax(s_end - sz - core, 0.0);
         double a = fabs(s - sz), w = a <= core ? 1.0 : a >= core + taper ? 0.0 : 0.5 * (1.0 + cos(M_PI * (a - core) / taper));
         if (hgv_entry_guess_side(p, z) == HGV_PASS_LEFT)
             left = fmax(left, w * fmax(0.0, cz + core));
@@ -135,6 +106,42 @@ static double bend(const hgv_problem *p, double s, double s_end)
             right = fmin(right, w * fmin(0.0, cz - core));
     }
     return left + right;
+}
+
+void hgv_entry_guess_bend(const hgv_problem *p, int leg, double s_end, int n, double *x, int nx)
+{
+    int mine[HGV_MAX_ZONES], any = 0;
+    hgv_zone_frame f, fz;
+    memset(&f, 0, sizeof f);
+    for (int z = 0; z < p->nzones; z++) {
+        hgv_entry_zone_frame(p, z, &fz);
+        mine[z] = fz.leg == leg;
+        if (mine[z]) f = fz, any = 1;
+    }
+    if (!any) return;
+    int last = isfinite(s_end) ? n - 1 : n;
+    for (int k = 1; k < last; k++) {
+        double *xk = x + (size_t)k * nx, sk, ck;
+        hgv_zone_frame_coords(&f, xk[HGV_X_THETA], xk[HGV_X_PHI], &sk, &ck);
+        hgv_zone_frame_point(&f, sk, ck + bend(p, &f, mine, sk, s_end), xk[HGV_X_THETA], &xk[HGV_X_THETA],
+                             &xk[HGV_X_PHI]);
+    }
+}
+
+void hgv_entry_guess_headings(int n, double *x, int nx)
+{
+    for (int k = 1; k < n; k++) {
+        const double *a = x + (size_t)(k - 1) * nx, *b = x + (size_t)(k + 1 < n ? k + 1 : k) * nx;
+        double dth = b[HGV_X_THETA] - a[HGV_X_THETA], dph = b[HGV_X_PHI] - a[HGV_X_PHI];
+        double phi = x[(size_t)k * nx + HGV_X_PHI];
+        if (dth == 0.0 && dph == 0.0) continue;
+        double psi = atan2(dph, dth * cos(phi)), prev = x[(size_t)(k - 1) * nx + HGV_X_PSI];
+        while (psi - prev > M_PI)
+            psi -= 2.0 * M_PI;
+        while (psi - prev < -M_PI)
+            psi += 2.0 * M_PI;
+        x[(size_t)k * nx + HGV_X_PSI] = psi;
+    }
 }
 
 hgv_status hgv_entry_guess_track(const hgv_problem *p, const hgv_entry *e, int n, double *tau, double *x,
@@ -151,34 +158,18 @@ hgv_status hgv_entry_guess_track(const hgv_problem *p, const hgv_entry *e, int n
     great_circle_point(x0[HGV_X_THETA], x0[HGV_X_PHI], x0[HGV_X_PSI], delta, &th, &ph);
     xf[HGV_X_THETA] = final_value(p->xf[HGV_X_THETA], th);
     xf[HGV_X_PHI] = final_value(p->xf[HGV_X_PHI], ph);
-    double s_end, c_end;
-    track_coords(p, xf[HGV_X_THETA], xf[HGV_X_PHI], &s_end, &c_end);
     double lift = best_lift_control(p), bank = clip(0.0, p->bank_min, p->bank_max);
     for (int k = 0; k < n; k++) {
-        double t = (double)k / (n - 1), *xk = x + (size_t)k * HGV_NX, sk, ck;
+        double t = (double)k / (n - 1), *xk = x + (size_t)k * HGV_NX;
         tau[k] = t;
         for (int i = 0; i < HGV_NX; i++)
             xk[i] = x0[i] + t * (xf[i] - x0[i]);
-        track_coords(p, xk[HGV_X_THETA], xk[HGV_X_PHI], &sk, &ck);
-        if (k > 0) track_point(p, sk, ck + bend(p, sk, s_end), &xk[HGV_X_THETA], &xk[HGV_X_PHI]);
         u[(size_t)k * HGV_NU + HGV_U_LIFT] = lift;
         u[(size_t)k * HGV_NU + HGV_U_BANK] = bank;
     }
-    /* heading along the bent track (central differences; the start keeps its own) */
-    for (int k = 1; k < n; k++) {
-        const double *a = x + (size_t)(k - 1) * HGV_NX, *b = x + (size_t)(k + 1 < n ? k + 1 : k) * HGV_NX;
-        double dth = b[HGV_X_THETA] - a[HGV_X_THETA], dph = b[HGV_X_PHI] - a[HGV_X_PHI];
-        double phi = x[(size_t)k * HGV_NX + HGV_X_PHI];
-        if (dth == 0.0 && dph == 0.0) continue;
-        double psi = atan2(dph, dth * cos(phi)), prev = x[(size_t)(k - 1) * HGV_NX + HGV_X_PSI];
-        while (psi - prev > M_PI)
-            psi -= 2.0 * M_PI;
-        while (psi - prev < -M_PI)
-            psi += 2.0 * M_PI;
-        x[(size_t)k * HGV_NX + HGV_X_PSI] = isfinite(p->xf[HGV_X_PSI].lo) || isfinite(p->xf[HGV_X_PSI].hi)
-                                                ? x[(size_t)k * HGV_NX + HGV_X_PSI] /* a bounded final heading: keep the line */
-                                                : psi;
-    }
+    hgv_entry_guess_bend(p, -1, INFINITY, n, x, HGV_NX);
+    /* the heading along the bent track, unless the final heading is bounded (then the line's) */
+    if (!(isfinite(p->xf[HGV_X_PSI].lo) || isfinite(p->xf[HGV_X_PSI].hi))) hgv_entry_guess_headings(n, x, HGV_NX);
     (void)e;
     return HGV_OK;
 }

@@ -255,6 +255,12 @@ hgv_status hgv_entry_guess_legs(const hgv_problem *p, const hgv_entry *e, hgv_co
         done += len[k];
         t_end[k] = total > 0.0 ? done / total * tf : tf * (k + 1) / K;
     }
+    if (p->nzones > 0) { /* bent around the zones, leg by leg (entry.h, "Keep-out zones") */
+        hgv_entry_guess_bend(p, -1, INFINITY, n, x, nx);
+        for (int k = 0; k < K; k++)
+            hgv_entry_guess_bend(p, k, len[k], GUESS_ROWS, x + (size_t)k * (GUESS_ROWS - 1) * nx, nx);
+        hgv_entry_guess_headings(n, x, nx);
+    }
     /* heading continuity (unwrap) */
     for (int r = 1; r < n; r++) {
         double *ps = &x[(size_t)r * nx + HGV_X_PSI], pv = x[(size_t)(r - 1) * nx + HGV_X_PSI];
@@ -280,6 +286,67 @@ static double segment_angle(const double a[3], const double b[3], const double w
         q[i] = a[i] + s * d[i];
     *frac = s;
     return angle_between(q, w);
+}
+
+/* ---- zone frames ---------------------------------------------------------- */
+
+static void cross3(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+void hgv_entry_zone_frame(const hgv_problem *p, int z, hgv_zone_frame *f)
+{
+    f->leg = -1;
+    if (p->nwaypoints == 0) {
+        double t0 = p->x0[HGV_X_THETA], f0 = p->x0[HGV_X_PHI], psi = p->x0[HGV_X_PSI];
+        double east[3] = {-sin(t0), cos(t0), 0.0}, north[3] = {-sin(f0) * cos(t0), -sin(f0) * sin(t0), cos(f0)};
+        unit_vector(f0, t0, f->p0);
+        for (int i = 0; i < 3; i++)
+            f->e0[i] = cos(psi) * east[i] + sin(psi) * north[i];
+    } else {
+        double pts[HGV_MAX_PHASES + 1][3], len[HGV_MAX_PHASES], w[3], best = INFINITY, fr;
+        int K = hgv_problem_nlegs(p);
+        leg_points(p, pts, len);
+        unit_vector(p->zones[z].latitude, p->zones[z].longitude, w);
+        for (int k = 0; k < K; k++) {
+            double a = segment_angle(pts[k], pts[k + 1], w, &fr);
+            if (a < best) best = a, f->leg = k;
+        }
+        const double *a = pts[f->leg], *b = pts[f->leg + 1];
+        double ab = a[0] * b[0] + a[1] * b[1] + a[2] * b[2], n = 0.0;
+        for (int i = 0; i < 3; i++)
+            f->p0[i] = a[i], f->e0[i] = b[i] - ab * a[i], n += f->e0[i] * f->e0[i];
+        for (int i = 0; i < 3; i++)
+            f->e0[i] /= n > 0.0 ? sqrt(n) : 1.0;
+    }
+    cross3(f->p0, f->e0, f->n0);
+}
+
+void hgv_zone_frame_coords(const hgv_zone_frame *f, double theta, double phi, double *s, double *c)
+{
+    double q[3], along = 0.0, radial = 0.0, normal = 0.0;
+    unit_vector(phi, theta, q);
+    for (int i = 0; i < 3; i++)
+        along += q[i] * f->e0[i], radial += q[i] * f->p0[i], normal += q[i] * f->n0[i];
+    *s = atan2(along, radial);
+    *c = asin(fmin(fmax(normal, -1.0), 1.0));
+}
+
+void hgv_zone_frame_point(const hgv_zone_frame *f, double s, double c, double theta_ref, double *theta,
+                          double *phi)
+{
+    double q[3];
+    for (int i = 0; i < 3; i++)
+        q[i] = cos(c) * (cos(s) * f->p0[i] + sin(s) * f->e0[i]) + sin(c) * f->n0[i];
+    *phi = asin(fmin(fmax(q[2], -1.0), 1.0));
+    *theta = atan2(q[1], q[0]);
+    while (*theta - theta_ref > M_PI)
+        *theta -= 2.0 * M_PI;
+    while (*theta - theta_ref < -M_PI)
+        *theta += 2.0 * M_PI;
 }
 
 /* The recheck's path limits per leg ([phase] overrides): each re-flown

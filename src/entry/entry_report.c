@@ -229,6 +229,7 @@ static json_t *zones_json(const hgv_problem *p, const hgv_entry_solution *s)
         json_object_set_new(o, "solved_pass", have ? side_json(s->zone_pass[z]) : json_null());
         json_object_set_new(o, "side", have ? side_json(s->zone_side[z]) : json_null());
         json_object_set_new(o, "clearance_km", have ? num(s->zone_clearance[z] / 1e3) : json_null());
+        json_object_set_new(o, "side_constraint_min", have ? num(s->zone_fence[z]) : json_null());
         json_object_set_new(o, "recheck_clearance_km",
                             s->has_recheck ? num(s->recheck.zone_clearance[z] / 1e3) : json_null());
         json_object_set_new(o, "recheck_clearance_time_s",
@@ -251,10 +252,11 @@ static json_t *sides_json(const hgv_problem *p, const hgv_entry_solution *s)
             json_object_set_new(side, p->zones[z].name, side_json(sd->side[z]));
             json_object_set_new(cl, p->zones[z].name, num(sd->clearance[z] / 1e3));
         }
-        json_array_append_new(a, json_pack("{s:o, s:o, s:s, s:o, s:o, s:i, s:o, s:b}", "pass", pass, "side", side,
-                                           "status", status_token(sd->status), "objective_value",
-                                           num(sd->objective_value), "clearance_km", cl, "iterations",
-                                           sd->iterations, "time_s", num(sd->time_s), "chosen", sd->chosen));
+        json_array_append_new(
+            a, json_pack("{s:o, s:o, s:s, s:o, s:o, s:i, s:o, s:b, s:o}", "pass", pass, "side", side, "status",
+                         status_token(sd->status), "objective_value", num(sd->objective_value), "clearance_km", cl,
+                         "iterations", sd->iterations, "time_s", num(sd->time_s), "chosen", sd->chosen, "stopped_at",
+                         sd->stopped_at >= 0 ? json_string(p->zones[sd->stopped_at].name) : json_null()));
     }
     return a;
 }

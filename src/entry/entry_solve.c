@@ -93,7 +93,7 @@ static hgv_status unpack(const hgv_entry *e, hgv_entry_solution *s, hgv_error *e
 
 /* Each zone's least clearance over the collocation points and the side
  * taken (entry.h). */
-static void zone_sides(const hgv_problem *p, hgv_entry_solution *s)
+static void zone_sides(const hgv_problem *p, const hgv_entry *e, hgv_entry_solution *s)
 {
     const hgv_colloc_result *r = &s->r;
     double R = p->model.planet.radius;
@@ -110,14 +110,40 @@ static void zone_sides(const hgv_problem *p, hgv_entry_solution *s)
         }
         s->zone_clearance[z] = best;
         const double *x = s->x + (size_t)at * HGV_NX;
-        hgv_jet d, ck, cz;
-        hgv_range_eval(R, p->x0[HGV_X_THETA], p->x0[HGV_X_PHI], p->x0[HGV_X_PSI], hgv_jet_const(x[HGV_X_THETA]),
-                       hgv_jet_const(x[HGV_X_PHI]), &d, &ck);
-        hgv_range_eval(R, p->x0[HGV_X_THETA], p->x0[HGV_X_PHI], p->x0[HGV_X_PSI], hgv_jet_const(zn->longitude),
-                       hgv_jet_const(zn->latitude), &d, &cz);
-        s->zone_side[z] = ck.v > cz.v ? HGV_PASS_LEFT : HGV_PASS_RIGHT;
+        hgv_zone_frame f;
+        double sk, ck, sz, cz;
+        hgv_entry_zone_frame(p, z, &f);
+        hgv_zone_frame_coords(&f, x[HGV_X_THETA], x[HGV_X_PHI], &sk, &ck);
+        hgv_zone_frame_coords(&f, zn->longitude, zn->latitude, &sz, &cz);
+        s->zone_side[z] = ck > cz ? HGV_PASS_LEFT : HGV_PASS_RIGHT;
+        s->zone_fence[z] = NAN; /* the side constraint's least value over the points, in its scale */
+        if (z < e->nzones && e->zone[z].side) {
+            s->zone_fence[z] = INFINITY;
+            for (int k = 0; k < r->npoints; k++) {
+                hgv_jet xj[HGV_NX];
+                for (int i = 0; i < HGV_NX; i++)
+                    xj[i] = hgv_jet_const(s->x[(size_t)k * HGV_NX + i]);
+                s->zone_fence[z] = fmin(s->zone_fence[z], hgv_entry_zone_side_eval(e, z, xj).v / sin(zn->radius / R));
+            }
+        }
         s->zone_pass[z] = hgv_entry_guess_side(p, z);
     }
+}
+
+/* A held side (entry.h, "Holding a side") whose constraint is what keeps
+ * the track there: the optimiser stopped against it, not on a track of
+ * that side. */
+static hgv_status side_check(const hgv_problem *p, const hgv_entry_solution *s, hgv_error *err)
+{
+    for (int z = 0; z < s->nzones; z++)
+        if (s->zone_fence[z] < HGV_ENTRY_SIDE_HELD)
+            return hgv_error_set(err, HGV_ERR_NOT_CONVERGED, "hgv_entry_solve",
+                                 "zone %s: the optimiser stopped against the constraint that holds its %s side "
+                                 "(least value %.3g of its scale): no track %s of the zone was found from the "
+                                 "first guess; the other side, or pass = auto, may solve",
+                                 p->zones[z].name, s->zone_pass[z] == HGV_PASS_LEFT ? "left" : "right",
+                                 s->zone_fence[z], s->zone_pass[z] == HGV_PASS_LEFT ? "left" : "right");
+    return HGV_OK;
 }
 
 /* All three path quantities at every collocation point, their peaks, the
@@ -148,7 +174,7 @@ static hgv_status derive(const hgv_problem *p, const hgv_entry *e, hgv_entry_sol
     s->npath = e->npath;
     for (int j = 0; j < e->npath; j++)
         s->path_quantity[j] = e->path_quantity[j];
-    zone_sides(p, s);
+    zone_sides(p, e, s);
     s->equilibrium_peak = 0.0;
     double last_ext = NAN; /* the previous interior local extremum of h */
     s->altitude_swing = 0.0;
@@ -460,6 +486,9 @@ static hgv_status solve_sides(const hgv_problem *p, const hgv_entry_options *o, 
         sd->time_s = hgv_clock_s() - t0;
         sd->iterations = cur->mesh.iterations_total;
         sd->objective_value = hgv_entry_has_solution(cur) ? cur->objective_value : NAN;
+        sd->stopped_at = -1;
+        for (int z = cur->nzones - 1; z >= 0; z--)
+            if (cur->zone_fence[z] < HGV_ENTRY_SIDE_HELD) sd->stopped_at = z;
         for (int z = 0; z < p->nzones; z++) {
             sd->pass[z] = hgv_entry_guess_side(q, z);
             sd->side[z] = cur->nzones ? cur->zone_side[z] : HGV_PASS_AUTO;
@@ -518,6 +547,7 @@ static hgv_status solve_once(const hgv_problem *p, const hgv_entry_options *o, h
         hgv_status dst = s->r.npoints > 0 ? derive(p, e, s, err) : HGV_OK;
         if (dst == HGV_OK && s->r.npoints > 0 && p->nwaypoints) hgv_entry_waypoint_recheck(p, s, 0, err);
         if (st == HGV_OK || dst == HGV_ERR_NOMEM) st = dst;
+        if (st == HGV_OK) st = side_check(p, s, err);
         if (st == HGV_OK && o->recheck) st = recheck(p, s, err);
     }
     hgv_colloc_free(&c);
