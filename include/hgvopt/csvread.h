@@ -7,6 +7,7 @@
 #ifndef HGVOPT_CSVREAD_H
 #define HGVOPT_CSVREAD_H
 
+#include "hgvopt/problem.h"
 #include "hgvopt/status.h"
 #include "hgvopt/trajectory.h"
 
@@ -63,6 +64,20 @@ hgv_status hgv_csv_to_trajectory(const hgv_csv_table *t, const char *name, hgv_t
  * time, states and controls are what a guess needs (entry.h). */
 hgv_status hgv_csv_to_trajectory_states(const hgv_csv_table *t, const char *name, hgv_trajectory *tr,
                                         hgv_csv_trajectory_info *info, hgv_error *err);
+
+/* The legs of a solve flown through waypoints or phases (README, CSV
+ * columns): its phase column numbers each row's leg 1 .. n, a boundary
+ * row ending the earlier leg, so leg k ends at the time of its last row,
+ * end[k - 1] [s]. Without the column: one leg, ending at the last row. */
+typedef struct {
+    int n;
+    double end[HGV_MAX_PHASES];
+} hgv_csv_legs;
+/* The legs of trajectory table t (name in messages). HGV_ERR_INPUT naming
+ * the line of a phase that is not an integer 1 .. HGV_MAX_PHASES, does not
+ * start at 1, falls or skips a leg, and for a table without time_s or
+ * without rows. */
+hgv_status hgv_csv_read_legs(const hgv_csv_table *t, const char *name, hgv_csv_legs *legs, hgv_error *err);
 
 #ifdef __cplusplus
 }

@@ -374,7 +374,18 @@ static void csv_header(FILE *f, const hgv_problem *p, const hgv_entry_solution *
     if (s->rate) /* controls flown as states (entry.h, "Rate limits"): their rates and costates */
         fprintf(f, ",%s,bank_rate_deg_s,costate_lift_control,costate_bank",
                 alpha ? "angle_of_attack_rate_deg_s" : "lift_coefficient_rate_1_s");
+    if (s->r.nphases > 1) fputs(",phase", f); /* several legs: each point's (README, CSV columns) */
     fputc('\n', f);
+}
+
+/* Leg (1 ..) of point k: the first whose last point is at or after k, so
+ * that a boundary point, shared, ends the earlier leg. */
+static int point_leg(const hgv_colloc_result *r, int k)
+{
+    int leg = 1;
+    while (leg < r->nphases && k > r->phase_point[leg])
+        leg++;
+    return leg;
 }
 
 /* Multiplier of quantity q at point k: dJopt/d(limit), 0 when unconstrained. */
@@ -408,6 +419,7 @@ static void csv_row(FILE *f, const hgv_problem *p, const hgv_entry_solution *s, 
             if (s->control_state[i] >= 0) fprintf(f, ",%.12g", r->costate[(size_t)k * r->nx + s->control_state[i]]);
             else fputc(',', f);
     }
+    if (r->nphases > 1) fprintf(f, ",%d", point_leg(r, k));
     fputc('\n', f);
 }
 

@@ -301,3 +301,23 @@ hgv_status hgv_csv_to_trajectory_states(const hgv_csv_table *t, const char *name
 {
     return to_trajectory(t, name, 0, tr, info, err);
 }
+
+hgv_status hgv_csv_read_legs(const hgv_csv_table *t, const char *name, hgv_csv_legs *legs, hgv_error *err)
+{
+    int tc = hgv_csv_column(t, "time_s"), col = hgv_csv_column(t, "phase"), prev = 1;
+    if (tc < 0 || t->nrows < 1)
+        return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, name, 1, "time_s", "not a trajectory: %s",
+                                tc < 0 ? "no column time_s" : "no rows");
+    legs->n = 1;
+    legs->end[0] = hgv_csv_value(t, t->nrows - 1, tc);
+    for (int i = 0; col >= 0 && i < t->nrows; i++) {
+        double v = hgv_csv_value(t, i, col);
+        if (!(v == floor(v) && v >= prev && v <= prev + 1 && v <= HGV_MAX_PHASES && (i > 0 || v == 1)))
+            return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, name, t->line[i], "phase",
+                                    "phase %g after %d: legs are numbered 1, 2, ... (at most %d) in time order", v,
+                                    prev, HGV_MAX_PHASES);
+        prev = legs->n = (int)v;
+        legs->end[prev - 1] = hgv_csv_value(t, i, tc); /* the leg's last row so far */
+    }
+    return HGV_OK;
+}
