@@ -63,7 +63,7 @@ static int setup(void **state)
         const hgv_law *law = hgv_law_find(f->p.cases[i].law);
         assert_non_null(law);
         assert_int_equal(hgv_sim_run(&m, &o, f->p.x0, law->fn, (hgv_law_context[]){hgv_problem_law_context(&f->p)}, &f->tr[k], NULL, &err), HGV_OK);
-        f->s[k] = (hgv_plot_series){case_names[k], &f->tr[k], 0, 0};
+        f->s[k] = (hgv_plot_series){.label = case_names[k], .traj = &f->tr[k]};
     }
     hgv_plot_options_default(&f->o);
     f->o.title = f->p.name;
@@ -446,7 +446,7 @@ static void test_errors(void **state)
     snprintf(path, sizeof path, "%s/x.png", f->dir);
     assert_int_equal(hgv_plot_states(path, f->s, 0, &f->o, &err), HGV_ERR_INPUT);
     hgv_trajectory empty = {0, 0, NULL};
-    hgv_plot_series s = {"empty", &empty, 0, 0};
+    hgv_plot_series s = {.label = "empty", .traj = &empty};
     assert_int_equal(hgv_plot_states(path, &s, 1, &f->o, &err), HGV_ERR_INPUT);
     hgv_plot_options o = f->o;
     o.width = 10;
@@ -467,7 +467,7 @@ static void test_nonfinite_samples(void **state)
         if (k % 97 == 5) s.x[HGV_X_H] = NAN, s.path[HGV_P_HEAT] = INFINITY;
         assert_int_equal(hgv_trajectory_push(&t, &s, &err), HGV_OK);
     }
-    hgv_plot_series s = {"holes", &t, 0, 0};
+    hgv_plot_series s = {.label = "holes", .traj = &t};
     snprintf(path, sizeof path, "%s/holes.svg", f->dir);
     assert_int_equal(hgv_plot_states(path, &s, 1, &f->o, &err), HGV_OK);
     snprintf(path, sizeof path, "%s/holes.png", f->dir);

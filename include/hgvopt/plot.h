@@ -27,6 +27,13 @@ extern "C" {
 
 typedef enum { HGV_PLOT_PNG, HGV_PLOT_PDF, HGV_PLOT_SVG } hgv_plot_format;
 
+/* Where leg k of a trajectory flown in legs (waypoints, phases) ends and
+ * leg k + 1 begins. */
+typedef struct {
+    double t;         /* [s] */
+    const char *name; /* its label (hgv_plot_boundaries); NULL: "leg K", K the leg that begins */
+} hgv_plot_boundary;
+
 /* One trajectory to draw. The caller owns everything pointed to. */
 typedef struct {
     const char *label;          /* legend text; NULL or "" draws no legend entry */
@@ -34,6 +41,9 @@ typedef struct {
     int lift_is_alpha;          /* u[HGV_U_LIFT] is the angle of attack [rad], else C_L */
     int paper;                  /* paper-mode samples: x[HGV_X_PHI] is the paper's Eq. 5 angle,
                                    not a latitude (the ground track says so) */
+    const hgv_plot_boundary *boundaries; /* nboundaries leg boundaries in time order, marked on
+                                            the corridor and the time axes (NULL, 0: one leg) */
+    int nboundaries;
 } hgv_plot_series;
 
 typedef struct {
@@ -48,21 +58,35 @@ typedef struct {
     double target_lat[2];   /* the same for the final latitude */
     const hgv_zone *zones;  /* keep-out zones drawn to scale on the ground track (nzones; NULL: none) */
     int nzones;
+    const hgv_waypoint *waypoints; /* waypoints marked and named on the ground track, their capture
+                                      circles to scale (nwaypoints; NULL: none) */
+    int nwaypoints;
     double planet_radius;   /* [m]: a zone's radius on the ground as a central angle */
     int width, height;      /* page size: pixels (PNG), points (PDF, SVG) */
 } hgv_plot_options;
 
 /* No limits, no model, corridor_lift NAN, no target, 1200 x 900. */
 void hgv_plot_options_default(hgv_plot_options *o);
-/* The limits, the model and the target ([final] longitude and latitude) of
- * problem p (which must outlive the options); the rest untouched. */
+/* The limits, the model, the target ([final] longitude and latitude), the
+ * zones and the waypoints of problem p (which must outlive the options);
+ * the rest untouched. */
 void hgv_plot_options_problem(hgv_plot_options *o, const hgv_problem *p);
+
+/* The nlegs - 1 boundaries b[] of a trajectory flown as nlegs legs, leg k
+ * ending at leg_end[k] [s] (a solution's r.phase_t + 1, a CSV's
+ * hgv_csv_legs.end): boundary k at leg_end[k], named after p's waypoint k
+ * when it has one, else after p's phase k + 1 (the leg that begins there);
+ * NULL names when p is NULL or has another number of legs. b points into
+ * p. Returns nlegs - 1 (0 for nlegs <= 1). */
+int hgv_plot_boundaries(const hgv_problem *p, int nlegs, const double *leg_end, hgv_plot_boundary *b);
 
 /* Zone z's circle on a sphere of radius R [m]: n >= 2 points at central
  * angle z->radius / R from its centre, by bearing from north through
  * east, the last equal to the first; lon[n], lat[n] in degrees (lon
  * continuous through the centre's). */
 void hgv_plot_zone_circle(const hgv_zone *z, double R, int n, double *lon, double *lat);
+/* The same for waypoint w's capture circle (radius w->capture_radius). */
+void hgv_plot_waypoint_circle(const hgv_waypoint *w, double R, int n, double *lon, double *lat);
 
 /* Format of path from its extension (.png, .pdf, .svg; case-insensitive).
  * HGV_ERR_INPUT for anything else. */

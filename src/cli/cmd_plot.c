@@ -6,8 +6,10 @@
  * or solve's) or a summary JSON: a simulate JSON names each case's CSV
  * ("csv", relative to the JSON's directory), a solve JSON its "csv" when it
  * records one. All trajectories overlay on one figure set. Limits come from
- * --problem, else from the JSONs; the corridor's limit lines need the
- * model: --problem, else the problem file a JSON names, when it is there.
+ * --problem, else from the JSONs; the corridor's limit lines, the zones,
+ * the waypoints and the names of the leg boundaries (a solve CSV's phase
+ * column) need the problem: --problem, else the problem file a JSON names,
+ * when it is there.
  * Also home of hgv_cli_plot_standard, which `hgvopt simulate --plot` uses. */
 #include "args.h"
 #include "base/path.h"
@@ -114,6 +116,8 @@ typedef struct {
     hgv_trajectory traj[MAX_SERIES];
     hgv_plot_series series[MAX_SERIES];
     char label[MAX_SERIES][128];
+    hgv_csv_legs legs[MAX_SERIES];                          /* each CSV's legs (its phase column) */
+    hgv_plot_boundary boundary[MAX_SERIES][HGV_MAX_PHASES]; /* and their boundaries, named by the problem */
     double limit[HGV_NP];    /* from the JSONs; NAN = none said */
     char problem_file[1024]; /* the problem a JSON names, or "" */
     char problem_name[128];
@@ -142,6 +146,7 @@ static hgv_status add_csv(inputs *in, const char *path, const char *label, hgv_e
     hgv_csv_trajectory_info info;
     hgv_status st = hgv_csv_read(path, &t, err);
     if (st == HGV_OK) st = hgv_csv_to_trajectory(&t, path, &in->traj[in->n], &info, err);
+    if (st == HGV_OK) st = hgv_csv_read_legs(&t, path, &in->legs[in->n], err);
     hgv_csv_free(&t);
     if (st != HGV_OK) {
         hgv_trajectory_free(&in->traj[in->n]);
@@ -333,6 +338,11 @@ static hgv_status run(const plot_args *a, inputs *in, hgv_problem *p, hgv_error 
     if (st != HGV_OK) return st;
     hgv_plot_options o;
     choose_options(a, in, have ? p : NULL, &o);
+    for (int i = 0; i < in->n; i++) { /* leg boundaries, named after the problem's waypoints or phases */
+        in->series[i].boundaries = in->boundary[i];
+        in->series[i].nboundaries =
+            hgv_plot_boundaries(have ? p : NULL, in->legs[i].n, in->legs[i].end, in->boundary[i]);
+    }
     return hgv_cli_plot_standard(a->out, fmt, in->series, in->n, &o, a->quiet, err);
 }
 

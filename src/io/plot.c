@@ -14,6 +14,7 @@
  * legend sits in a strip right of the panels so that it never hides data. */
 #include "hgvopt/plot.h"
 #include "hgvopt/dynamics.h"
+#include "io/plot_impl.h"
 #include "base/alloc.h"
 #include "base/atomic.h"
 
@@ -77,6 +78,15 @@ static const double palette[C_SERIES + NSERIES_COLOURS][4] = {
 #define SPAN_MIN_REL 0.05
 #define SPAN_MIN_ABS 1.0
 #define MARK_MM 1.6     /* radius of the page markers (hgv_plot_page_marks) */
+/* Leg boundaries: thin lines on the time axes, labels BOUNDARY_TEXT times
+ * the text height in at most BOUNDARY_ROWS rows above the top panels (the
+ * room under the title). */
+#define BOUNDARY_WIDTH 1.1
+#define BOUNDARY_TEXT 0.8
+#define BOUNDARY_ROWS 2
+/* Labels beside a point (hgv_plot_point_label): next to it, else at most
+ * POINT_LABEL_REACH label heights away. */
+#define POINT_LABEL_REACH 8.0
 #define LEGEND_LINE 1.8 /* line sample, character heights */
 #define LEGEND_BOX 2.4  /* the box's margins and the gap before the text, character heights */
 
@@ -129,7 +139,22 @@ void hgv_plot_options_problem(hgv_plot_options *o, const hgv_problem *p)
     o->target_lat[0] = p->xf[HGV_X_PHI].lo, o->target_lat[1] = p->xf[HGV_X_PHI].hi;
     o->zones = p->zones;
     o->nzones = p->nzones;
+    o->waypoints = p->waypoints;
+    o->nwaypoints = p->nwaypoints;
     o->planet_radius = p->model.planet.radius;
+}
+
+int hgv_plot_boundaries(const hgv_problem *p, int nlegs, const double *leg_end, hgv_plot_boundary *b)
+{
+    int named = p && hgv_problem_nlegs(p) == nlegs;
+    for (int k = 0; k + 1 < nlegs; k++) {
+        b[k].t = leg_end[k];
+        b[k].name = !named                 ? NULL
+                    : k < p->nwaypoints    ? p->waypoints[k].name
+                    : k + 1 < p->nphases   ? p->phases[k + 1].name
+                                           : NULL;
+    }
+    return nlegs > 1 ? nlegs - 1 : 0;
 }
 
 static const char *const format_ext[] = {"png", "pdf", "svg"};
@@ -175,7 +200,20 @@ typedef struct {
     int nnotes;
     /* layout (layout()): panels in [AREA_X0, x1] x [y0, AREA_Y1], the legend strip from legend_x0 */
     double x1, y0, legend_x0, legend_scale, legend_spacing, legend_line;
+    /* every series' leg boundaries in time order (figure_init), and scratch
+     * for laying their labels out: lay[3 nmarks], rows[nmarks] */
+    struct boundary_mark *marks;
+    int nmarks;
+    double *lay;
+    int *rows;
 } figure;
+
+/* A leg boundary of series `series` at time t [s] and its label. */
+typedef struct boundary_mark {
+    double t;
+    int series;
+    char text[HGV_NAME_LEN + 16];
+} boundary_mark;
 #define LEGEND_EXTRA 4
 
 typedef double (*value_fn)(const hgv_plot_series *s, const hgv_sample *q);
@@ -533,6 +571,121 @@ static void legend_draw(const figure *f)
              f->leg_sym_colour, f->leg_sym_scale, f->leg_sym_number, f->leg_sym);
 }
 
+/* ---- leg boundaries ---------------------------------------------------------------- */
+
+/* mm per window unit of window wx x wy on viewport [x0, x1] x [y0, y1]. */
+static void mm_per_unit(double x0, double x1, double y0, double y1, range wx, range wy, double *sx, double *sy)
+{
+    PLFLT mx0, mx1, my0, my1;
+    plgspa(&mx0, &mx1, &my0, &my1);
+    *sx = (x1 - x0) * (mx1 - mx0) / (wx.hi - wx.lo);
+    *sy = (y1 - y0) * (my1 - my0) / (wy.hi - wy.lo);
+}
+
+/* The leader from the point (x, y) to the nearest point of its label's box
+ * w x h [mm] centred at (mx, my) [mm from the window's corner]: its end,
+ * (*qx, *qy) [mm from the point]. */
+static void leader_end(double mx, double my, double w, double h, double x0, double y0, double *qx, double *qy)
+{
+    double bx = mx - x0, by = my - y0;
+    *qx = fmin(fmax(0.0, bx - 0.5 * w), bx + 0.5 * w), *qy = fmin(fmax(0.0, by - 0.5 * h), by + 0.5 * h);
+}
+
+/* Points over the box len x h [mm] centred at (cx, cy) along direction (ux,
+ * uy) [mm], 1.1 len x 1.2 h, appended to the obstacles px, py (at most cap):
+ * later labels keep off it. */
+static void box_obstacles(double cx, double cy, double ux, double uy, double len, double h, double sx, double sy,
+                          double *px, double *py, int *np, int cap)
+{
+    double nx = uy, ny = -ux;
+    int steps = (int)ceil(2.0 * len / h);
+    for (int i = 0; i <= steps && *np < cap; i++)
+        for (int j = -1; j <= 1 && *np < cap; j++) {
+            double ax = ((double)i / steps - 0.5) * 1.1 * len, ay = j * 0.6 * h;
+            px[*np] = cx + (ax * ux + ay * nx) / sx, py[*np] = cy + (ax * uy + ay * ny) / sy, ++*np;
+        }
+}
+
+/* The diamond marker ('d') at (x, y) as obstacles: its centre, corners and
+ * the middles of its edges, all within its 1.5 MARK_MM, so inside the gap a
+ * label keeps from its own marker (point_name). */
+static void diamond_obstacles(double x, double y, double sx, double sy, double *px, double *py, int *np, int cap)
+{
+    static const double at[9][2] = {{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}, {.5, .5}, {.5, -.5}, {-.5, .5}, {-.5, -.5}};
+    for (int k = 0; k < 9 && *np < cap; k++, ++*np)
+        px[*np] = x + 1.5 * MARK_MM * at[k][0] / sx, py[*np] = y + 1.5 * MARK_MM * at[k][1] / sy;
+}
+
+/* The name text of a marker at (x, y) of window wx x wy (sx, sy: mm per
+ * unit; ht: the text height [mm]) where hgv_plot_point_label finds room,
+ * in colour, with a thin leader line from the marker when it stands away
+ * from it; its box joins the obstacles px, py (np of cap; nlight of them
+ * the polylines of the data). */
+static void point_name(const char *text, double x, double y, int colour, range wx, range wy, double sx, double sy,
+                       double ht, double *px, double *py, int *np, int nlight, int cap)
+{
+    double len = ht * (hgv_plot_text_width(text) + 0.4), hh = 1.4 * ht, cx, cy;
+    int away = hgv_plot_point_label(x, y, len, hh, 1.5 * MARK_MM + 0.4, wx.lo, wx.hi, wy.lo, wy.hi, sx, sy, *np,
+                                    nlight, px, py, &cx, &cy);
+    if (!away) return;
+    plcol0(colour);
+    if (away > 1) { /* from the marker's edge to the nearest point of the box [mm from the marker] */
+        double qx, qy;
+        leader_end((cx - x) * sx, (cy - y) * sy, len, hh, 0.0, 0.0, &qx, &qy);
+        double r = hypot(qx, qy), a = 1.5 * MARK_MM / r;
+        PLFLT lx[2] = {x + a * qx / sx, x + qx / sx}, ly[2] = {y + a * qy / sy, y + qy / sy};
+        plwidth(BOUNDARY_WIDTH);
+        plline(2, lx, ly);
+        for (int i = 0, n = (int)ceil(r / MARK_MM); i <= n && *np < cap; i++) /* later labels keep off it */
+            px[*np] = lx[0] + (lx[1] - lx[0]) * i / n, py[*np] = ly[0] + (ly[1] - ly[0]) * i / n, ++*np;
+    }
+    plptex(cx, cy, 1.0, 0.0, 0.5, text);
+    box_obstacles(cx, cy, 1.0, 0.0, len, hh, sx, sy, px, py, np, cap);
+}
+
+/* The boundaries inside window wx as thin short-dashed vertical lines across
+ * wy, in their series' colours, under the data. */
+static void boundary_lines(const figure *f, range wx, range wy)
+{
+    plwidth(BOUNDARY_WIDTH);
+    pllsty(2);
+    for (int k = 0; k < f->nmarks; k++) {
+        PLFLT x[2] = {f->marks[k].t, f->marks[k].t}, y[2] = {wy.lo, wy.hi};
+        if (!(x[0] >= wx.lo && x[0] <= wx.hi)) continue;
+        plcol0(series_colour(f->marks[k].series));
+        plline(2, x, y);
+    }
+    pllsty(1);
+}
+
+/* The boundaries' labels in rows just above the top edge of a time panel
+ * [x0, x1] (page units) showing wx: off the data, under the title, each
+ * centred on its line where there is room (hgv_plot_label_rows). */
+static void boundary_names_above(const figure *f, double x0, double x1, range wx)
+{
+    PLFLT def, ht, mx0, mx1, my0, my1;
+    if (f->nmarks == 0) return;
+    plvpor(0.0, 1.0, 0.0, 1.0);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    plschr(0.0, CHAR_SCALE * BOUNDARY_TEXT);
+    plgchr(&def, &ht); /* [mm] */
+    plgspa(&mx0, &mx1, &my0, &my1);
+    double *x = f->lay, *w = x + f->nmarks, *cx = w + f->nmarks;
+    for (int k = 0; k < f->nmarks; k++) { /* outside the window: no room, no label */
+        int in = f->marks[k].t >= wx.lo && f->marks[k].t <= wx.hi;
+        x[k] = x0 + (x1 - x0) * (f->marks[k].t - wx.lo) / (wx.hi - wx.lo);
+        w[k] = in ? (hgv_plot_text_width(f->marks[k].text) + 0.4) * ht / (mx1 - mx0) : INFINITY;
+    }
+    hgv_plot_label_rows(f->nmarks, x, w, x0, x1, 0.5 * ht / (mx1 - mx0), BOUNDARY_ROWS, cx, f->rows);
+    double step = 1.3 * ht / (my1 - my0); /* a row of text, page units */
+    for (int k = 0; k < f->nmarks; k++) {
+        if (f->rows[k] < 0) continue;
+        plcol0(series_colour(f->marks[k].series));
+        plptex(cx[k], AREA_Y1 + (0.8 + f->rows[k]) * step, 1.0, 0.0, 0.5, f->marks[k].text);
+    }
+    plschr(0.0, CHAR_SCALE);
+}
+
 /* ---- panels ------------------------------------------------------------------------ */
 
 /* A panel: y against x for every series, optionally with a limit line. */
@@ -563,16 +716,26 @@ static void draw_panel_in(figure *f, const panel *p, double x0, double x1, doubl
 {
     double ydisp = draw_axes(x0, x1, y0, y1, wx, wy, p->xticks);
     axis_labels(p->xticks ? p->xlabel : NULL, p->ylabel, ydisp);
+    if (p->x == v_time) boundary_lines(f, wx, wy);
     for (int i = 0; i < f->n; i++)
         draw_series(f, i, p->x, p->y);
     if (isfinite(p->limit)) draw_limit(wx, p->limit, C_LIMIT);
 }
 
-static void draw_panel(figure *f, const panel *p, double x0, double x1, double y0, double y1)
+/* The panel on its own window; returns the window's x range. */
+static range draw_panel(figure *f, const panel *p, double x0, double x1, double y0, double y1)
 {
     range wx, wy;
     panel_window(f, p, &wx, &wy);
     draw_panel_in(f, p, x0, x1, y0, y1, wx, wy);
+    return wx;
+}
+
+/* The legend entry of the boundary lines of the time axes, in the first
+ * marked series' colour. */
+static void legend_boundaries(figure *f)
+{
+    if (f->nmarks) legend_add(f, "phase boundary", series_colour(f->marks[0].series), 2, BOUNDARY_WIDTH);
 }
 
 /* ---- figures ---------------------------------------------------------------------- */
@@ -718,12 +881,11 @@ int hgv_plot_line_label(int n, const double *x, const double *y, double len, dou
 static void region_label(figure *f, int q, const limit_line *l, range wx, range wy, int colour, double *px,
                          double *py, int *np, int nlight, int cap)
 {
-    PLFLT def, ht, mx0, mx1, my0, my1;
+    PLFLT def, ht;
+    double sx, sy;
     plschr(0.0, CHAR_SCALE * 0.85);
     plgchr(&def, &ht); /* [mm] */
-    plgspa(&mx0, &mx1, &my0, &my1);
-    double sx = (f->x1 - AREA_X0) * (mx1 - mx0) / (wx.hi - wx.lo),
-           sy = (AREA_Y1 - f->y0) * (my1 - my0) / (wy.hi - wy.lo);
+    mm_per_unit(AREA_X0, f->x1, f->y0, AREA_Y1, wx, wy, &sx, &sy);
     double len = ht * (hgv_plot_text_width(f->region_text[q]) + 0.5);
     double h = 1.8 * ht; /* room for sub- and superscripts */
     double cx = NAN, cy = NAN, dx = NAN, dy = NAN;
@@ -731,31 +893,61 @@ static void region_label(figure *f, int q, const limit_line *l, range wx, range 
                             nlight, px, py, &cx, &cy, &dx, &dy)) {
         plcol0(colour);
         plptex(cx, cy, dx, dy, 0.5, f->region_text[q]); /* centred on (cx, cy), along the line */
-        double ux = dx * sx, uy = dy * sy, nx = uy, ny = -ux;
-        int steps = (int)ceil(2.0 * len / h);
-        for (int i = 0; i <= steps && *np < cap; i++) /* later labels keep off this one, before all */
-            for (int j = -1; j <= 1 && *np < cap; j++) {
-                double ax = ((double)i / steps - 0.5) * 1.1 * len, ay = j * 0.6 * h;
-                px[*np] = cx + (ax * ux + ay * nx) / sx, py[*np] = cy + (ax * uy + ay * ny) / sy, ++*np;
-            }
+        box_obstacles(cx, cy, dx * sx, dy * sy, len, h, sx, sy, px, py, np, cap); /* later labels keep off */
     }
     plschr(0.0, CHAR_SCALE);
 }
 
-/* Every series' (speed, altitude), at most ~4000 points, for the labels to avoid. */
-static int corridor_points(const figure *f, double *px, double *py, int cap)
+/* Every series' (vx, vy), at most cap points evenly spread, for the labels
+ * to avoid; with breaks, a NAN after each series, so that the points read
+ * as one polyline per series (hgv_plot_point_label). */
+static int series_points(const figure *f, value_fn vx, value_fn vy, double *px, double *py, int cap, int breaks)
 {
     long total = 0;
     int np = 0;
     for (int i = 0; i < f->n; i++)
         total += f->s[i].traj->n;
+    if (breaks) cap -= f->n;
     long stride = total / cap + 1;
-    for (int i = 0; i < f->n; i++)
+    for (int i = 0; i < f->n; i++) {
         for (int k = 0; k < f->s[i].traj->n && np < cap; k += (int)stride) {
-            px[np] = v_speed(&f->s[i], &f->s[i].traj->s[k]), py[np] = v_alt(&f->s[i], &f->s[i].traj->s[k]);
+            px[np] = vx(&f->s[i], &f->s[i].traj->s[k]), py[np] = vy(&f->s[i], &f->s[i].traj->s[k]);
             np++;
         }
+        if (breaks) px[np] = py[np] = NAN, np++;
+    }
     return np;
+}
+
+/* Each boundary's point on the corridor as a diamond in its series' colour
+ * and its name beside it, where it covers the fewest flights, lines and
+ * names (hgv_plot_point_label; px, py: np obstacles of cap, the first
+ * nlight the data's and the limit lines' polylines), which markers, names
+ * and leader lines then join: the region labels, placed after them (they
+ * have the length of their lines to choose from), keep off them. */
+static void corridor_boundaries(figure *f, range wx, range wy, double *px, double *py, int *np, int nlight, int cap)
+{
+    PLFLT def, ht;
+    double sx, sy, *v = f->lay, *h = v + f->nmarks;
+    mm_per_unit(AREA_X0, f->x1, f->y0, AREA_Y1, wx, wy, &sx, &sy);
+    plvpor(AREA_X0, f->x1, f->y0, AREA_Y1);
+    plwind(wx.lo, wx.hi, wy.lo, wy.hi);
+    for (int k = 0; k < f->nmarks; k++) { /* the markers first: no name covers any of them */
+        const boundary_mark *m = &f->marks[k];
+        hgv_sample q;
+        v[k] = h[k] = NAN;
+        if (!hgv_plot_sample_at(f->s[m->series].traj, m->t, &q)) continue;
+        v[k] = v_speed(&f->s[m->series], &q), h[k] = v_alt(&f->s[m->series], &q);
+        hgv_plot_page_marks(m->series, 1, &v[k], &h[k], 'd');
+        diamond_obstacles(v[k], h[k], sx, sy, px, py, np, cap);
+    }
+    plschr(0.0, CHAR_SCALE * 0.85);
+    plgchr(&def, &ht); /* [mm] */
+    for (int k = 0; k < f->nmarks; k++)
+        if (isfinite(v[k]))
+            point_name(f->marks[k].text, v[k], h[k], series_colour(f->marks[k].series), wx, wy, sx, sy, ht, px, py,
+                       np, nlight, cap);
+    plschr(0.0, CHAR_SCALE);
 }
 
 static void draw_corridor(figure *f)
@@ -774,6 +966,7 @@ static void draw_corridor(figure *f)
         corridor_texts(f, q);
         legend_add(f, f->limit_text[q], line_colour[q], style[q], LIMIT_WIDTH);
     }
+    if (f->nmarks) legend_add_symbol(f, "phase boundary", series_colour(f->marks[0].series), "◇");
     if (f->o.model) corridor_note(f, shown, lift);
     layout(f);
     page_title(f);
@@ -798,11 +991,16 @@ static void draw_corridor(figure *f)
     for (int i = 0; i < f->n; i++)
         draw_series(f, i, v_speed, v_alt);
     int cap = f->ncap < 4000 + 2 * HGV_NP * CORRIDOR_POINTS ? f->ncap : 4000 + 2 * HGV_NP * CORRIDOR_POINTS;
-    int np = corridor_points(f, f->xs, f->ys, cap - 2 * HGV_NP * CORRIDOR_POINTS);
-    for (int q = 0; q < HGV_NP; q++) /* the lines are obstacles too */
+    int breaks = f->nmarks > 0; /* the boundaries' names avoid lines, not points (the regions' as ever) */
+    int np = series_points(f, v_speed, v_alt, f->xs, f->ys, cap - 2 * HGV_NP * CORRIDOR_POINTS - breaks * HGV_NP,
+                           breaks);
+    for (int q = 0; q < HGV_NP; q++) { /* the lines are obstacles too */
         for (int k = 0; shown[q] && k < CORRIDOR_POINTS; k++)
             f->xs[np] = line[q].v[k], f->ys[np] = line[q].h[k], np++;
+        if (breaks && shown[q]) f->xs[np] = f->ys[np] = NAN, np++;
+    }
     int nlight = np; /* the points after these, of labels placed, weigh 100 times more */
+    corridor_boundaries(f, wx, wy, f->xs, f->ys, &np, nlight, cap); /* first: names stay near their points */
     int order[HGV_NP] = {0, 1, 2};
     for (int a = 0; a < HGV_NP; a++) /* the longest label first: it has the fewest places */
         for (int b = a + 1; b < HGV_NP; b++)
@@ -822,6 +1020,7 @@ static void draw_states(figure *f)
 {
     int alpha = f->s[0].lift_is_alpha;
     legend_series(f);
+    legend_boundaries(f);
     layout(f);
     /* two equal columns, the right one shifted by room for its y labels;
      * the bottom row is taller: it holds the two control panels */
@@ -834,11 +1033,12 @@ static void draw_states(figure *f)
     panel lift = {v_time, v_lift, NULL, alpha ? "#ga [deg]" : "C#dL#u", 0, 0, INFINITY, 0.0};
     panel bank = {v_time, v_bank, "time [s]", "bank #gs [deg]", 1, 0, INFINITY, 0.0};
     page_title(f);
-    draw_panel(f, &alt, lx0, lx1, top0, AREA_Y1);
-    draw_panel(f, &spd, rx0, rx1, top0, AREA_Y1);
+    range lw = draw_panel(f, &alt, lx0, lx1, top0, AREA_Y1), rw = draw_panel(f, &spd, rx0, rx1, top0, AREA_Y1);
     draw_panel(f, &gam, lx0, lx1, f->y0, bot1);
     draw_panel(f, &lift, rx0, rx1, mid + 0.012, bot1);
     draw_panel(f, &bank, rx0, rx1, f->y0, mid - 0.012);
+    boundary_names_above(f, lx0, lx1, lw);
+    boundary_names_above(f, rx0, rx1, rw);
     legend_draw(f);
 }
 
@@ -857,13 +1057,17 @@ static void draw_path(figure *f)
     }
     legend_series(f);
     if (any) legend_add(f, "limit", C_LIMIT, 2, LIMIT_WIDTH);
+    legend_boundaries(f);
     layout(f);
     page_title(f);
     double h = (AREA_Y1 - f->y0) / 3.0;
+    range wx = {0.0, 1.0};
     for (int q = 0; q < HGV_NP; q++) {
         double top = AREA_Y1 - q * h;
-        draw_panel(f, &p[q], AREA_X0, f->x1, top - h + 0.035, top);
+        range w = draw_panel(f, &p[q], AREA_X0, f->x1, top - h + 0.035, top);
+        if (q == 0) wx = w;
     }
+    boundary_names_above(f, AREA_X0, f->x1, wx);
     legend_draw(f);
 }
 
@@ -928,15 +1132,37 @@ static void draw_target(const figure *f, range wx, range wy, double x0, double x
 
 #define ZONE_POINTS 121
 _Static_assert(sizeof(PLFLT) == sizeof(double), "zone circles are drawn from double arrays");
-void hgv_plot_zone_circle(const hgv_zone *z, double R, int n, double *lon, double *lat)
+/* n points at central angle rho [rad] from (lat0, lon0) [rad], by bearing
+ * b from north through east (the destination-point formulas of spherical
+ * trigonometry): sin(lat) = sin(lat0) cos(rho) + cos(lat0) sin(rho) cos(b). */
+static void circle(double lat0, double lon0, double rho, int n, double *lon, double *lat)
 {
-    double rho = z->radius / R, sf = sin(z->latitude), cf = cos(z->latitude);
+    double sf = sin(lat0), cf = cos(lat0);
     for (int k = 0; k < n; k++) {
         double b = 2.0 * M_PI * k / (n - 1);
         double sl = sf * cos(rho) + cf * sin(rho) * cos(b), phi = asin(fmax(-1.0, fmin(1.0, sl)));
         lat[k] = phi * DEG;
-        lon[k] = (z->longitude + atan2(sin(b) * sin(rho) * cf, cos(rho) - sf * sl)) * DEG;
+        lon[k] = (lon0 + atan2(sin(b) * sin(rho) * cf, cos(rho) - sf * sl)) * DEG;
     }
+}
+
+void hgv_plot_zone_circle(const hgv_zone *z, double R, int n, double *lon, double *lat)
+{
+    circle(z->latitude, z->longitude, z->radius / R, n, lon, lat);
+}
+
+void hgv_plot_waypoint_circle(const hgv_waypoint *w, double R, int n, double *lon, double *lat)
+{
+    circle(w->latitude, w->longitude, w->capture_radius / R, n, lon, lat);
+}
+
+/* Zone z's label: its name, and its ceiling when it has one. */
+static void zone_label(const hgv_zone *z, char *label, size_t size)
+{
+    if (isfinite(z->ceiling))
+        snprintf(label, size, "%s (below %.4g km)", z->name, z->ceiling / 1e3);
+    else
+        snprintf(label, size, "%s", z->name);
 }
 
 /* Every zone shaded and outlined, its name (and ceiling) at its centre. */
@@ -952,25 +1178,65 @@ static void draw_zones(const figure *f)
         plcol0(C_HEAT);
         plwidth(LIMIT_WIDTH);
         plline(ZONE_POINTS, lon, lat);
-        if (isfinite(z->ceiling))
-            snprintf(label, sizeof label, "%s (below %.4g km)", z->name, z->ceiling / 1e3);
-        else
-            snprintf(label, sizeof label, "%s", z->name);
+        zone_label(z, label, sizeof label);
         plptex(z->longitude * DEG, z->latitude * DEG, 1.0, 0.0, 0.5, label);
     }
 }
 
-/* The data's range widened to the zones' circles. */
-static void zones_range(const figure *f, range *rx, range *ry)
+/* rx, ry widened to the n points (lon, lat). */
+static void widen(range *rx, range *ry, int n, const double *lon, const double *lat)
+{
+    for (int k = 0; k < n; k++) {
+        rx->lo = fmin(rx->lo, lon[k]), rx->hi = fmax(rx->hi, lon[k]);
+        ry->lo = fmin(ry->lo, lat[k]), ry->hi = fmax(ry->hi, lat[k]);
+    }
+}
+
+/* The data's range widened to the zones' circles (zones set) and the
+ * waypoints' capture circles (waypoints set). */
+static void circles_range(const figure *f, int zones, int waypoints, range *rx, range *ry)
 {
     double lon[ZONE_POINTS], lat[ZONE_POINTS];
-    for (int i = 0; i < f->o.nzones; i++) {
+    for (int i = 0; zones && i < f->o.nzones; i++) {
         hgv_plot_zone_circle(&f->o.zones[i], f->o.planet_radius, ZONE_POINTS, lon, lat);
-        for (int k = 0; k < ZONE_POINTS; k++) {
-            rx->lo = fmin(rx->lo, lon[k]), rx->hi = fmax(rx->hi, lon[k]);
-            ry->lo = fmin(ry->lo, lat[k]), ry->hi = fmax(ry->hi, lat[k]);
-        }
+        widen(rx, ry, ZONE_POINTS, lon, lat);
     }
+    for (int i = 0; waypoints && i < f->o.nwaypoints; i++) {
+        hgv_plot_waypoint_circle(&f->o.waypoints[i], f->o.planet_radius, ZONE_POINTS, lon, lat);
+        widen(rx, ry, ZONE_POINTS, lon, lat);
+    }
+}
+
+/* Each waypoint: its capture circle to scale (of a kilometre or so, a dot
+ * at the scale of a track), a diamond on its centre that shows where, and
+ * its name beside it, off the tracks, the zones' names and the other
+ * waypoints (hgv_plot_point_label). */
+static void draw_waypoints(figure *f, int zones, range wx, range wy)
+{
+    PLFLT def, ht;
+    double lon[ZONE_POINTS], lat[ZONE_POINTS], sx, sy, *px = f->xs, *py = f->ys;
+    int cap = f->ncap, np = series_points(f, v_lon, v_lat, px, py, cap / 2, 1), nlight = np;
+    mm_per_unit(AREA_X0, f->x1, f->y0, AREA_Y1, wx, wy, &sx, &sy);
+    plgchr(&def, &ht); /* [mm] */
+    for (int i = 0; zones && i < f->o.nzones; i++) {
+        char label[HGV_NAME_LEN + 40];
+        zone_label(&f->o.zones[i], label, sizeof label);
+        box_obstacles(f->o.zones[i].longitude * DEG, f->o.zones[i].latitude * DEG, 1.0, 0.0,
+                      ht * hgv_plot_text_width(label), 1.4 * ht, sx, sy, px, py, &np, cap);
+    }
+    for (int i = 0; i < f->o.nwaypoints; i++) {
+        const hgv_waypoint *w = &f->o.waypoints[i];
+        double x = w->longitude * DEG, y = w->latitude * DEG;
+        hgv_plot_waypoint_circle(w, f->o.planet_radius, ZONE_POINTS, lon, lat);
+        plcol0(C_FG);
+        plwidth(BOUNDARY_WIDTH);
+        plline(ZONE_POINTS, lon, lat);
+        hgv_plot_page_marks(-1, 1, &x, &y, 'd');
+        diamond_obstacles(x, y, sx, sy, px, py, &np, cap);
+    }
+    for (int i = 0; i < f->o.nwaypoints; i++)
+        point_name(f->o.waypoints[i].name, f->o.waypoints[i].longitude * DEG, f->o.waypoints[i].latitude * DEG, C_FG,
+                   wx, wy, sx, sy, ht, px, py, &np, nlight, cap);
 }
 
 /* 1 when v is finite and within two spans (plus 1 unit) of range r. */
@@ -1000,6 +1266,8 @@ static void draw_ground_track(figure *f)
     if (target && !point) legend_add(f, "target (final position)", C_FG, 2, LIMIT_WIDTH);
     int zones = !paper && f->o.zones && f->o.nzones > 0 && f->o.planet_radius > 0.0;
     if (zones) legend_add(f, "keep-out zone", C_HEAT, 1, LIMIT_WIDTH);
+    int waypoints = !paper && f->o.waypoints && f->o.nwaypoints > 0 && f->o.planet_radius > 0.0;
+    if (waypoints) legend_add_symbol(f, "waypoint", C_FG, "◇");
     layout(f);
     page_title(f);
     /* the data's window, widened to the target's finite bounds that lie
@@ -1010,11 +1278,12 @@ static void draw_ground_track(figure *f)
         if (near_data(lon, dx)) rx.lo = fmin(rx.lo, lon), rx.hi = fmax(rx.hi, lon);
         if (near_data(lat, dy)) ry.lo = fmin(ry.lo, lat), ry.hi = fmax(ry.hi, lat);
     }
-    if (zones) zones_range(f, &rx, &ry);
+    circles_range(f, zones, waypoints, &rx, &ry);
     range wx = padded(rx, p.xpad, 0), wy = padded(ry, 0.06, 0);
     draw_panel_in(f, &p, AREA_X0, f->x1, f->y0, AREA_Y1, wx, wy);
     if (zones) draw_zones(f);
     if (target) draw_target(f, wx, wy, AREA_X0, f->x1, f->y0, AREA_Y1);
+    if (waypoints) draw_waypoints(f, zones, wx, wy);
     plwidth(SERIES_WIDTH);
     for (int i = 0; i < f->n; i++) { /* a circle at each end: tracks that overlap still show where they end */
         const hgv_sample *end = &f->s[i].traj->s[f->s[i].traj->n - 1];
@@ -1180,10 +1449,51 @@ static hgv_status check_args(const char *path, const hgv_plot_series *s, int n, 
         if (!s[i].traj || s[i].traj->n < 1)
             return hgv_error_set(err, HGV_ERR_INPUT, "hgv_plot", "trajectory %d (%s) has no samples", i + 1,
                                  s[i].label ? s[i].label : "unlabelled");
+    for (int i = 0; i < n; i++)
+        if (s[i].nboundaries < 0 || s[i].nboundaries >= HGV_MAX_PHASES || (s[i].nboundaries && !s[i].boundaries))
+            return hgv_error_set(err, HGV_ERR_INPUT, "hgv_plot", "trajectory %d (%s): %d leg boundaries (0 .. %d)",
+                                 i + 1, s[i].label ? s[i].label : "unlabelled", s[i].nboundaries,
+                                 HGV_MAX_PHASES - 1);
     if (o && (o->width < 100 || o->height < 100 || o->width > 20000 || o->height > 20000))
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_plot", "page size %d x %d is outside 100 .. 20000",
                              o->width, o->height);
     return HGV_OK;
+}
+
+/* Earlier time first; at one time, the lower series. */
+static int mark_order(const void *a, const void *b)
+{
+    const boundary_mark *p = a, *q = b;
+    return p->t < q->t ? -1 : p->t > q->t ? 1 : p->series - q->series;
+}
+
+/* Every series' finite leg boundaries into f->marks, in time order, each
+ * labelled with its name or "leg K" (K the leg that begins there); 0, or
+ * -1 when memory runs out. */
+static int marks_init(figure *f)
+{
+    int total = 0;
+    for (int i = 0; i < f->n; i++)
+        total += f->s[i].nboundaries;
+    if (total == 0) return 0;
+    f->marks = hgv_malloc(sizeof *f->marks * (size_t)total);
+    f->lay = hgv_malloc(sizeof *f->lay * 3 * (size_t)total);
+    f->rows = hgv_malloc(sizeof *f->rows * (size_t)total);
+    if (!f->marks || !f->lay || !f->rows) return -1;
+    for (int i = 0; i < f->n; i++)
+        for (int k = 0; k < f->s[i].nboundaries; k++) {
+            const hgv_plot_boundary *b = &f->s[i].boundaries[k];
+            boundary_mark *m = &f->marks[f->nmarks];
+            if (!isfinite(b->t)) continue;
+            m->t = b->t, m->series = i;
+            if (b->name && *b->name)
+                snprintf(m->text, sizeof m->text, "%.*s", HGV_NAME_LEN - 1, b->name);
+            else
+                snprintf(m->text, sizeof m->text, "leg %d", k + 2);
+            f->nmarks++;
+        }
+    qsort(f->marks, (size_t)f->nmarks, sizeof *f->marks, mark_order);
+    return 0;
 }
 
 /* Room for n legend entries: 0, or -1 when memory runs out (figure_free frees it). */
@@ -1206,6 +1516,10 @@ static void figure_free(figure *f)
 {
     hgv_free(f->xs);
     hgv_free(f->ys);
+    hgv_free(f->marks);
+    hgv_free(f->lay);
+    hgv_free(f->rows);
+    f->marks = NULL, f->lay = NULL, f->rows = NULL;
     hgv_free(f->leg_opt);
     hgv_free(f->leg_width);
     hgv_free((void *)f->leg_text);
@@ -1227,7 +1541,7 @@ static hgv_status figure_init(figure *f, const hgv_plot_series *s, int n, const 
         if (s[i].traj->n > f->ncap) f->ncap = s[i].traj->n;
     f->xs = hgv_malloc(sizeof(PLFLT) * (size_t)f->ncap);
     f->ys = hgv_malloc(sizeof(PLFLT) * (size_t)f->ncap);
-    if (!f->xs || !f->ys || legend_alloc(f, n + LEGEND_EXTRA)) {
+    if (!f->xs || !f->ys || legend_alloc(f, n + LEGEND_EXTRA) || marks_init(f)) {
         figure_free(f);
         return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_plot", "no memory for a figure of %d points", f->ncap);
     }
@@ -1309,7 +1623,6 @@ int hgv_plot_limit_altitude(const hgv_model *m, int quantity, double value, doub
 /* ---- pages of other figure modules (plot_impl.h) ---------------------------------------- */
 /* Added for study figures (plot_study.c): plot.c's session, style and legend
  * for drawings that are not trajectories. */
-#include "io/plot_impl.h"
 
 struct hgv_plot_page {
     figure f;
@@ -1439,11 +1752,17 @@ void hgv_plot_page_marks(int series, int n, const double *x, const double *y, ch
             plline(2, ax, ay), plline(2, ax, by);
             continue;
         }
-        int m = shape == 's' ? 5 : N;
+        int corners = shape == 's' || shape == 'd', m = corners ? 5 : N;
+        double r = shape == 's' ? M_SQRT2 : shape == 'd' ? 1.5 : 1.0; /* a square's and a diamond's corners */
         for (int j = 0; j < m; j++) {
-            double a = shape == 's' ? M_PI / 4 + 2.0 * M_PI * j / 4 : 2.0 * M_PI * j / (N - 1);
-            cx[j] = x[k] + (shape == 's' ? M_SQRT2 : 1.0) * rx * cos(a);
-            cy[j] = y[k] + (shape == 's' ? M_SQRT2 : 1.0) * ry * sin(a);
+            double a = shape == 's' ? M_PI / 4 + 2.0 * M_PI * j / 4 : corners ? 2.0 * M_PI * j / 4 : 2.0 * M_PI * j / (N - 1);
+            cx[j] = x[k] + r * rx * cos(a);
+            cy[j] = y[k] + r * ry * sin(a);
+        }
+        if (shape == 'd') { /* hollow on a white ground: it shows on the line through it */
+            plcol0(C_BG);
+            plfill(m, cx, cy);
+            plcol0(series < 0 ? C_FG : series_colour(series));
         }
         if (shape == '*')
             plfill(m, cx, cy);
@@ -1457,4 +1776,149 @@ void hgv_plot_span_window(double lo, double hi, double *wlo, double *whi)
     if (!(lo <= hi)) lo = 0.0, hi = 1.0; /* nothing to show */
     double pad = fmax(fmax(SPAN_PAD * (hi - lo), SPAN_MIN_REL * fmax(fabs(lo), fabs(hi))), SPAN_MIN_ABS);
     *wlo = lo - pad, *whi = hi + pad;
+}
+
+int hgv_plot_sample_at(const hgv_trajectory *tr, double t, hgv_sample *q)
+{
+    if (!tr || tr->n < 1 || !(t >= tr->s[0].t && t <= tr->s[tr->n - 1].t)) return 0;
+    int lo = 0, hi = tr->n - 1; /* s[lo].t <= t <= s[hi].t */
+    while (hi - lo > 1) {
+        int mid = lo + (hi - lo) / 2;
+        if (tr->s[mid].t <= t)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    const hgv_sample *a = &tr->s[lo], *b = &tr->s[hi];
+    if (a->t == t || b->t == t) { /* a sample itself, bit for bit */
+        *q = a->t == t ? *a : *b;
+        return 1;
+    }
+    double c = (t - a->t) / (b->t - a->t); /* q = a + c (b - a) */
+    q->t = t;
+    for (int i = 0; i < HGV_NX; i++)
+        q->x[i] = a->x[i] + c * (b->x[i] - a->x[i]);
+    for (int i = 0; i < HGV_NU; i++)
+        q->u[i] = a->u[i] + c * (b->u[i] - a->u[i]);
+    for (int i = 0; i < HGV_NP; i++)
+        q->path[i] = a->path[i] + c * (b->path[i] - a->path[i]);
+    return 1;
+}
+
+/* 1 when the segment a-b meets the box |x - mx| <= hw, |y - my| <= hh
+ * (Liang-Barsky: the part of a + s (b - a), 0 <= s <= 1, inside each slab). */
+static int segment_meets_box(double ax, double ay, double bx, double by, double mx, double my, double hw, double hh)
+{
+    double s0 = 0.0, s1 = 1.0, d[2] = {bx - ax, by - ay}, p[2] = {ax - mx, ay - my}, half[2] = {hw, hh};
+    for (int i = 0; i < 2; i++) {
+        if (d[i] == 0.0) {
+            if (fabs(p[i]) > half[i]) return 0;
+            continue;
+        }
+        double sa = (-half[i] - p[i]) / d[i], sb = (half[i] - p[i]) / d[i];
+        s0 = fmax(s0, fmin(sa, sb)), s1 = fmin(s1, fmax(sa, sb));
+        if (s0 > s1) return 0;
+    }
+    return 1;
+}
+
+/* What the box of half sizes hw x hh [mm] centred at (mx, my) [mm] covers:
+ * each segment of the polylines px, py [0, nlight) (a non-finite point
+ * breaks them; a lone point counts when inside) 1, each point from nlight
+ * on 100. */
+static double box_hits(double mx, double my, double hw, double hh, double xlo, double ylo, double sx, double sy,
+                       int np, int nlight, const double *px, const double *py)
+{
+    double hits = 0.0;
+    for (int q = 0; q < np; q++) {
+        double ax = (px[q] - xlo) * sx, ay = (py[q] - ylo) * sy;
+        if (!(isfinite(ax) && isfinite(ay))) continue;
+        int next = q + 1 < nlight && isfinite(px[q + 1]) && isfinite(py[q + 1]);
+        int prev = q > 0 && q < nlight && isfinite(px[q - 1]) && isfinite(py[q - 1]);
+        if (next)
+            hits += segment_meets_box(ax, ay, (px[q + 1] - xlo) * sx, (py[q + 1] - ylo) * sy, mx, my, hw, hh);
+        else if (!prev || q >= nlight)
+            hits += fabs(ax - mx) <= hw && fabs(ay - my) <= hh ? (q < nlight ? 1 : 100) : 0;
+    }
+    return hits;
+}
+
+/* 100 for each point from nlight on (another label) within h / 2 [mm] of
+ * the leader from (x0, y0) [mm] to the box w x h centred at (mx, my),
+ * but for those within gap of (x0, y0) (the marker's own). */
+static double leader_hits(double x0, double y0, double mx, double my, double w, double h, double gap, int np,
+                          int nlight, const double *px, const double *py, double xlo, double ylo, double sx, double sy)
+{
+    double qx, qy, hits = 0.0;
+    leader_end(mx, my, w, h, x0, y0, &qx, &qy);
+    double qq = qx * qx + qy * qy;
+    for (int q = nlight; q < np && qq > 0.0; q++) {
+        double rx = (px[q] - xlo) * sx - x0, ry = (py[q] - ylo) * sy - y0;
+        double c = fmin(fmax((rx * qx + ry * qy) / qq, 0.0), 1.0); /* the nearest point of the leader */
+        if (hypot(rx, ry) >= gap && hypot(rx - c * qx, ry - c * qy) <= 0.5 * h) hits += 100.0;
+    }
+    return hits;
+}
+
+/* A candidate box of hgv_plot_point_label: the point, the label, the
+ * window [mm] and the obstacles, and the best place so far. */
+typedef struct {
+    double x0, y0, w, h, gap, W, H, xlo, ylo, sx, sy;
+    int np, nlight;
+    const double *px, *py;
+    double best, mx, my, dist;
+} label_search;
+
+/* The box centred at (mx, my) [mm], dist [mm] from the point, rank its
+ * tie-break: kept when inside the window and better than the best. */
+static void consider(label_search *c, double mx, double my, double dist, double rank)
+{
+    if (mx - 0.5 * c->w < 0.0 || mx + 0.5 * c->w > c->W || my - 0.5 * c->h < 0.0 || my + 0.5 * c->h > c->H) return;
+    double hits = box_hits(mx, my, 0.5 * c->w, 0.5 * c->h, c->xlo, c->ylo, c->sx, c->sy, c->np, c->nlight, c->px, c->py);
+    if (dist > c->gap)
+        hits += leader_hits(c->x0, c->y0, mx, my, c->w, c->h, c->gap, c->np, c->nlight, c->px, c->py, c->xlo,
+                            c->ylo, c->sx, c->sy);
+    double score = 1e3 * hits + dist + 1e-3 * rank; /* the fewest lines and labels covered, then the nearest */
+    if (score < c->best) c->best = score, c->mx = mx, c->my = my, c->dist = dist;
+}
+
+int hgv_plot_point_label(double x, double y, double w, double h, double gap, double xlo, double xhi, double ylo,
+                         double yhi, double sx, double sy, int np, int nlight, const double *px, const double *py,
+                         double *cx, double *cy)
+{
+    /* the box centre's side of the point: right, left, above, below, then the diagonals */
+    static const int side[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
+    label_search c = {(x - xlo) * sx, (y - ylo) * sy, w, h, gap, (xhi - xlo) * sx, (yhi - ylo) * sy, xlo, ylo, sx, sy,
+                      np, nlight, px, py, INFINITY, 0.0, 0.0, 0.0};
+    for (int d = 0; d < 8; d++)
+        consider(&c, c.x0 + side[d][0] * (0.5 * w + gap), c.y0 + side[d][1] * (0.5 * h + gap), gap, d);
+    double step = 0.5 * h, reach = POINT_LABEL_REACH * h; /* then anywhere near, on a grid of half heights */
+    int n = (int)ceil((reach + 0.5 * w) / step);
+    for (int i = -n; i <= n; i++)
+        for (int j = -n; j <= n; j++) {
+            double mx = c.x0 + i * step, my = c.y0 + j * step;
+            double dist = hypot(fmax(0.0, fabs(i * step) - 0.5 * w), fmax(0.0, fabs(j * step) - 0.5 * h));
+            if (dist > gap && dist <= reach) consider(&c, mx, my, dist, 8.0);
+        }
+    if (!isfinite(c.best)) return 0;
+    *cx = xlo + c.mx / sx, *cy = ylo + c.my / sy;
+    return c.dist > gap ? 2 : 1;
+}
+
+int hgv_plot_label_rows(int n, const double *x, const double *w, double lo, double hi, double gap, int nrows,
+                        double *cx, int *row)
+{
+    int placed = 0;
+    for (int i = 0; i < n; i++) {
+        row[i] = -1;
+        cx[i] = fmin(fmax(x[i], lo + 0.5 * w[i]), hi - 0.5 * w[i]); /* kept within [lo, hi] */
+        if (!(w[i] <= hi - lo)) continue;
+        for (int r = 0; r < nrows && row[i] < 0; r++) {
+            int clear = 1;
+            for (int j = 0; j < i && clear; j++)
+                clear = row[j] != r || fabs(cx[i] - cx[j]) >= 0.5 * (w[i] + w[j]) + gap;
+            if (clear) row[i] = r, placed++;
+        }
+    }
+    return placed;
 }

@@ -43,7 +43,8 @@ void hgv_plot_page_curve(int series, int n, const double *x, const double *y, in
 void hgv_plot_page_lines(int series, int dash, double width, int n, const double *x, const double *y);
 /* A marker on each finite point, in series i's colour (i < 0: the
  * foreground's), 1.6 mm in radius: shape 'o' a circle, '*' a disc, 's' a
- * square, 'x' a cross; drawn, not a font's glyph, so that it is centred. */
+ * square, 'x' a cross, 'd' a diamond filled white (2.4 mm to its corners);
+ * drawn, not a font's glyph, so that it is centred. */
 void hgv_plot_page_marks(int series, int n, const double *x, const double *y, char shape);
 /* Legend entries: a symbol in series i's colour (i < 0: the foreground's);
  * a short-dashed line in series i's colour. */
@@ -87,5 +88,33 @@ void hgv_plot_span_window(double lo, double hi, double *wlo, double *whi);
 int hgv_plot_line_label(int n, const double *x, const double *y, double len, double h, double xlo, double xhi,
                         double ylo, double yhi, double sx, double sy, int np, int nlight, const double *px,
                         const double *py, double *cx, double *cy, double *dx, double *dy);
+
+/* The sample of tr at time t [s] (tr's times increasing): sample k itself
+ * where t is its time, else linear between the two around t. 1, or 0 when
+ * t is not within tr's times. The corridor marks leg boundaries there. */
+int hgv_plot_sample_at(const hgv_trajectory *tr, double t, hgv_sample *q);
+/* Where a label w x h [mm] goes beside the point (x, y) of the window
+ * [xlo, xhi] x [ylo, yhi] (sx, sy: mm per window unit): its box gap mm
+ * from the point to the right, left, above, below or at one of the four
+ * diagonals (in that order of preference), or anywhere up to 8 h from it
+ * (box centres on a grid of h / 2), inside the window, covering as little
+ * as possible: the obstacles px, py [0, nlight) are polylines (a
+ * non-finite point breaks them) whose segments crossing the box count 1
+ * each, those from nlight on points (other labels) that count 100 each,
+ * in the box or, for a box away from the point, within h / 2 of the
+ * leader line to it; then the nearest. Returns 1 for a box next to the
+ * point, 2 for one away from it (worth a leader line), and its centre
+ * (*cx, *cy), window units; 0 when no place is inside the window. */
+int hgv_plot_point_label(double x, double y, double w, double h, double gap, double xlo, double xhi, double ylo,
+                         double yhi, double sx, double sy, int np, int nlight, const double *px, const double *py,
+                         double *cx, double *cy);
+/* Labels in rows along an axis: label i, w[i] wide, centred at x[i] (taken
+ * in the order given), moved to lie within [lo, hi] (*cx[i], its centre)
+ * and put in the lowest of nrows rows where it keeps gap clear of the
+ * labels put there before; row[i] = -1 when it fits in none or is wider
+ * than hi - lo (an infinite w leaves a label out). Returns how many are
+ * placed. */
+int hgv_plot_label_rows(int n, const double *x, const double *w, double lo, double hi, double gap, int nrows,
+                        double *cx, int *row);
 
 #endif

@@ -386,16 +386,18 @@ static hgv_status footprint_plot(const hgv_study *s, const hgv_study_record *rec
 /* ---- comparisons: the standard trajectory figures ----------------------------------------------- */
 
 /* Series of every converged point: flights flown again, the optimum read
- * from its trajectory CSV (points/NNNN.csv). */
+ * from its trajectory CSV (points/NNNN.csv), with its leg boundaries
+ * (bnd[k] those of series k). */
 static hgv_status compare_series(const hgv_study *s, const hgv_study_record *recs, const char *out,
-                                 const hgv_problem *p, hgv_trajectory *tr, hgv_plot_series *ser, int *n,
-                                 hgv_error *err)
+                                 const hgv_problem *p, hgv_trajectory *tr, hgv_plot_series *ser,
+                                 hgv_plot_boundary (*bnd)[HGV_MAX_PHASES], int *n, hgv_error *err)
 {
     hgv_status st = HGV_OK;
     *n = 0;
     for (int i = 0; i < s->npoints && st == HGV_OK; i++) {
         if (!recs[i].present || (recs[i].status != HGV_OK && recs[i].status != HGV_ERR_RECHECK)) continue;
         hgv_trajectory *t = &tr[*n];
+        hgv_csv_legs legs = {1, {0.0}};
         memset(t, 0, sizeof *t);
         if (s->points[i].action == HGV_STUDY_FLY) {
             st = hgv_study_fly(s, p, i, t, err);
@@ -409,10 +411,14 @@ static hgv_status compare_series(const hgv_study *s, const hgv_study_record *rec
                 continue;
             }
             st = hgv_csv_to_trajectory(&tab, path, t, NULL, err);
+            if (st == HGV_OK) st = hgv_csv_read_legs(&tab, path, &legs, err);
             hgv_csv_free(&tab);
         }
-        ser[*n] =
-            (hgv_plot_series){s->points[i].label, t, hgv_aero_control_is_alpha(&p->model.vehicle.aero), 0};
+        ser[*n] = (hgv_plot_series){.label = s->points[i].label,
+                                    .traj = t,
+                                    .lift_is_alpha = hgv_aero_control_is_alpha(&p->model.vehicle.aero),
+                                    .boundaries = bnd[*n],
+                                    .nboundaries = hgv_plot_boundaries(p, legs.n, legs.end, bnd[*n])};
         if (st == HGV_OK)
             ++*n;
         else
@@ -427,11 +433,12 @@ static hgv_status compare_plots(const hgv_study *s, const hgv_study_record *recs
     hgv_problem *p = hgv_malloc(sizeof *p);
     hgv_trajectory *tr = hgv_calloc((size_t)s->npoints + 1, sizeof *tr);
     hgv_plot_series *ser = hgv_calloc((size_t)s->npoints + 1, sizeof *ser);
+    hgv_plot_boundary(*bnd)[HGV_MAX_PHASES] = hgv_calloc((size_t)s->npoints + 1, sizeof *bnd);
     hgv_status st =
-        p && tr && ser ? HGV_OK : hgv_error_set(err, HGV_ERR_NOMEM, "hgv_study_plot", "no memory");
+        p && tr && ser && bnd ? HGV_OK : hgv_error_set(err, HGV_ERR_NOMEM, "hgv_study_plot", "no memory");
     int n = 0;
     if (st == HGV_OK) st = hgv_problem_read(s->problem_file, p, err); /* the laws fly the problem again */
-    if (st == HGV_OK) st = compare_series(s, recs, out, p, tr, ser, &n, err);
+    if (st == HGV_OK) st = compare_series(s, recs, out, p, tr, ser, bnd, &n, err);
     hgv_plot_options o;
     hgv_plot_options_default(&o);
     if (st == HGV_OK) {
@@ -447,7 +454,7 @@ static hgv_status compare_plots(const hgv_study *s, const hgv_study_record *recs
     }
     for (int k = 0; k < n; k++)
         hgv_trajectory_free(&tr[k]);
-    hgv_free(tr), hgv_free(ser), hgv_free(p);
+    hgv_free(tr), hgv_free(ser), hgv_free(bnd), hgv_free(p);
     return st;
 }
 
