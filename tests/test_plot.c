@@ -549,6 +549,189 @@ static void test_zone_circle(void **state)
     hgv_test_close("south point", lat[N / 2] * D, z.latitude - rho, 0.0, 1e-12);
 }
 
+/* A waypoint's capture circle: the zone circle's geometry (one formula:
+ * the same points, bit for bit, as a zone of that centre and radius), every
+ * point at central angle capture_radius / R from the centre (1e-12 rad). */
+static void test_waypoint_circle(void **state)
+{
+    (void)state;
+    const double R = 6371e3, D = M_PI / 180.0;
+    hgv_waypoint w;
+    hgv_zone z;
+    memset(&w, 0, sizeof w), memset(&z, 0, sizeof z);
+    w.latitude = z.latitude = -1.0 * D, w.longitude = z.longitude = 45.0 * D;
+    w.capture_radius = z.radius = 1e3;
+    enum { N = 33 };
+    double lon[N], lat[N], zlon[N], zlat[N];
+    hgv_plot_waypoint_circle(&w, R, N, lon, lat);
+    hgv_plot_zone_circle(&z, R, N, zlon, zlat);
+    assert_memory_equal(lon, zlon, sizeof lon);
+    assert_memory_equal(lat, zlat, sizeof lat);
+    for (int k = 0; k < N; k++) { /* haversine: no cancellation at 1 km */
+        double a = sin(0.5 * (lat[k] * D - w.latitude)), b = sin(0.5 * (lon[k] * D - w.longitude));
+        double c = 2.0 * asin(sqrt(a * a + cos(w.latitude) * cos(lat[k] * D) * b * b));
+        hgv_test_close("central angle", c, w.capture_radius / R, 0.0, 1e-12);
+    }
+}
+
+/* The sample at a time: a sample itself, bit for bit, at its own time;
+ * halfway between two, their mean (1e-12 relative); outside: none. */
+static void test_sample_at(void **state)
+{
+    fixture *f = *state;
+    const hgv_trajectory *t = &f->tr[0];
+    hgv_sample q;
+    for (int k = 0; k < t->n; k += t->n / 7 + 1) {
+        assert_int_equal(hgv_plot_sample_at(t, t->s[k].t, &q), 1);
+        assert_memory_equal(&q, &t->s[k], sizeof q);
+    }
+    int k = t->n / 2;
+    assert_int_equal(hgv_plot_sample_at(t, 0.5 * (t->s[k].t + t->s[k + 1].t), &q), 1);
+    hgv_test_close("mean altitude", q.x[HGV_X_H], 0.5 * (t->s[k].x[HGV_X_H] + t->s[k + 1].x[HGV_X_H]), 1e-12, 0.0);
+    assert_int_equal(hgv_plot_sample_at(t, t->s[t->n - 1].t + 1.0, &q), 0);
+    assert_int_equal(hgv_plot_sample_at(t, NAN, &q), 0);
+}
+
+/* Labels beside a point (window 0 .. 100 both ways, 1 mm per unit, a label
+ * 20 x 5 mm, 2 mm from the point): with nothing near, right of the point,
+ * its centre at x + 10 + 2 (1e-12); a vertical line through the point
+ * sends it off the line; lines through all eight places next to it send it
+ * away (2: a leader), into a clear box; a label already there (a point
+ * from nlight on) is avoided. */
+static void test_point_label(void **state)
+{
+    (void)state;
+    double cx, cy;
+    assert_int_equal(hgv_plot_point_label(50, 50, 20, 5, 2, 0, 100, 0, 100, 1, 1, 0, 0, NULL, NULL, &cx, &cy), 1);
+    hgv_test_close("right", cx, 62.0, 0.0, 1e-12);
+    hgv_test_close("level", cy, 50.0, 0.0, 1e-12);
+    double vx[3] = {50, 50, NAN}, vy[3] = {0, 100, NAN};
+    assert_int_equal(hgv_plot_point_label(50, 50, 20, 5, 2, 0, 100, 0, 100, 1, 1, 3, 3, vx, vy, &cx, &cy), 1);
+    assert_true(fabs(cx - 50) >= 10.0); /* the box, 20 wide, is clear of x = 50 */
+    /* horizontal lines 1 mm above and below the point and two verticals 2 mm either side: every place next to it is crossed */
+    double gx[12] = {0, 100, NAN, 0, 100, NAN, 48, 48, NAN, 52, 52, NAN},
+           gy[12] = {49, 49, NAN, 51, 51, NAN, 0, 100, NAN, 0, 100, NAN};
+    assert_int_equal(hgv_plot_point_label(50, 50, 20, 5, 2, 0, 100, 0, 100, 1, 1, 12, 12, gx, gy, &cx, &cy), 2);
+    assert_true((fabs(cy - 50) >= 1.0 + 2.5) && (fabs(cx - 48) >= 10 || cx > 52 + 10 || cx < 48 - 10));
+    double lx[2] = {62, 0}, ly[2] = {50, 0}; /* another label's point where the free place would be */
+    assert_int_equal(hgv_plot_point_label(50, 50, 20, 5, 2, 0, 100, 0, 100, 1, 1, 1, 0, lx, ly, &cx, &cy), 1);
+    assert_true(fabs(cx - 62) > 10.0 || fabs(cy - 50) > 2.5);
+}
+
+/* Labels in rows: clamped inside [lo, hi]; one that would overlap the one
+ * before goes up a row; no two in a row closer than the gap; a label that
+ * fits in no row, or is wider than the axis (infinite: left out), is -1. */
+static void test_label_rows(void **state)
+{
+    (void)state;
+    double x[5] = {1, 30, 34, 36, 60}, w[5] = {10, 10, 10, 10, INFINITY}, cx[5];
+    int row[5];
+    assert_int_equal(hgv_plot_label_rows(5, x, w, 0, 100, 1, 2, cx, row), 3);
+    hgv_test_close("clamped", cx[0], 5.0, 0.0, 1e-12);
+    assert_int_equal(row[0], 0);
+    assert_int_equal(row[1], 0);
+    assert_int_equal(row[2], 1);
+    assert_int_equal(row[3], -1); /* 36: within 10 + 1 of 30 (row 0) and of 34 (row 1) */
+    assert_int_equal(row[4], -1);
+    for (int i = 0; i < 5; i++)
+        for (int j = 0; j < i; j++)
+            if (row[i] >= 0 && row[i] == row[j]) assert_true(fabs(cx[i] - cx[j]) >= 0.5 * (w[i] + w[j]) + 1);
+}
+
+/* How often PLplot's SVG driver holds the text `text` whole: it writes each
+ * character as a reference (&#x61; for a) inside a tspan. */
+static long svg_texts(const char *svg, long size, const char *text)
+{
+    char pat[512];
+    size_t n = (size_t)snprintf(pat, sizeof pat, ">");
+    for (const char *c = text; *c && n + 16 < sizeof pat; c++)
+        n += (size_t)snprintf(pat + n, sizeof pat - n, "&#x%x;", (unsigned char)*c);
+    snprintf(pat + n, sizeof pat - n, "</tspan>");
+    return count(svg, size, pat);
+}
+
+/* A solve through waypoints (problems/cavh-waypoints.ini on 40 intervals,
+ * no coarse start, no recheck: ~2 s) drawn as hgvopt plot draws it: the
+ * CSV's phase column gives the legs, each ending at the solution's leg end
+ * time r.phase_t within 1e-9 s (the CSV's 12 significant digits of times
+ * below 1000 s round to 1e-9 s, so half of that is the error); the
+ * boundaries are named after the waypoints; the corridor's marker of each
+ * is the CSV row at that time, bit for bit, and so the solution's state
+ * at the boundary point to the CSV's 1e-11 relative; the four figures
+ * name both waypoints (SVG text), and a figure without boundaries has no
+ * "phase boundary" legend entry. */
+static void test_leg_boundaries(void **state)
+{
+    fixture *f = *state;
+    hgv_problem *p = hgv_test_problem("cavh-waypoints.ini");
+    hgv_entry_options o;
+    hgv_entry_solution sol;
+    hgv_error err;
+    hgv_entry_options_default(p, &o);
+    o.intervals = 40, o.coarse_intervals = 0, o.recheck = 0;
+    if (hgv_entry_solve(p, &o, &sol, &err) != HGV_OK) fail_msg("solve: %s", err.message);
+    assert_int_equal(sol.r.nphases, 3);
+    char csv[256], path[256];
+    snprintf(csv, sizeof csv, "%s/legs.csv", f->dir);
+    assert_int_equal(hgv_entry_write_csv(csv, p, &sol, &err), HGV_OK);
+    hgv_csv_table t;
+    hgv_csv_legs legs;
+    hgv_trajectory tr;
+    assert_int_equal(hgv_csv_read(csv, &t, &err), HGV_OK);
+    assert_int_equal(hgv_csv_to_trajectory(&t, csv, &tr, NULL, &err), HGV_OK);
+    assert_int_equal(hgv_csv_read_legs(&t, csv, &legs, &err), HGV_OK);
+    assert_int_equal(legs.n, 3);
+    for (int k = 0; k < legs.n; k++) {
+        assert_true(sol.r.phase_t[k + 1] < 1000.0 || k == legs.n - 1); /* the 1e-9 s above */
+        hgv_test_close("leg end", legs.end[k], sol.r.phase_t[k + 1], k == legs.n - 1 ? 1e-11 : 0.0,
+                       k == legs.n - 1 ? 0.0 : 1e-9);
+    }
+    hgv_plot_boundary b[HGV_MAX_PHASES];
+    assert_int_equal(hgv_plot_boundaries(p, legs.n, legs.end, b), 2);
+    for (int k = 0; k < 2; k++) {
+        hgv_sample q;
+        const double *xb = sol.x + (size_t)sol.r.phase_point[k + 1] * HGV_NX;
+        assert_string_equal(b[k].name, p->waypoints[k].name);
+        assert_int_equal(hgv_plot_sample_at(&tr, b[k].t, &q), 1);
+        int row = 0;
+        while (row < tr.n && tr.s[row].t != b[k].t)
+            row++;
+        assert_true(row < tr.n);
+        assert_memory_equal(&q, &tr.s[row], sizeof q);
+        hgv_test_close("boundary speed", q.x[HGV_X_V], xb[HGV_X_V], 1e-11, 0.0);
+        hgv_test_close("boundary altitude", q.x[HGV_X_H], xb[HGV_X_H], 1e-11, 0.0);
+    }
+    hgv_plot_series s = {.label = "max-velocity", .traj = &tr, .lift_is_alpha = 1, .boundaries = b, .nboundaries = 2};
+    hgv_plot_options po;
+    hgv_plot_options_default(&po);
+    hgv_plot_options_problem(&po, p);
+    for (const hgv_plot_figure *fig = hgv_plot_figures(); fig->name; fig++) {
+        long size = 0;
+        snprintf(path, sizeof path, "%s/legs-%s.svg", f->dir, fig->name);
+        assert_int_equal(fig->fn(path, &s, 1, &po, &err), HGV_OK);
+        char *svg = hgv_test_slurp(path, &size);
+        assert_non_null(svg);
+        if (!(svg_texts(svg, size, "alpha") >= 1 && svg_texts(svg, size, "bravo") >= 1))
+            fail_msg("%s does not name both waypoints", path);
+        if (strcmp(fig->name, "groundtrack") && svg_texts(svg, size, "phase boundary") != 1)
+            fail_msg("%s has no legend entry of the boundaries", path);
+        free(svg);
+    }
+    snprintf(path, sizeof path, "%s/single.svg", f->dir);
+    assert_int_equal(hgv_plot_corridor(path, f->s, NCASES, &f->o, &err), HGV_OK);
+    long size = 0;
+    char *svg = hgv_test_slurp(path, &size);
+    assert_int_equal(svg_texts(svg, size, "phase boundary"), 0);
+    assert_true(svg_texts(svg, size, "glide") >= 1); /* the search itself finds text */
+    free(svg);
+    s.nboundaries = HGV_MAX_PHASES; /* more boundaries than legs can have */
+    assert_int_equal(hgv_plot_corridor(path, &s, 1, &po, &err), HGV_ERR_INPUT);
+    hgv_trajectory_free(&tr);
+    hgv_csv_free(&t);
+    hgv_entry_solution_free(&sol);
+    free(p);
+}
+
 static void test_csv_roundtrip(void **state)
 {
     fixture *f = *state;
@@ -647,6 +830,11 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_silent, setup, teardown),
         cmocka_unit_test_setup_teardown(test_csv_roundtrip, setup, teardown),
         cmocka_unit_test(test_zone_circle),
+        cmocka_unit_test(test_waypoint_circle),
+        cmocka_unit_test(test_point_label),
+        cmocka_unit_test(test_label_rows),
+        cmocka_unit_test_setup_teardown(test_sample_at, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_leg_boundaries, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
