@@ -14,6 +14,13 @@
 #  - a [phase] per leg with heat_flux = 7 MW/m2 in the first leg (8 in
 #    [limits]): every point of leg 1 within 7 MW/m2 (1 + 1e-6), while the
 #    problem without it peaks at 8 MW/m2 there (so the override is what holds);
+#  - the CSV's phase column numbers the legs 1, 2, 3 in time order, each
+#    leg's last row at its waypoint's JSON time_s within 1e-9 s (both
+#    print the same double with 12 significant digits: equal);
+#  - hgvopt plot of the JSON (problem file, waypoints and legs from it)
+#    draws the four figures naming both waypoints, the corridor and the
+#    time axes with a "phase boundary" legend entry, the ground track with
+#    a "waypoint" one;
 #  - hgvopt sensitivity refuses the multi-leg problem (exit 2) before solving.
 set -u
 bin=${1:?usage: e2e_waypoints.sh HGVOPT_BIN SOURCE_DIR}
@@ -63,6 +70,25 @@ sys.exit(0 if ok else 1)
 PY
 }
 check "$HGV_TMP/w.json" "$HGV_TMP/w.csv" -1
+
+python3 - "$HGV_TMP/w.json" "$HGV_TMP/w.csv" <<'PY' || fail "the CSV's phase column"
+import csv, json, sys
+d = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(l for l in open(sys.argv[2]) if not l.startswith('#')))
+legs = [int(r["phase"]) for r in rows]
+assert legs[0] == 1 and all(b - a in (0, 1) for a, b in zip(legs, legs[1:])) and legs[-1] == 3, "phases not 1, 2, 3 in order"
+for k, w in enumerate(d["waypoints"]):
+    end = max(float(r["time_s"]) for r in rows if int(r["phase"]) == k + 1)
+    assert abs(end - w["time_s"]) <= 1e-9, (w["name"], end, w["time_s"])
+PY
+"$bin" plot "$HGV_TMP/w.json" --out "$HGV_TMP/fig" --format svg --quiet || fail "hgvopt plot of the waypoint solve exited $?"
+python3 - "$HGV_TMP/fig" <<'PY' || fail "the waypoint solve's figures"
+import html, sys
+for name in ("corridor", "states", "path", "groundtrack"):
+    t = html.unescape(open("%s/%s.svg" % (sys.argv[1], name)).read())
+    assert ">alpha<" in t and ">bravo<" in t, name + ": no waypoint names"
+    assert (">waypoint<" if name == "groundtrack" else ">phase boundary<") in t, name + ": no legend entry"
+PY
 
 { cat "$p"; printf '\n[phase first]\nheat_flux = 7 MW/m2\n[phase second]\n[phase third]\n'; } |
     sed 's|\.\./data/|'"$src"'/data/|' >"$HGV_TMP/phases.ini"

@@ -1,7 +1,9 @@
 /* hgvopt — figures of trajectories, drawn with PLplot: the altitude-speed
  * corridor with its heat-flux, dynamic-pressure and load-factor limit lines,
  * states and controls against time, path quantities against time with
- * their limits, and the ground track with the target. Several trajectories
+ * their limits, and the ground track with the target, zones and waypoints;
+ * the leg boundaries of a flight in legs marked on the corridor and the
+ * time axes. Several trajectories
  * overlay on one figure, each with its legend entry (a colour and dash of
  * its own for up to 24) in a strip at most ~21 % of the page wide.
  *
@@ -106,15 +108,18 @@ typedef hgv_status (*hgv_plot_fn)(const char *path, const hgv_plot_series *s, in
  * (hgv_plot_limit_altitude at each speed; the load factor at
  * o->corridor_lift) when o->model is set and the limits are finite; the
  * region below each line, where the limit is exceeded, is shaded and
- * labelled ("heat flux > 5 MW/m2") where no trajectory passes. */
+ * labelled ("heat flux > 5 MW/m2") where no trajectory passes. Each
+ * series' leg boundaries: a diamond at the state there, named beside it. */
 hgv_status hgv_plot_corridor(const char *path, const hgv_plot_series *s, int n, const hgv_plot_options *o,
                              hgv_error *err);
 /* 2 x 2 panels against time [s]: altitude [km], speed [km/s], flight-path
- * angle [deg], and the controls (lift control above bank angle [deg]). */
+ * angle [deg], and the controls (lift control above bank angle [deg]);
+ * the series' leg boundaries as thin lines, named above the top panels. */
 hgv_status hgv_plot_states(const char *path, const hgv_plot_series *s, int n, const hgv_plot_options *o,
                            hgv_error *err);
 /* Heat flux [MW/m^2], dynamic pressure [kPa] and load factor [g] against
- * time [s], each with its limit as a dashed line. */
+ * time [s], each with its limit as a dashed line; leg boundaries as in
+ * hgv_plot_states. */
 hgv_status hgv_plot_path(const char *path, const hgv_plot_series *s, int n, const hgv_plot_options *o,
                          hgv_error *err);
 /* Latitude against longitude [deg] (paper mode: the paper's phi against
@@ -122,7 +127,8 @@ hgv_status hgv_plot_path(const char *path, const hgv_plot_series *s, int n, cons
  * either is bounded; not in paper mode) dashed: its box, the lines of its
  * bounds, or a ringed cross where both are fixed. Keep-out zones
  * (o->zones) as their circles on the sphere, to scale (their ceiling, if
- * any, in the label), shaded. */
+ * any, in the label), shaded; waypoints (o->waypoints) as a diamond, their
+ * name and their capture circle to scale. */
 hgv_status hgv_plot_ground_track(const char *path, const hgv_plot_series *s, int n, const hgv_plot_options *o,
                                  hgv_error *err);
 
