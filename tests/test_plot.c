@@ -587,7 +587,8 @@ static void test_sample_at(void **state)
     }
     int k = t->n / 2;
     assert_int_equal(hgv_plot_sample_at(t, 0.5 * (t->s[k].t + t->s[k + 1].t), &q), 1);
-    hgv_test_close("mean altitude", q.x[HGV_X_H], 0.5 * (t->s[k].x[HGV_X_H] + t->s[k + 1].x[HGV_X_H]), 1e-12, 0.0);
+    hgv_test_close("mean altitude", q.x[HGV_X_H], 0.5 * (t->s[k].x[HGV_X_H] + t->s[k + 1].x[HGV_X_H]), 1e-12,
+                   0.0);
     assert_int_equal(hgv_plot_sample_at(t, t->s[t->n - 1].t + 1.0, &q), 0);
     assert_int_equal(hgv_plot_sample_at(t, NAN, &q), 0);
 }
@@ -602,16 +603,19 @@ static void test_point_label(void **state)
 {
     (void)state;
     double cx, cy;
-    assert_int_equal(hgv_plot_point_label(50, 50, 20, 5, 2, 0, 100, 0, 100, 1, 1, 0, 0, NULL, NULL, &cx, &cy), 1);
+    assert_int_equal(hgv_plot_point_label(50, 50, 20, 5, 2, 0, 100, 0, 100, 1, 1, 0, 0, NULL, NULL, &cx, &cy),
+                     1);
     hgv_test_close("right", cx, 62.0, 0.0, 1e-12);
     hgv_test_close("level", cy, 50.0, 0.0, 1e-12);
     double vx[3] = {50, 50, NAN}, vy[3] = {0, 100, NAN};
     assert_int_equal(hgv_plot_point_label(50, 50, 20, 5, 2, 0, 100, 0, 100, 1, 1, 3, 3, vx, vy, &cx, &cy), 1);
     assert_true(fabs(cx - 50) >= 10.0); /* the box, 20 wide, is clear of x = 50 */
-    /* horizontal lines 1 mm above and below the point and two verticals 2 mm either side: every place next to it is crossed */
+    /* horizontal lines 1 mm above and below the point and two verticals 2 mm either side: every place next to
+     * it is crossed */
     double gx[12] = {0, 100, NAN, 0, 100, NAN, 48, 48, NAN, 52, 52, NAN},
            gy[12] = {49, 49, NAN, 51, 51, NAN, 0, 100, NAN, 0, 100, NAN};
-    assert_int_equal(hgv_plot_point_label(50, 50, 20, 5, 2, 0, 100, 0, 100, 1, 1, 12, 12, gx, gy, &cx, &cy), 2);
+    assert_int_equal(hgv_plot_point_label(50, 50, 20, 5, 2, 0, 100, 0, 100, 1, 1, 12, 12, gx, gy, &cx, &cy),
+                     2);
     assert_true((fabs(cy - 50) >= 1.0 + 2.5) && (fabs(cx - 48) >= 10 || cx > 52 + 10 || cx < 48 - 10));
     double lx[2] = {62, 0}, ly[2] = {50, 0}; /* another label's point where the free place would be */
     assert_int_equal(hgv_plot_point_label(50, 50, 20, 5, 2, 0, 100, 0, 100, 1, 1, 1, 0, lx, ly, &cx, &cy), 1);
@@ -701,7 +705,8 @@ static void test_leg_boundaries(void **state)
         hgv_test_close("boundary speed", q.x[HGV_X_V], xb[HGV_X_V], 1e-11, 0.0);
         hgv_test_close("boundary altitude", q.x[HGV_X_H], xb[HGV_X_H], 1e-11, 0.0);
     }
-    hgv_plot_series s = {.label = "max-velocity", .traj = &tr, .lift_is_alpha = 1, .boundaries = b, .nboundaries = 2};
+    hgv_plot_series s = {
+        .label = "max-velocity", .traj = &tr, .lift_is_alpha = 1, .boundaries = b, .nboundaries = 2};
     hgv_plot_options po;
     hgv_plot_options_default(&po);
     hgv_plot_options_problem(&po, p);

@@ -43,8 +43,9 @@ typedef struct {
     int lift_is_alpha;          /* u[HGV_U_LIFT] is the angle of attack [rad], else C_L */
     int paper;                  /* paper-mode samples: x[HGV_X_PHI] is the paper's Eq. 5 angle,
                                    not a latitude (the ground track says so) */
-    const hgv_plot_boundary *boundaries; /* nboundaries leg boundaries in time order, marked on
-                                            the corridor and the time axes (NULL, 0: one leg) */
+    /* nboundaries leg boundaries in time order, marked on the corridor and
+     * the time axes (NULL, 0: a flight of one leg) */
+    const hgv_plot_boundary *boundaries;
     int nboundaries;
 } hgv_plot_series;
 
@@ -60,8 +61,9 @@ typedef struct {
     double target_lat[2];   /* the same for the final latitude */
     const hgv_zone *zones;  /* keep-out zones drawn to scale on the ground track (nzones; NULL: none) */
     int nzones;
-    const hgv_waypoint *waypoints; /* waypoints marked and named on the ground track, their capture
-                                      circles to scale (nwaypoints; NULL: none) */
+    /* waypoints marked and named on the ground track, their capture
+     * circles to scale (nwaypoints; NULL: none) */
+    const hgv_waypoint *waypoints;
     int nwaypoints;
     double planet_radius;   /* [m]: a zone's radius on the ground as a central angle */
     int width, height;      /* page size: pixels (PNG), points (PDF, SVG) */

@@ -313,9 +313,10 @@ hgv_status hgv_csv_read_legs(const hgv_csv_table *t, const char *name, hgv_csv_l
     for (int i = 0; col >= 0 && i < t->nrows; i++) {
         double v = hgv_csv_value(t, i, col);
         if (!(v == floor(v) && v >= prev && v <= prev + 1 && v <= HGV_MAX_PHASES && (i > 0 || v == 1)))
-            return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, name, t->line[i], "phase",
-                                    "phase %g after %d: legs are numbered 1, 2, ... (at most %d) in time order", v,
-                                    prev, HGV_MAX_PHASES);
+            return hgv_error_set_at(
+                err, HGV_ERR_INPUT, __func__, name, t->line[i], "phase",
+                "phase %g after %d: legs are numbered 1, 2, ... (at most %d) in time order", v, prev,
+                HGV_MAX_PHASES);
         prev = legs->n = (int)v;
         legs->end[prev - 1] = hgv_csv_value(t, i, tc); /* the leg's last row so far */
     }

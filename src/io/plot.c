@@ -149,10 +149,10 @@ int hgv_plot_boundaries(const hgv_problem *p, int nlegs, const double *leg_end, 
     int named = p && hgv_problem_nlegs(p) == nlegs;
     for (int k = 0; k + 1 < nlegs; k++) {
         b[k].t = leg_end[k];
-        b[k].name = !named                 ? NULL
-                    : k < p->nwaypoints    ? p->waypoints[k].name
-                    : k + 1 < p->nphases   ? p->phases[k + 1].name
-                                           : NULL;
+        b[k].name = !named               ? NULL
+                    : k < p->nwaypoints  ? p->waypoints[k].name
+                    : k + 1 < p->nphases ? p->phases[k + 1].name
+                                         : NULL;
     }
     return nlegs > 1 ? nlegs - 1 : 0;
 }
@@ -574,7 +574,8 @@ static void legend_draw(const figure *f)
 /* ---- leg boundaries ---------------------------------------------------------------- */
 
 /* mm per window unit of window wx x wy on viewport [x0, x1] x [y0, y1]. */
-static void mm_per_unit(double x0, double x1, double y0, double y1, range wx, range wy, double *sx, double *sy)
+static void mm_per_unit(double x0, double x1, double y0, double y1, range wx, range wy, double *sx,
+                        double *sy)
 {
     PLFLT mx0, mx1, my0, my1;
     plgspa(&mx0, &mx1, &my0, &my1);
@@ -594,8 +595,8 @@ static void leader_end(double mx, double my, double w, double h, double x0, doub
 /* Points over the box len x h [mm] centred at (cx, cy) along direction (ux,
  * uy) [mm], 1.1 len x 1.2 h, appended to the obstacles px, py (at most cap):
  * later labels keep off it. */
-static void box_obstacles(double cx, double cy, double ux, double uy, double len, double h, double sx, double sy,
-                          double *px, double *py, int *np, int cap)
+static void box_obstacles(double cx, double cy, double ux, double uy, double len, double h, double sx,
+                          double sy, double *px, double *py, int *np, int cap)
 {
     double nx = uy, ny = -ux;
     int steps = (int)ceil(2.0 * len / h);
@@ -609,9 +610,11 @@ static void box_obstacles(double cx, double cy, double ux, double uy, double len
 /* The diamond marker ('d') at (x, y) as obstacles: its centre, corners and
  * the middles of its edges, all within its 1.5 MARK_MM, so inside the gap a
  * label keeps from its own marker (point_name). */
-static void diamond_obstacles(double x, double y, double sx, double sy, double *px, double *py, int *np, int cap)
+static void diamond_obstacles(double x, double y, double sx, double sy, double *px, double *py, int *np,
+                              int cap)
 {
-    static const double at[9][2] = {{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}, {.5, .5}, {.5, -.5}, {-.5, .5}, {-.5, -.5}};
+    static const double at[9][2] = {{0, 0},   {1, 0},    {-1, 0},   {0, 1},    {0, -1},
+                                    {.5, .5}, {.5, -.5}, {-.5, .5}, {-.5, -.5}};
     for (int k = 0; k < 9 && *np < cap; k++, ++*np)
         px[*np] = x + 1.5 * MARK_MM * at[k][0] / sx, py[*np] = y + 1.5 * MARK_MM * at[k][1] / sy;
 }
@@ -621,12 +624,12 @@ static void diamond_obstacles(double x, double y, double sx, double sy, double *
  * in colour, with a thin leader line from the marker when it stands away
  * from it; its box joins the obstacles px, py (np of cap; nlight of them
  * the polylines of the data). */
-static void point_name(const char *text, double x, double y, int colour, range wx, range wy, double sx, double sy,
-                       double ht, double *px, double *py, int *np, int nlight, int cap)
+static void point_name(const char *text, double x, double y, int colour, range wx, range wy, double sx,
+                       double sy, double ht, double *px, double *py, int *np, int nlight, int cap)
 {
     double len = ht * (hgv_plot_text_width(text) + 0.4), hh = 1.4 * ht, cx, cy;
-    int away = hgv_plot_point_label(x, y, len, hh, 1.5 * MARK_MM + 0.4, wx.lo, wx.hi, wy.lo, wy.hi, sx, sy, *np,
-                                    nlight, px, py, &cx, &cy);
+    int away = hgv_plot_point_label(x, y, len, hh, 1.5 * MARK_MM + 0.4, wx.lo, wx.hi, wy.lo, wy.hi, sx, sy,
+                                    *np, nlight, px, py, &cx, &cy);
     if (!away) return;
     plcol0(colour);
     if (away > 1) { /* from the marker's edge to the nearest point of the box [mm from the marker] */
@@ -901,7 +904,8 @@ static void region_label(figure *f, int q, const limit_line *l, range wx, range 
 /* Every series' (vx, vy), at most cap points evenly spread, for the labels
  * to avoid; with breaks, a NAN after each series, so that the points read
  * as one polyline per series (hgv_plot_point_label). */
-static int series_points(const figure *f, value_fn vx, value_fn vy, double *px, double *py, int cap, int breaks)
+static int series_points(const figure *f, value_fn vx, value_fn vy, double *px, double *py, int cap,
+                         int breaks)
 {
     long total = 0;
     int np = 0;
@@ -925,7 +929,8 @@ static int series_points(const figure *f, value_fn vx, value_fn vy, double *px, 
  * nlight the data's and the limit lines' polylines), which markers, names
  * and leader lines then join: the region labels, placed after them (they
  * have the length of their lines to choose from), keep off them. */
-static void corridor_boundaries(figure *f, range wx, range wy, double *px, double *py, int *np, int nlight, int cap)
+static void corridor_boundaries(figure *f, range wx, range wy, double *px, double *py, int *np, int nlight,
+                                int cap)
 {
     PLFLT def, ht;
     double sx, sy, *v = f->lay, *h = v + f->nmarks;
@@ -945,8 +950,8 @@ static void corridor_boundaries(figure *f, range wx, range wy, double *px, doubl
     plgchr(&def, &ht); /* [mm] */
     for (int k = 0; k < f->nmarks; k++)
         if (isfinite(v[k]))
-            point_name(f->marks[k].text, v[k], h[k], series_colour(f->marks[k].series), wx, wy, sx, sy, ht, px, py,
-                       np, nlight, cap);
+            point_name(f->marks[k].text, v[k], h[k], series_colour(f->marks[k].series), wx, wy, sx, sy, ht,
+                       px, py, np, nlight, cap);
     plschr(0.0, CHAR_SCALE);
 }
 
@@ -992,8 +997,8 @@ static void draw_corridor(figure *f)
         draw_series(f, i, v_speed, v_alt);
     int cap = f->ncap < 4000 + 2 * HGV_NP * CORRIDOR_POINTS ? f->ncap : 4000 + 2 * HGV_NP * CORRIDOR_POINTS;
     int breaks = f->nmarks > 0; /* the boundaries' names avoid lines, not points (the regions' as ever) */
-    int np = series_points(f, v_speed, v_alt, f->xs, f->ys, cap - 2 * HGV_NP * CORRIDOR_POINTS - breaks * HGV_NP,
-                           breaks);
+    int np = series_points(f, v_speed, v_alt, f->xs, f->ys,
+                           cap - 2 * HGV_NP * CORRIDOR_POINTS - breaks * HGV_NP, breaks);
     for (int q = 0; q < HGV_NP; q++) { /* the lines are obstacles too */
         for (int k = 0; shown[q] && k < CORRIDOR_POINTS; k++)
             f->xs[np] = line[q].v[k], f->ys[np] = line[q].h[k], np++;
@@ -1033,7 +1038,8 @@ static void draw_states(figure *f)
     panel lift = {v_time, v_lift, NULL, alpha ? "#ga [deg]" : "C#dL#u", 0, 0, INFINITY, 0.0};
     panel bank = {v_time, v_bank, "time [s]", "bank #gs [deg]", 1, 0, INFINITY, 0.0};
     page_title(f);
-    range lw = draw_panel(f, &alt, lx0, lx1, top0, AREA_Y1), rw = draw_panel(f, &spd, rx0, rx1, top0, AREA_Y1);
+    range lw = draw_panel(f, &alt, lx0, lx1, top0, AREA_Y1),
+          rw = draw_panel(f, &spd, rx0, rx1, top0, AREA_Y1);
     draw_panel(f, &gam, lx0, lx1, f->y0, bot1);
     draw_panel(f, &lift, rx0, rx1, mid + 0.012, bot1);
     draw_panel(f, &bank, rx0, rx1, f->y0, mid - 0.012);
@@ -1235,8 +1241,8 @@ static void draw_waypoints(figure *f, int zones, range wx, range wy)
         diamond_obstacles(x, y, sx, sy, px, py, &np, cap);
     }
     for (int i = 0; i < f->o.nwaypoints; i++)
-        point_name(f->o.waypoints[i].name, f->o.waypoints[i].longitude * DEG, f->o.waypoints[i].latitude * DEG, C_FG,
-                   wx, wy, sx, sy, ht, px, py, &np, nlight, cap);
+        point_name(f->o.waypoints[i].name, f->o.waypoints[i].longitude * DEG,
+                   f->o.waypoints[i].latitude * DEG, C_FG, wx, wy, sx, sy, ht, px, py, &np, nlight, cap);
 }
 
 /* 1 when v is finite and within two spans (plus 1 unit) of range r. */
@@ -1450,10 +1456,11 @@ static hgv_status check_args(const char *path, const hgv_plot_series *s, int n, 
             return hgv_error_set(err, HGV_ERR_INPUT, "hgv_plot", "trajectory %d (%s) has no samples", i + 1,
                                  s[i].label ? s[i].label : "unlabelled");
     for (int i = 0; i < n; i++)
-        if (s[i].nboundaries < 0 || s[i].nboundaries >= HGV_MAX_PHASES || (s[i].nboundaries && !s[i].boundaries))
-            return hgv_error_set(err, HGV_ERR_INPUT, "hgv_plot", "trajectory %d (%s): %d leg boundaries (0 .. %d)",
-                                 i + 1, s[i].label ? s[i].label : "unlabelled", s[i].nboundaries,
-                                 HGV_MAX_PHASES - 1);
+        if (s[i].nboundaries < 0 || s[i].nboundaries >= HGV_MAX_PHASES ||
+            (s[i].nboundaries && !s[i].boundaries))
+            return hgv_error_set(
+                err, HGV_ERR_INPUT, "hgv_plot", "trajectory %d (%s): %d leg boundaries (0 .. %d)", i + 1,
+                s[i].label ? s[i].label : "unlabelled", s[i].nboundaries, HGV_MAX_PHASES - 1);
     if (o && (o->width < 100 || o->height < 100 || o->width > 20000 || o->height > 20000))
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_plot", "page size %d x %d is outside 100 .. 20000",
                              o->width, o->height);
@@ -1755,7 +1762,9 @@ void hgv_plot_page_marks(int series, int n, const double *x, const double *y, ch
         int corners = shape == 's' || shape == 'd', m = corners ? 5 : N;
         double r = shape == 's' ? M_SQRT2 : shape == 'd' ? 1.5 : 1.0; /* a square's and a diamond's corners */
         for (int j = 0; j < m; j++) {
-            double a = shape == 's' ? M_PI / 4 + 2.0 * M_PI * j / 4 : corners ? 2.0 * M_PI * j / 4 : 2.0 * M_PI * j / (N - 1);
+            double a = shape == 's' ? M_PI / 4 + 2.0 * M_PI * j / 4
+                       : corners    ? 2.0 * M_PI * j / 4
+                                    : 2.0 * M_PI * j / (N - 1);
             cx[j] = x[k] + r * rx * cos(a);
             cy[j] = y[k] + r * ry * sin(a);
         }
@@ -1807,7 +1816,8 @@ int hgv_plot_sample_at(const hgv_trajectory *tr, double t, hgv_sample *q)
 
 /* 1 when the segment a-b meets the box |x - mx| <= hw, |y - my| <= hh
  * (Liang-Barsky: the part of a + s (b - a), 0 <= s <= 1, inside each slab). */
-static int segment_meets_box(double ax, double ay, double bx, double by, double mx, double my, double hw, double hh)
+static int segment_meets_box(double ax, double ay, double bx, double by, double mx, double my, double hw,
+                             double hh)
 {
     double s0 = 0.0, s1 = 1.0, d[2] = {bx - ax, by - ay}, p[2] = {ax - mx, ay - my}, half[2] = {hw, hh};
     for (int i = 0; i < 2; i++) {
@@ -1826,8 +1836,8 @@ static int segment_meets_box(double ax, double ay, double bx, double by, double 
  * each segment of the polylines px, py [0, nlight) (a non-finite point
  * breaks them; a lone point counts when inside) 1, each point from nlight
  * on 100. */
-static double box_hits(double mx, double my, double hw, double hh, double xlo, double ylo, double sx, double sy,
-                       int np, int nlight, const double *px, const double *py)
+static double box_hits(double mx, double my, double hw, double hh, double xlo, double ylo, double sx,
+                       double sy, int np, int nlight, const double *px, const double *py)
 {
     double hits = 0.0;
     for (int q = 0; q < np; q++) {
@@ -1847,7 +1857,8 @@ static double box_hits(double mx, double my, double hw, double hh, double xlo, d
  * the leader from (x0, y0) [mm] to the box w x h centred at (mx, my),
  * but for those within gap of (x0, y0) (the marker's own). */
 static double leader_hits(double x0, double y0, double mx, double my, double w, double h, double gap, int np,
-                          int nlight, const double *px, const double *py, double xlo, double ylo, double sx, double sy)
+                          int nlight, const double *px, const double *py, double xlo, double ylo, double sx,
+                          double sy)
 {
     double qx, qy, hits = 0.0;
     leader_end(mx, my, w, h, x0, y0, &qx, &qy);
@@ -1873,23 +1884,43 @@ typedef struct {
  * tie-break: kept when inside the window and better than the best. */
 static void consider(label_search *c, double mx, double my, double dist, double rank)
 {
-    if (mx - 0.5 * c->w < 0.0 || mx + 0.5 * c->w > c->W || my - 0.5 * c->h < 0.0 || my + 0.5 * c->h > c->H) return;
-    double hits = box_hits(mx, my, 0.5 * c->w, 0.5 * c->h, c->xlo, c->ylo, c->sx, c->sy, c->np, c->nlight, c->px, c->py);
+    if (mx - 0.5 * c->w < 0.0 || mx + 0.5 * c->w > c->W || my - 0.5 * c->h < 0.0 || my + 0.5 * c->h > c->H)
+        return;
+    double hits = box_hits(mx, my, 0.5 * c->w, 0.5 * c->h, c->xlo, c->ylo, c->sx, c->sy, c->np, c->nlight,
+                           c->px, c->py);
     if (dist > c->gap)
         hits += leader_hits(c->x0, c->y0, mx, my, c->w, c->h, c->gap, c->np, c->nlight, c->px, c->py, c->xlo,
                             c->ylo, c->sx, c->sy);
-    double score = 1e3 * hits + dist + 1e-3 * rank; /* the fewest lines and labels covered, then the nearest */
+    double score =
+        1e3 * hits + dist + 1e-3 * rank; /* the fewest lines and labels covered, then the nearest */
     if (score < c->best) c->best = score, c->mx = mx, c->my = my, c->dist = dist;
 }
 
-int hgv_plot_point_label(double x, double y, double w, double h, double gap, double xlo, double xhi, double ylo,
-                         double yhi, double sx, double sy, int np, int nlight, const double *px, const double *py,
-                         double *cx, double *cy)
+int hgv_plot_point_label(double x, double y, double w, double h, double gap, double xlo, double xhi,
+                         double ylo, double yhi, double sx, double sy, int np, int nlight, const double *px,
+                         const double *py, double *cx, double *cy)
 {
     /* the box centre's side of the point: right, left, above, below, then the diagonals */
     static const int side[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
-    label_search c = {(x - xlo) * sx, (y - ylo) * sy, w, h, gap, (xhi - xlo) * sx, (yhi - ylo) * sy, xlo, ylo, sx, sy,
-                      np, nlight, px, py, INFINITY, 0.0, 0.0, 0.0};
+    label_search c = {(x - xlo) * sx,
+                      (y - ylo) * sy,
+                      w,
+                      h,
+                      gap,
+                      (xhi - xlo) * sx,
+                      (yhi - ylo) * sy,
+                      xlo,
+                      ylo,
+                      sx,
+                      sy,
+                      np,
+                      nlight,
+                      px,
+                      py,
+                      INFINITY,
+                      0.0,
+                      0.0,
+                      0.0};
     for (int d = 0; d < 8; d++)
         consider(&c, c.x0 + side[d][0] * (0.5 * w + gap), c.y0 + side[d][1] * (0.5 * h + gap), gap, d);
     double step = 0.5 * h, reach = POINT_LABEL_REACH * h; /* then anywhere near, on a grid of half heights */

@@ -105,9 +105,9 @@ int hgv_plot_sample_at(const hgv_trajectory *tr, double t, hgv_sample *q);
  * leader line to it; then the nearest. Returns 1 for a box next to the
  * point, 2 for one away from it (worth a leader line), and its centre
  * (*cx, *cy), window units; 0 when no place is inside the window. */
-int hgv_plot_point_label(double x, double y, double w, double h, double gap, double xlo, double xhi, double ylo,
-                         double yhi, double sx, double sy, int np, int nlight, const double *px, const double *py,
-                         double *cx, double *cy);
+int hgv_plot_point_label(double x, double y, double w, double h, double gap, double xlo, double xhi,
+                         double ylo, double yhi, double sx, double sy, int np, int nlight, const double *px,
+                         const double *py, double *cx, double *cy);
 /* Labels in rows along an axis: label i, w[i] wide, centred at x[i] (taken
  * in the order given), moved to lie within [lo, hi] (*cx[i], its centre)
  * and put in the lowest of nrows rows where it keeps gap clear of the
