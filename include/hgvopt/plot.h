@@ -1,7 +1,9 @@
 /* hgvopt — figures of trajectories, drawn with PLplot: the altitude-speed
  * corridor with its heat-flux, dynamic-pressure and load-factor limit lines,
  * states and controls against time, path quantities against time with
- * their limits, and the ground track with the target. Several trajectories
+ * their limits, and the ground track with the target, zones and waypoints;
+ * the leg boundaries of a flight in legs marked on the corridor and the
+ * time axes. Several trajectories
  * overlay on one figure, each with its legend entry (a colour and dash of
  * its own for up to 24) in a strip at most ~21 % of the page wide.
  *
@@ -27,6 +29,13 @@ extern "C" {
 
 typedef enum { HGV_PLOT_PNG, HGV_PLOT_PDF, HGV_PLOT_SVG } hgv_plot_format;
 
+/* Where leg k of a trajectory flown in legs (waypoints, phases) ends and
+ * leg k + 1 begins. */
+typedef struct {
+    double t;         /* [s] */
+    const char *name; /* its label (hgv_plot_boundaries); NULL: "leg K", K the leg that begins */
+} hgv_plot_boundary;
+
 /* One trajectory to draw. The caller owns everything pointed to. */
 typedef struct {
     const char *label;          /* legend text; NULL or "" draws no legend entry */
@@ -34,6 +43,10 @@ typedef struct {
     int lift_is_alpha;          /* u[HGV_U_LIFT] is the angle of attack [rad], else C_L */
     int paper;                  /* paper-mode samples: x[HGV_X_PHI] is the paper's Eq. 5 angle,
                                    not a latitude (the ground track says so) */
+    /* nboundaries leg boundaries in time order, marked on the corridor and
+     * the time axes (NULL, 0: a flight of one leg) */
+    const hgv_plot_boundary *boundaries;
+    int nboundaries;
 } hgv_plot_series;
 
 typedef struct {
@@ -48,21 +61,36 @@ typedef struct {
     double target_lat[2];   /* the same for the final latitude */
     const hgv_zone *zones;  /* keep-out zones drawn to scale on the ground track (nzones; NULL: none) */
     int nzones;
+    /* waypoints marked and named on the ground track, their capture
+     * circles to scale (nwaypoints; NULL: none) */
+    const hgv_waypoint *waypoints;
+    int nwaypoints;
     double planet_radius;   /* [m]: a zone's radius on the ground as a central angle */
     int width, height;      /* page size: pixels (PNG), points (PDF, SVG) */
 } hgv_plot_options;
 
 /* No limits, no model, corridor_lift NAN, no target, 1200 x 900. */
 void hgv_plot_options_default(hgv_plot_options *o);
-/* The limits, the model and the target ([final] longitude and latitude) of
- * problem p (which must outlive the options); the rest untouched. */
+/* The limits, the model, the target ([final] longitude and latitude), the
+ * zones and the waypoints of problem p (which must outlive the options);
+ * the rest untouched. */
 void hgv_plot_options_problem(hgv_plot_options *o, const hgv_problem *p);
+
+/* The nlegs - 1 boundaries b[] of a trajectory flown as nlegs legs, leg k
+ * ending at leg_end[k] [s] (a solution's r.phase_t + 1, a CSV's
+ * hgv_csv_legs.end): boundary k at leg_end[k], named after p's waypoint k
+ * when it has one, else after p's phase k + 1 (the leg that begins there);
+ * NULL names when p is NULL or has another number of legs. b points into
+ * p. Returns nlegs - 1 (0 for nlegs <= 1). */
+int hgv_plot_boundaries(const hgv_problem *p, int nlegs, const double *leg_end, hgv_plot_boundary *b);
 
 /* Zone z's circle on a sphere of radius R [m]: n >= 2 points at central
  * angle z->radius / R from its centre, by bearing from north through
  * east, the last equal to the first; lon[n], lat[n] in degrees (lon
  * continuous through the centre's). */
 void hgv_plot_zone_circle(const hgv_zone *z, double R, int n, double *lon, double *lat);
+/* The same for waypoint w's capture circle (radius w->capture_radius). */
+void hgv_plot_waypoint_circle(const hgv_waypoint *w, double R, int n, double *lon, double *lat);
 
 /* Format of path from its extension (.png, .pdf, .svg; case-insensitive).
  * HGV_ERR_INPUT for anything else. */
@@ -82,15 +110,18 @@ typedef hgv_status (*hgv_plot_fn)(const char *path, const hgv_plot_series *s, in
  * (hgv_plot_limit_altitude at each speed; the load factor at
  * o->corridor_lift) when o->model is set and the limits are finite; the
  * region below each line, where the limit is exceeded, is shaded and
- * labelled ("heat flux > 5 MW/m2") where no trajectory passes. */
+ * labelled ("heat flux > 5 MW/m2") where no trajectory passes. Each
+ * series' leg boundaries: a diamond at the state there, named beside it. */
 hgv_status hgv_plot_corridor(const char *path, const hgv_plot_series *s, int n, const hgv_plot_options *o,
                              hgv_error *err);
 /* 2 x 2 panels against time [s]: altitude [km], speed [km/s], flight-path
- * angle [deg], and the controls (lift control above bank angle [deg]). */
+ * angle [deg], and the controls (lift control above bank angle [deg]);
+ * the series' leg boundaries as thin lines, named above the top panels. */
 hgv_status hgv_plot_states(const char *path, const hgv_plot_series *s, int n, const hgv_plot_options *o,
                            hgv_error *err);
 /* Heat flux [MW/m^2], dynamic pressure [kPa] and load factor [g] against
- * time [s], each with its limit as a dashed line. */
+ * time [s], each with its limit as a dashed line; leg boundaries as in
+ * hgv_plot_states. */
 hgv_status hgv_plot_path(const char *path, const hgv_plot_series *s, int n, const hgv_plot_options *o,
                          hgv_error *err);
 /* Latitude against longitude [deg] (paper mode: the paper's phi against
@@ -98,7 +129,8 @@ hgv_status hgv_plot_path(const char *path, const hgv_plot_series *s, int n, cons
  * either is bounded; not in paper mode) dashed: its box, the lines of its
  * bounds, or a ringed cross where both are fixed. Keep-out zones
  * (o->zones) as their circles on the sphere, to scale (their ceiling, if
- * any, in the label), shaded. */
+ * any, in the label), shaded; waypoints (o->waypoints) as a diamond, their
+ * name and their capture circle to scale. */
 hgv_status hgv_plot_ground_track(const char *path, const hgv_plot_series *s, int n, const hgv_plot_options *o,
                                  hgv_error *err);
 
