@@ -11,7 +11,7 @@
 #    the leg end times increasing; each miss equal, within 1 mm, to the
 #    haversine distance (an independent formula) of the CSV node at the
 #    waypoint's time;
-#  - a [phase] per leg with heat_flux = 7 MW/m2 in the first leg (8 in
+#  - without its zone, a [phase] per leg with heat_flux = 7 MW/m2 in the first leg (8 in
 #    [limits]): every point of leg 1 within 7 MW/m2 (1 + 1e-6), while the
 #    problem without it peaks at 8 MW/m2 there (so the override is what holds);
 #  - its zone: every CSV point at least the 1 km margin outside (haversine),
@@ -35,7 +35,7 @@ export OMP_NUM_THREADS=1 SCOTCH_PTHREAD_NUMBER=1
 p=problems/cavh-waypoints.ini
 
 "$bin" solve "$p" --quiet --json "$HGV_TMP/w.json" --csv "$HGV_TMP/w.csv" || fail "hgvopt solve $p exited $?"
-check() { # JSON CSV LEG1_HEAT_LIMIT
+check() { # JSON CSV LEG1_HEAT_LIMIT ZONES
 python3 - "$@" <<'PY' || fail "$1: waypoint checks failed"
 import csv, json, math, sys
 d = json.load(open(sys.argv[1]))
@@ -69,7 +69,7 @@ for w in wps:
 # points, so 1e-6 km is slack), the nearest point north of the centre, and the
 # re-flown track outside
 zs = d["zones"]
-if len(zs) != 1: bad("%d zones, want 1" % len(zs))
+if len(zs) != int(sys.argv[4]): bad("%d zones, want %s" % (len(zs), sys.argv[4]))
 for z in zs:
     la2, lo2 = math.radians(z["latitude_deg"]), math.radians(z["longitude_deg"])
     best, near = float("inf"), None
@@ -91,7 +91,7 @@ if lim < 0 and not q1 > 7.9e6: bad("leg 1 heat flux peaks at %.6g W/m2 only: the
 sys.exit(0 if ok else 1)
 PY
 }
-check "$HGV_TMP/w.json" "$HGV_TMP/w.csv" -1
+check "$HGV_TMP/w.json" "$HGV_TMP/w.csv" -1 1
 
 python3 - "$HGV_TMP/w.json" "$HGV_TMP/w.csv" <<'PY' || fail "the CSV's phase column"
 import csv, json, sys
@@ -112,11 +112,12 @@ for name in ("corridor", "states", "path", "groundtrack"):
     assert (">waypoint<" if name == "groundtrack" else ">phase boundary<") in t, name + ": no legend entry"
 PY
 
-{ cat "$p"; printf '\n[phase first]\nheat_flux = 7 MW/m2\n[phase second]\n[phase third]\n'; } |
+# (without the zone: the per-leg limit is the point here)
+{ sed '/^\[zone delta\]/,$d' "$p"; printf '\n[phase first]\nheat_flux = 7 MW/m2\n[phase second]\n[phase third]\n'; } |
     sed 's|\.\./data/|'"$src"'/data/|' >"$HGV_TMP/phases.ini"
 "$bin" solve "$HGV_TMP/phases.ini" --quiet --json "$HGV_TMP/p.json" --csv "$HGV_TMP/p.csv" ||
     fail "hgvopt solve with [phase]s exited $?"
-check "$HGV_TMP/p.json" "$HGV_TMP/p.csv" 7e6
+check "$HGV_TMP/p.json" "$HGV_TMP/p.csv" 7e6 0
 
 "$bin" sensitivity "$p" --quiet >/dev/null 2>"$HGV_TMP/err"
 rc=$?

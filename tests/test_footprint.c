@@ -337,6 +337,40 @@ static void run(const hgv_study *s, const hgv_problem *p, hgv_study *t, hgv_stud
     assert_int_equal(system(cmd), 0);
 }
 
+/* Keep-out zones in a footprint: hgv-a1-keep-out.ini's zone b lies north of
+ * the initial great circle, so the problem is not its own mirror image (all
+ * four directions of 0 .. 360 deg are solved), as it is once b moves onto
+ * the equator with pass = auto, and is not again with b's side held. Every
+ * direction's optimum keeps the zones' 1 km margin at its collocation
+ * points (the constraint is exact there at Ipopt's tol 1e-8 on the
+ * constraint scaled by 1 - cos(radius / R) ~ 1e-3: 1e-5 m of slack; 1 mm
+ * asserted), on N = 20 without the recheck. */
+static void test_zones_hold_in_a_footprint(void **state)
+{
+    (void)state;
+    hgv_problem *p = hgv_test_problem("hgv-a1-keep-out.ini");
+    hgv_error err;
+    hgv_study s, t;
+    hgv_study_record *rec;
+    assert_false(hgv_footprint_symmetric(p));
+    double lat = p->zones[1].latitude;
+    p->zones[1].latitude = 0.0;
+    assert_true(hgv_footprint_symmetric(p));
+    p->zones[1].pass = HGV_PASS_LEFT;
+    assert_false(hgv_footprint_symmetric(p));
+    p->zones[1].pass = HGV_PASS_AUTO;
+    p->zones[1].latitude = lat;
+    assert_int_equal(hgv_footprint_build(&s, p, 4, 0, &err), HGV_OK);
+    assert_int_equal(s.npoints, 4);
+    s.intervals = 20, s.recheck = 0;
+    run(&s, p, &t, &rec);
+    for (int i = 0; i < t.npoints; i++) {
+        assert_int_equal(rec[i].status, HGV_OK);
+        assert_true(isfinite(rec[i].zone_clearance));
+        assert_true(rec[i].zone_clearance >= p->zones[0].margin - 1e-3);
+    }
+}
+
 /* HGV-A1's footprint is convex, so for a direction a in (0, pi) its
  * support point is the upper boundary point at its own downrange: the
  * slice held at the downrange of the 45, 90 and 135 deg optima must find
@@ -395,6 +429,7 @@ int main(void)
         cmocka_unit_test(test_slices_keep_a_nonconvex_stretch),
         cmocka_unit_test(test_slice_crossing_left_out),
         cmocka_unit_test(test_slices_agree_with_directions),
+        cmocka_unit_test(test_zones_hold_in_a_footprint),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -163,6 +163,10 @@ typedef struct {
     double heat_load; /* integral of q dt [J/m^2]: the solve's (entry.h) or the flight's (every RK4
                          step); NAN when none */
     double final_state[HGV_NX];
+    /* least clearance of the collocation points from any keep-out zone's
+     * edge, below its ceiling [m] (entry.h); INFINITY without zones, NAN
+     * for flights and records written before it was kept */
+    double zone_clearance;
     hgv_study_constraint c[HGV_NP];
     double dJ_dinitial[HGV_NX]; /* dJopt/dx(0) (costate; J minimised), NAN for flights */
     double dJ_dfinal[HGV_NX];   /* dJopt/d(final value or active bound), 0 when free */

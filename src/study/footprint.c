@@ -17,7 +17,8 @@
  *
  * Symmetry: when the problem is its own mirror image across the initial
  * heading's great circle (start on the equator heading due east, bank
- * bounds -b .. b, latitude and heading bounds symmetric about 0), the
+ * bounds -b .. b, latitude and heading bounds symmetric about 0, zones
+ * and waypoints on the equator, the zones passed auto), the
  * optimum for -a is the mirror image of the one for a: only a in [0, pi]
  * (only the maximising slices) is solved and the lower half of the polygon
  * is the upper half mirrored (crossrange -> -crossrange).
@@ -47,6 +48,11 @@ static int symmetric_bound(hgv_bound b)
 
 int hgv_footprint_symmetric(const hgv_problem *p)
 {
+    /* zones and waypoints on the equator mirror onto themselves (a zone's auto sides onto each other) */
+    for (int z = 0; z < p->nzones; z++)
+        if (p->zones[z].latitude != 0.0 || p->zones[z].pass != HGV_PASS_AUTO) return 0;
+    for (int w = 0; w < p->nwaypoints; w++)
+        if (p->waypoints[w].latitude != 0.0) return 0;
     return p->x0[HGV_X_PHI] == 0.0 && p->x0[HGV_X_PSI] == 0.0 && p->bank_min == -p->bank_max &&
            symmetric_bound(p->xf[HGV_X_PHI]) && symmetric_bound(p->xpath[HGV_X_PHI]) &&
            symmetric_bound(p->xf[HGV_X_PSI]) && symmetric_bound(p->xpath[HGV_X_PSI]);

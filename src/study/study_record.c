@@ -63,6 +63,7 @@ void hgv_study_record_missing(const hgv_study *s, int i, hgv_study_record *rec)
     rec->status = HGV_ERR_INTERNAL;
     rec->warm_from = -1;
     rec->objective_value = rec->downrange = rec->crossrange = rec->final_time = rec->heat_load = NAN;
+    rec->zone_clearance = NAN;
     rec->recheck_error = rec->recheck_path_excess = NAN;
     for (int k = 0; k < HGV_NX; k++)
         rec->final_state[k] = rec->dJ_dinitial[k] = rec->dJ_dfinal[k] = NAN;
@@ -106,6 +107,9 @@ static void record_from_solution(const hgv_entry_solution *sol, hgv_study_record
     rec->crossrange = sol->crossrange;
     rec->final_time = r->tf;
     rec->heat_load = sol->heat_load;
+    rec->zone_clearance = INFINITY;
+    for (int z = 0; z < sol->nzones; z++)
+        rec->zone_clearance = fmin(rec->zone_clearance, sol->zone_clearance[z]);
     const double *xf = r->x + (size_t)(r->npoints - 1) * r->nx;
     for (int k = 0; k < HGV_NX; k++) {
         rec->final_state[k] = xf[k];
@@ -327,6 +331,9 @@ static json_t *record_json(const hgv_study *s, const hgv_study_record *r)
     json_object_set_new(o, "final_time_s", NUM(r->final_time));
     json_object_set_new(o, "heat_load_J_m2", NUM(r->heat_load));
     json_object_set_new(o, "stop_reason", json_string(r->stop_reason));
+    if (!isnan(r->zone_clearance)) /* a number with zones, "none" without */
+        json_object_set_new(o, "zone_clearance_m",
+                            isinf(r->zone_clearance) ? json_string("none") : json_real(r->zone_clearance));
     json_object_set_new(o, "final", states_json(r->final_state));
     json_object_set_new(o, "constraints", constraints_json(r));
     json_object_set_new(o, "dJ_dinitial", states_json(r->dJ_dinitial));
@@ -434,6 +441,8 @@ static void record_from_json(json_t *o, hgv_study_record *r)
     r->crossrange = get_num(o, "crossrange_m");
     r->final_time = get_num(o, "final_time_s");
     r->heat_load = get_num(o, "heat_load_J_m2"); /* NAN in records written before it was kept */
+    json_t *zc = json_object_get(o, "zone_clearance_m");
+    r->zone_clearance = json_is_string(zc) ? INFINITY : get_num(o, "zone_clearance_m");
     states_from(json_object_get(o, "final"), r->final_state);
     states_from(json_object_get(o, "dJ_dinitial"), r->dJ_dinitial);
     states_from(json_object_get(o, "dJ_dfinal"), r->dJ_dfinal);
