@@ -106,10 +106,46 @@ static void test_two_phase_split(void **state)
     free(p);
 }
 
+/* Waypoint and phase numbers by name (problems/README.md, "Waypoints and
+ * phases"): read, set, parsed with units, rejected when out of range (the
+ * problem left as it was), and unknown names or a phase's intervals are
+ * not numeric keys. */
+static void test_waypoint_keys(void **state)
+{
+    (void)state;
+    hgv_problem *p = hgv_test_problem("cavh-waypoints.ini");
+    hgv_error err;
+    double v, deg = M_PI / 180.0;
+    assert_int_equal(hgv_problem_get_number(p, "waypoint.bravo.altitude_max", &v, &err), HGV_OK);
+    assert_true(v == 60e3);
+    assert_int_equal(hgv_problem_parse_number(p, "waypoint.alpha.latitude", "1.5 deg", &v, &err), HGV_OK);
+    assert_true(fabs(v - 1.5 * deg) < 1e-16);
+    assert_int_equal(hgv_problem_set_number(p, "waypoint.alpha.latitude", v, &err), HGV_OK);
+    assert_true(p->waypoints[0].latitude == v);
+    assert_string_equal(hgv_problem_key_unit(p, "waypoint.alpha.capture_radius"), "m");
+    assert_int_equal(hgv_problem_set_number(p, "waypoint.alpha.capture_radius", -1.0, &err), HGV_ERR_INPUT);
+    assert_string_equal(err.key, "waypoint.alpha.capture_radius");
+    assert_true(p->waypoints[0].capture_radius == 1e3);
+    assert_int_equal(hgv_problem_set_number(p, "waypoint.bravo.altitude_min", 70e3, &err), HGV_ERR_INPUT);
+    assert_int_equal(hgv_problem_get_number(p, "waypoint.charlie.latitude", &v, &err), HGV_ERR_INPUT);
+    free(p);
+    p = hgv_test_problem("cavh-waypoints.ini");
+    p->nphases = 1; /* one [phase first] as the file would give it */
+    memset(&p->phases[0], 0, sizeof p->phases[0]);
+    snprintf(p->phases[0].name, sizeof p->phases[0].name, "first");
+    p->phases[0].limit[HGV_P_HEAT] = NAN;
+    assert_int_equal(hgv_problem_parse_number(p, "phase.first.heat_flux", "7 MW/m2", &v, &err), HGV_OK);
+    assert_int_equal(hgv_problem_set_number(p, "phase.first.heat_flux", v, &err), HGV_OK);
+    assert_true(p->phases[0].limit[HGV_P_HEAT] == 7e6);
+    assert_int_equal(hgv_problem_get_number(p, "phase.first.intervals", &v, &err), HGV_ERR_INPUT);
+    free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_two_phase_split),
+        cmocka_unit_test(test_waypoint_keys),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,6 +1,7 @@
 /* A problem's numeric keys by name ("section.key"): set, get, parse a
  * value with units, its SI unit; for sweeps, sensitivities and --set. */
 #include "problem/problem_impl.h"
+#include "problem/problem_waypoints.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -47,6 +48,15 @@ hgv_status hgv_problem_set_number(hgv_problem *p, const char *key, double value,
 {
     hgv_error_clear(err);
     if (!p || !key) return hgv_error_set(err, HGV_ERR_INTERNAL, __func__, "p and key must not be NULL");
+    hgv_dim wdim;
+    int wkind, widx;
+    double *wslot = hgv_problem_wp_number(p, key, &wdim, &wkind, &widx);
+    if (wslot) { /* a waypoint's or phase's number */
+        const char *why = hgv_problem_wp_number_check(p, wkind, widx, value);
+        if (why) return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p->file, 0, key, "%s, got %.9g", why, value);
+        *wslot = value;
+        return HGV_OK;
+    }
     int z, i = find_numeric_in(p, key, &z);
     if (i < 0)
         return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p->file, 0, key, "not a numeric problem key");
@@ -85,6 +95,13 @@ hgv_status hgv_problem_get_number(const hgv_problem *p, const char *key, double 
     if (!p || !key || !si)
         return hgv_error_set(err, HGV_ERR_INTERNAL, __func__, "p, key and si must not be NULL");
     *si = NAN;
+    hgv_dim wdim;
+    int wkind, widx;
+    const double *wslot = hgv_problem_wp_number(p, key, &wdim, &wkind, &widx);
+    if (wslot) {
+        *si = *wslot;
+        return HGV_OK;
+    }
     int z, i = find_numeric_in(p, key, &z);
     if (i < 0)
         return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p->file, 0, key, "not a numeric problem key");
@@ -110,11 +127,18 @@ hgv_status hgv_problem_parse_number(const hgv_problem *p, const char *key, const
                                     hgv_error *err)
 {
     hgv_error_clear(err);
+    hgv_dim wdim;
+    int wkind, widx;
+    char msg[200];
+    if (p && key && text && si && hgv_problem_wp_number(p, key, &wdim, &wkind, &widx)) {
+        if (hgv_units_parse(text, wdim, si, msg, sizeof msg))
+            return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p->file, 0, key, "%s", msg);
+        return HGV_OK;
+    }
     int i = p && key && text && si ? find_numeric(p, key) : -1;
     if (i < 0)
         return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p ? p->file : "", 0, key ? key : "",
                                 "not a numeric problem key");
-    char msg[200];
     int dim = hgv_problem_key_dim(p, hgv_problem_keys[i].dim);
     if (hgv_units_parse(text, (hgv_dim)dim, si, msg, sizeof msg))
         return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p->file, 0, key, "%s", msg);
@@ -123,6 +147,9 @@ hgv_status hgv_problem_parse_number(const hgv_problem *p, const char *key, const
 
 const char *hgv_problem_key_unit(const hgv_problem *p, const char *key)
 {
+    hgv_dim wdim;
+    int wkind, widx;
+    if (p && key && hgv_problem_wp_number(p, key, &wdim, &wkind, &widx)) return hgv_units_si(wdim);
     int i = p && key ? find_numeric(p, key) : -1;
     if (i < 0) return NULL;
     return hgv_units_si((hgv_dim)hgv_problem_key_dim(p, hgv_problem_keys[i].dim));

@@ -116,17 +116,68 @@ static const wp_key phase_keys[] = {{"intervals", HGV_DIM_NONE, 0},       {"dura
                                     {"dynamic_pressure", HGV_DIM_PRESSURE, 1}, {"load_factor", HGV_DIM_LOAD, 1},
                                     {NULL, HGV_DIM_NONE, 0}};
 
-static double *slot(hgv_problem *p, int kind, int i)
+/* Key i of waypoint / phase number n. */
+static double *slot_of(hgv_problem *p, int kind, int n, int i)
 {
     if (kind == WP_WAYPOINT) {
-        hgv_waypoint *w = &p->waypoints[p->nwaypoints - 1];
+        hgv_waypoint *w = &p->waypoints[n];
         double *a[] = {&w->latitude, &w->longitude, &w->capture_radius, &w->altitude_min, &w->altitude_max};
         return a[i];
     }
-    hgv_phase *ph = &p->phases[p->nphases - 1];
+    hgv_phase *ph = &p->phases[n];
     double *a[] = {NULL, &ph->duration_min, &ph->duration_max, &ph->limit[HGV_P_HEAT],
                    &ph->limit[HGV_P_QBAR], &ph->limit[HGV_P_LOAD]};
     return a[i];
+}
+
+static double *slot(hgv_problem *p, int kind, int i)
+{
+    return slot_of(p, kind, kind == WP_WAYPOINT ? p->nwaypoints - 1 : p->nphases - 1, i);
+}
+
+/* Why value v of key i does not do (NULL: it does). */
+static const char *value_check(int kind, int i, double v)
+{
+    if (kind == WP_WAYPOINT && i == 0 && !(fabs(v) <= 90.0 * DEG)) return "must lie between -90 deg and 90 deg";
+    if (kind == WP_WAYPOINT && i == 1 && !(fabs(v) <= 360.0 * DEG)) return "must lie between -360 deg and 360 deg";
+    if (kind == WP_WAYPOINT && i == 2 && !(v > 0.0)) return "must be > 0";
+    if (kind == WP_PHASE && (i == 1 || i == 2) && !(v >= 0.0)) return "must be >= 0";
+    if (kind == WP_PHASE && i >= 3 && !(v > 0.0)) return "must be > 0 (or none)";
+    return NULL;
+}
+
+double *hgv_problem_wp_number(const hgv_problem *p, const char *key, hgv_dim *dim, int *kind, int *index)
+{
+    int k = !strncmp(key, "waypoint.", 9) ? WP_WAYPOINT : !strncmp(key, "phase.", 6) ? WP_PHASE : WP_NONE;
+    if (!p || k == WP_NONE) return NULL;
+    const char *name = key + (k == WP_WAYPOINT ? 9 : 6), *last = strrchr(name, '.');
+    if (!last) return NULL;
+    const wp_key *keys = k == WP_WAYPOINT ? waypoint_keys : phase_keys;
+    int i = 0;
+    for (; keys[i].key && strcmp(keys[i].key, last + 1); i++)
+        ;
+    if (!keys[i].key || (k == WP_PHASE && i == 0)) return NULL; /* a phase's intervals: not a number key */
+    int count = k == WP_WAYPOINT ? p->nwaypoints : p->nphases;
+    for (int n = 0; n < count; n++) {
+        const char *nm = k == WP_WAYPOINT ? p->waypoints[n].name : p->phases[n].name;
+        if (strlen(nm) == (size_t)(last - name) && !strncmp(nm, name, (size_t)(last - name))) {
+            *dim = keys[i].dim;
+            *kind = k * 16 + i;
+            *index = n;
+            return slot_of((hgv_problem *)p, k, n, i);
+        }
+    }
+    return NULL;
+}
+
+const char *hgv_problem_wp_number_check(const hgv_problem *p, int kind, int index, double v)
+{
+    int k = kind / 16, i = kind % 16;
+    const char *why = !isfinite(v) && !(k == WP_PHASE && i >= 3) ? "must be finite" : value_check(k, i, v);
+    if (why || k != WP_WAYPOINT) return why;
+    const hgv_waypoint *w = &p->waypoints[index];
+    if ((i == 3 && v > w->altitude_max) || (i == 4 && v < w->altitude_min)) return "altitude_min must not exceed altitude_max";
+    return NULL;
 }
 
 hgv_status hgv_problem_wp_key(hgv_problem *p, int kind, const char *key, const char *value, int line,
@@ -164,12 +215,7 @@ hgv_status hgv_problem_wp_key(hgv_problem *p, int kind, const char *key, const c
         return HGV_OK;
     }
     if (hgv_units_parse(value, keys[i].dim, &v, msg, sizeof msg)) return bad(err, file, line, fk, msg);
-    const char *why = NULL;
-    if (kind == WP_WAYPOINT && i == 0 && !(fabs(v) <= 90.0 * DEG)) why = "must lie between -90 deg and 90 deg";
-    if (kind == WP_WAYPOINT && i == 1 && !(fabs(v) <= 360.0 * DEG)) why = "must lie between -360 deg and 360 deg";
-    if (kind == WP_WAYPOINT && i == 2 && !(v > 0.0)) why = "must be > 0";
-    if (kind == WP_PHASE && (i == 1 || i == 2) && !(v >= 0.0)) why = "must be >= 0";
-    if (kind == WP_PHASE && i >= 3 && !(v > 0.0)) why = "must be > 0 (or none)";
+    const char *why = value_check(kind, i, v);
     if (why) {
         snprintf(msg, sizeof msg, "%s, got '%s'", why, value);
         return bad(err, file, line, fk, msg);

@@ -4,6 +4,7 @@
 #define HGV_PROBLEM_WAYPOINTS_H
 
 #include "hgvopt/problem.h"
+#include "problem/units.h"
 
 /* Section kinds: 0 none, else the open section's. */
 enum { WP_NONE, WP_WAYPOINT, WP_PHASE };
@@ -18,6 +19,12 @@ hgv_status hgv_problem_wp_key(hgv_problem *p, int kind, const char *key, const c
                               const char *file, hgv_error *err);
 /* End of the open section: required keys, cross-checks. */
 hgv_status hgv_problem_wp_close(hgv_problem *p, int kind, const char *file, hgv_error *err);
+/* The numeric key "waypoint.NAME.key" or "phase.NAME.key" of p (every key
+ * but a phase's intervals): its slot, *dim, and *kind / *index for the
+ * check below; NULL when key is not one. */
+double *hgv_problem_wp_number(const hgv_problem *p, const char *key, hgv_dim *dim, int *kind, int *index);
+/* Why v does not do for that key (NULL: it does). */
+const char *hgv_problem_wp_number_check(const hgv_problem *p, int kind, int index, double v);
 /* After the whole file: phases against waypoints, [solve] present. */
 hgv_status hgv_problem_wp_finish(hgv_problem *p, const char *file, hgv_error *err);
 
