@@ -79,6 +79,14 @@ const hgv_ocp *hgv_colloc_get_phase_ocp(const hgv_colloc *c, int k);
 int hgv_colloc_get_phase_intervals(const hgv_colloc *c, int k);
 
 void hgv_colloc_get_sizes(const hgv_colloc *c, hgv_colloc_sizes *s);
+
+/* The Jacobian and Hessian patterns hold only the structural non-zeros:
+ * each model function's dependencies, found once at create from the jets'
+ * patterns (jet.h). dense = 1 gives every function of a collocation point
+ * or of the end point every variable of it instead (dense blocks: larger,
+ * the same values); dense = 0 goes back. Rebuilds the maps (allocates);
+ * HGV_ERR_NOMEM leaves c unusable but freeable. */
+hgv_status hgv_colloc_set_dense_pattern(hgv_colloc *c, int dense, hgv_error *err);
 /* tau[npoints] of the collocation points, in [0, 1] (several phases: t / T
  * at the current guess's phase durations). */
 void hgv_colloc_get_tau(const hgv_colloc *c, double *tau);
@@ -156,7 +164,9 @@ typedef struct {
     int iterations;
     double solve_time_s;     /* wall time of the whole solve */
     double eval_time_s;      /* wall time inside the transcription's callbacks */
+    double deriv_time_s;     /* the part of it in the gradient, Jacobian and Hessian callbacks */
     int n_eval_f, n_eval_g, n_eval_jac, n_eval_hess;
+    int nnz_jac, nnz_hess;   /* the non-zeros Ipopt was given (hgv_colloc_sizes) */
 
     /* Phases (colloc.h, "Phases"): phase k spans the points phase_point[k]
      * .. phase_point[k + 1] (sharing the boundary point) and the intervals

@@ -2,12 +2,14 @@
  *
  * These are the hot operations of every model evaluation: defined here as
  * static inline so that the compiler can inline them into the model code,
- * keep operands in registers, drop the by-value copies of the 536-byte
- * struct where it can, and skip the gradient/Hessian work entirely when
- * n = 0 (value-only evaluation in the simulator). Each operation returns
- * early for a constant operand before touching any array. Semantics are
- * those documented in jet.h; entries at or beyond n are neither read nor
- * written. Do not include this header directly.
+ * keep operands in registers, drop the by-value copies of the struct where
+ * it can, and skip the gradient/Hessian work entirely when n = 0
+ * (value-only evaluation in the simulator). Each operation returns early
+ * for a constant operand before touching any array, and otherwise visits
+ * only the entries of its result's pattern (gm, hm: jet.h); the formula of
+ * each entry is the dense one, so the values are those of dense arithmetic.
+ * Entries at or beyond n are neither read nor written. Do not include this
+ * header directly.
  */
 #ifndef HGVOPT_JET_OPS_H
 #define HGVOPT_JET_OPS_H
@@ -21,14 +23,75 @@
  * otherwise keep the larger operations (mul, div) out of line. */
 #if defined(__GNUC__) || defined(__clang__)
 #define HGV_JET_INLINE static inline __attribute__((always_inline))
+#define HGV_JET_CTZ(m) __builtin_ctz(m)
+#define HGV_JET_CTZLL(m) __builtin_ctzll(m)
 #else
 #define HGV_JET_INLINE static inline
+static inline int HGV_JET_CTZ(unsigned m)
+{
+    int i = 0;
+    while (!(m & 1u)) m >>= 1, i++;
+    return i;
+}
+static inline int HGV_JET_CTZLL(unsigned long long m)
+{
+    int i = 0;
+    while (!(m & 1ull)) m >>= 1, i++;
+    return i;
+}
 #endif
+
+/* Loops over the set bits of a mask: i takes each bit's index, low first. */
+#define HGV_JET_FOR_BIT(i, mask) \
+    for (unsigned hgv_m_##i = (mask), i; hgv_m_##i && (i = (unsigned)HGV_JET_CTZ(hgv_m_##i), 1); hgv_m_##i &= hgv_m_##i - 1)
+#define HGV_JET_FOR_BITLL(k, mask)                                                                   \
+    for (unsigned long long hgv_m_##k = (mask), k; hgv_m_##k && (k = (unsigned)HGV_JET_CTZLL(hgv_m_##k), 1); \
+         hgv_m_##k &= hgv_m_##k - 1)
+
+/* Pairs (i, j), j <= i, of the variables of m as Hessian mask bits:
+ * row i holds the bits of m up to i, shifted to HGV_JET_IDX(i, 0). */
+HGV_JET_INLINE unsigned long long hgv_jet_outer(unsigned m)
+{
+    unsigned long long r = 0;
+    HGV_JET_FOR_BIT(i, m) r |= (unsigned long long)(m & ((2u << i) - 1u)) << HGV_JET_IDX(i, 0);
+    return r;
+}
+
+/* Pairs with one variable of a and one of b. */
+HGV_JET_INLINE unsigned long long hgv_jet_cross(unsigned a, unsigned b)
+{
+    unsigned long long r = 0;
+    HGV_JET_FOR_BIT(i, a) r |= (unsigned long long)(b & ((2u << i) - 1u)) << HGV_JET_IDX(i, 0);
+    HGV_JET_FOR_BIT(i, b) r |= (unsigned long long)(a & ((2u << i) - 1u)) << HGV_JET_IDX(i, 0);
+    return r;
+}
+
+/* *r = value c in n variables, every derivative zero (in place: the
+ * operations build their result where it is returned, without a copy). */
+HGV_JET_INLINE void hgv_jet_zero(hgv_jet *r, double c, int n)
+{
+    r->n = n;
+    r->gm = 0;
+    r->hm = 0;
+    r->v = c;
+    for (int i = 0; i < n; i++) r->g[i] = 0.0;
+    for (int k = 0; k < HGV_JET_HLEN(n); k++) r->h[k] = 0.0;
+}
+
+/* Value c in n variables, every derivative zero. */
+HGV_JET_INLINE hgv_jet hgv_jet_lift(double c, int n)
+{
+    hgv_jet r;
+    hgv_jet_zero(&r, c, n);
+    return r;
+}
 
 HGV_JET_INLINE hgv_jet hgv_jet_const(double c)
 {
     hgv_jet r;
     r.n = 0;
+    r.gm = 0;
+    r.hm = 0;
     r.v = c;
     return r;
 }
@@ -36,11 +99,9 @@ HGV_JET_INLINE hgv_jet hgv_jet_const(double c)
 HGV_JET_INLINE hgv_jet hgv_jet_var_scaled(double z, double s, int i, int n)
 {
     hgv_jet r;
-    r.n = n;
-    r.v = s * z;
-    for (int k = 0; k < n; k++) r.g[k] = 0.0;
-    for (int k = 0; k < HGV_JET_HLEN(n); k++) r.h[k] = 0.0;
+    hgv_jet_zero(&r, s * z, n);
     r.g[i] = s;
+    r.gm = 1u << i;
     return r;
 }
 
@@ -49,16 +110,31 @@ HGV_JET_INLINE hgv_jet hgv_jet_var(double x, int i, int n)
     return hgv_jet_var_scaled(x, 1.0, i, n);
 }
 
+/* a, with b's pattern added (its new entries zero): gives the branches of a
+ * computation that branches on a value one pattern, the union of theirs. */
+HGV_JET_INLINE hgv_jet hgv_jet_widen(hgv_jet a, hgv_jet b)
+{
+    if (b.n == 0) return a;
+    if (a.n == 0) a = hgv_jet_lift(a.v, b.n);
+    a.gm |= b.gm;
+    a.hm |= b.hm;
+    return a;
+}
+
 /* r = f(a) with f(a.v) = f, f' = d1, f'' = d2:
- * g_r = f' g_a,  H_r = f' H_a + f'' g_a g_a^T. */
+ * g_r = f' g_a,  H_r = f' H_a + f'' g_a g_a^T (every pair of a's variables). */
 HGV_JET_INLINE hgv_jet hgv_jet_chain(hgv_jet a, double f, double d1, double d2)
 {
     hgv_jet r;
-    r.n = a.n;
-    r.v = f;
-    for (int i = 0, k = 0; i < a.n; i++) {
+    hgv_jet_zero(&r, f, a.n);
+    r.gm = a.gm;
+    r.hm = hgv_jet_outer(a.gm);
+    HGV_JET_FOR_BIT(i, a.gm) {
         r.g[i] = d1 * a.g[i];
-        for (int j = 0; j <= i; j++, k++) r.h[k] = d1 * a.h[k] + d2 * a.g[i] * a.g[j];
+        HGV_JET_FOR_BIT(j, a.gm & ((2u << i) - 1u)) {
+            int k = HGV_JET_IDX(i, j);
+            r.h[k] = d1 * a.h[k] + d2 * a.g[i] * a.g[j];
+        }
     }
     return r;
 }
@@ -73,8 +149,8 @@ HGV_JET_INLINE hgv_jet hgv_jet_scale(hgv_jet a, double c)
 {
     a.v *= c;
     if (a.n == 0) return a;
-    for (int i = 0; i < a.n; i++) a.g[i] *= c;
-    for (int k = 0; k < HGV_JET_HLEN(a.n); k++) a.h[k] *= c;
+    HGV_JET_FOR_BIT(i, a.gm) a.g[i] *= c;
+    HGV_JET_FOR_BITLL(k, a.hm) a.h[k] *= c;
     return a;
 }
 
@@ -86,26 +162,33 @@ HGV_JET_INLINE hgv_jet hgv_jet_axpy(hgv_jet a, double s, hgv_jet b)
     if (b.n == 0) return hgv_jet_addc(a, s * b.v);
     if (a.n == 0) return hgv_jet_addc(hgv_jet_scale(b, s), a.v);
     a.v += s * b.v;
-    for (int i = 0; i < a.n; i++) a.g[i] += s * b.g[i];
-    for (int k = 0; k < HGV_JET_HLEN(a.n); k++) a.h[k] += s * b.h[k];
+    HGV_JET_FOR_BIT(i, b.gm) a.g[i] += s * b.g[i];
+    HGV_JET_FOR_BITLL(k, b.hm) a.h[k] += s * b.h[k];
+    a.gm |= b.gm;
+    a.hm |= b.hm;
     return a;
 }
 
 HGV_JET_INLINE hgv_jet hgv_jet_add(hgv_jet a, hgv_jet b) { return hgv_jet_axpy(a, 1.0, b); }
 HGV_JET_INLINE hgv_jet hgv_jet_sub(hgv_jet a, hgv_jet b) { return hgv_jet_axpy(a, -1.0, b); }
 
-/* g_ab = a g_b + b g_a,  H_ab = a H_b + b H_a + g_a g_b^T + g_b g_a^T. */
+/* g_ab = a g_b + b g_a,  H_ab = a H_b + b H_a + g_a g_b^T + g_b g_a^T,
+ * over the pairs of the union of a's and b's variables. */
 HGV_JET_INLINE hgv_jet hgv_jet_mul(hgv_jet a, hgv_jet b)
 {
     if (b.n == 0) return hgv_jet_scale(a, b.v);
     if (a.n == 0) return hgv_jet_scale(b, a.v);
     hgv_jet r;
-    r.n = a.n;
-    r.v = a.v * b.v;
-    for (int i = 0, k = 0; i < a.n; i++) {
+    hgv_jet_zero(&r, a.v * b.v, a.n);
+    unsigned m = a.gm | b.gm;
+    r.gm = m;
+    r.hm = a.hm | b.hm | hgv_jet_cross(a.gm, b.gm);
+    HGV_JET_FOR_BIT(i, m) {
         r.g[i] = a.v * b.g[i] + b.v * a.g[i];
-        for (int j = 0; j <= i; j++, k++)
+        HGV_JET_FOR_BIT(j, m & ((2u << i) - 1u)) {
+            int k = HGV_JET_IDX(i, j);
             r.h[k] = a.v * b.h[k] + b.v * a.h[k] + a.g[i] * b.g[j] + b.g[i] * a.g[j];
+        }
     }
     return r;
 }

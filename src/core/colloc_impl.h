@@ -105,6 +105,15 @@ struct hgv_colloc {
     hgv_cuse *use;
     hgv_clin *lin;
 
+    /* Derivative pattern (collocation.c, "pattern"): the variables each jet
+     * depends on, and per group the Hessian pairs of any of its jets and
+     * the variables of its jets that tf multiplies (cross terms). */
+    int dense;             /* 1: every jet on every variable of its group */
+    int pattern_ready;     /* 0 while the pattern is being found */
+    unsigned *jgm;         /* [njet] gradient mask */
+    unsigned long long *ghm; /* [ngroup] Hessian mask */
+    unsigned *gcm;         /* [ngroup] cross-term mask */
+
     int nnz_jac, njop, nljop, ngop;
     int *jrow, *jcol;
     hgv_cjop *jop;     /* Jacobian ops from uses */

@@ -243,6 +243,56 @@ static void set_terms(hgv_colloc *c)
     }
 }
 
+/* ---- pattern -------------------------------------------------------------- */
+
+/* The derivative pattern, found once at setup by one evaluation of every
+ * group with jets: a jet's masks (jet.h) are the dependencies of the
+ * model code as written, whatever the values, so this is a structural
+ * pass, not a sample (a derivative that happens to vanish at that point is
+ * kept). Where the model branches on a value (table cells and their
+ * extrapolation, smoothstep bands, atmosphere layers) each branch carries
+ * the union pattern (hgv_jet_widen), so the pattern of one point holds at
+ * every point; every later evaluation is checked against it
+ * (hgv_colloc_eval_group). Entries non-zero at that point are added too (a
+ * callback that writes derivatives by hand), and a group whose evaluation
+ * fails there keeps dense blocks, as does every group with c->dense. */
+static unsigned nonzero_g(const hgv_jet *j, int n)
+{
+    unsigned m = 0;
+    for (int i = 0; i < n; i++)
+        if (j->g[i] != 0.0) m |= 1u << i;
+    return m;
+}
+
+static unsigned long long nonzero_h(const hgv_jet *j, int n)
+{
+    unsigned long long m = 0;
+    for (int k = 0; k < hsize(n); k++)
+        if (j->h[k] != 0.0) m |= 1ull << k;
+    return m;
+}
+
+static void find_pattern(hgv_colloc *c)
+{
+    c->pattern_ready = 0; /* no check against a pattern still being found */
+    for (int q = 0; q < c->ngroup; q++) {
+        const hgv_cgroup *g = &c->group[q];
+        unsigned full = (1u << g->nvar) - 1u;
+        int dense = c->dense || hgv_colloc_eval_group(c, g, c->z0, 2);
+        c->ghm[q] = dense ? hgv_jet_outer(full) : 0;
+        for (int j = g->jet0; j < g->jet0 + g->njet; j++) {
+            const hgv_jet *o = &c->jet[j];
+            c->jgm[j] = dense ? full : o->gm | nonzero_g(o, g->nvar);
+            if (!dense) c->ghm[q] |= o->hm | nonzero_h(o, g->nvar);
+        }
+        c->gcm[q] = 0;
+    }
+    for (int k = 0; k < c->nuse; k++) /* cross terms: d2 (z_tf J) / dz_tf dz = dJ/dz */
+        if (c->use[k].beta) c->gcm[c->jgroup[c->use[k].jet]] |= c->jgm[c->use[k].jet];
+    c->cache_level = 0;
+    c->pattern_ready = 1;
+}
+
 /* ---- sparsity ------------------------------------------------------------- */
 
 static int cmp_key(const void *a, const void *b)
@@ -277,6 +327,7 @@ static int use_jac_entries(const hgv_colloc *c, const hgv_cuse *u, long long *ke
     int cnt = 0;
     for (int i = 0; i < g->nvar; i++) {
         const hgv_cvar *v = &c->cvar[g->var0 + i];
+        if (!(c->jgm[u->jet] >> i & 1u)) continue; /* structurally independent of it */
         for (int t = 0; t < v->nterm; t++, cnt++)
             if (key) key[cnt] = (long long)u->row * c->n + v->col[t];
     }
@@ -297,6 +348,7 @@ static void use_ops(hgv_colloc *c, const hgv_cuse *u, const long long *key)
     int jac = u->row >= 0;
     for (int i = 0; i < g->nvar; i++) {
         const hgv_cvar *v = &c->cvar[g->var0 + i];
+        if (!(c->jgm[u->jet] >> i & 1u)) continue;
         for (int t = 0; t < v->nterm; t++) {
             long long k = (long long)u->row * c->n + v->col[t];
             hgv_cjop op = {jac ? find_slot(key, c->nnz_jac, k) : v->col[t], u->jet, i,
@@ -377,6 +429,7 @@ static int group_hess_entries(const hgv_colloc *c, const hgv_cgroup *g, long lon
         const hgv_cvar *vi = &c->cvar[g->var0 + i];
         for (int j = 0; j < g->nvar; j++) {
             const hgv_cvar *vj = &c->cvar[g->var0 + j];
+            if (!(c->ghm[g - c->group] >> (i >= j ? HGV_JET_IDX(i, j) : HGV_JET_IDX(j, i)) & 1ull)) continue;
             for (int a = 0; a < vi->nterm; a++)
                 for (int b = 0; b < vj->nterm; b++) {
                     if (vi->col[a] < vj->col[b]) continue;
@@ -400,6 +453,7 @@ static int group_cross_entries(const hgv_colloc *c, const hgv_cgroup *g, long lo
     if (g->point < 0) return 0;
     for (int i = 0; i < g->nvar; i++) {
         const hgv_cvar *v = &c->cvar[g->var0 + i];
+        if (!(c->gcm[g - c->group] >> i & 1u)) continue;
         for (int a = 0; a < v->nterm; a++, cnt++) {
             if (key) key[cnt] = lower_key(c->n, g->tcol, v->col[a]);
             if (op) {
@@ -461,6 +515,31 @@ static hgv_status build_hessian(hgv_colloc *c)
     hgv_free(key);
     hgv_free(sorted);
     return s;
+}
+
+/* Pattern, then the Jacobian and Hessian maps from it (again after a
+ * change of c->dense: the old maps are freed first). */
+static hgv_status build_pattern(hgv_colloc *c)
+{
+    void **maps[] = {(void **)&c->jrow, (void **)&c->jcol, (void **)&c->jop, (void **)&c->ljop, (void **)&c->gop,
+                     (void **)&c->hrow, (void **)&c->hcol, (void **)&c->hop, (void **)&c->cop};
+    for (size_t i = 0; i < sizeof maps / sizeof maps[0]; i++) {
+        hgv_free(*maps[i]);
+        *maps[i] = NULL;
+    }
+    c->njop = c->nljop = c->ngop = 0;
+    find_pattern(c);
+    hgv_status s = build_jacobian(c);
+    return s ? s : build_hessian(c);
+}
+
+hgv_status hgv_colloc_set_dense_pattern(hgv_colloc *c, int dense, hgv_error *err)
+{
+    if (!c) return hgv_error_set(err, HGV_ERR_INPUT, "hgv_colloc_set_dense_pattern", "c is NULL");
+    c->dense = dense != 0;
+    hgv_status s = build_pattern(c);
+    if (s) return hgv_error_set(err, s, "hgv_colloc_set_dense_pattern", "cannot allocate the sparsity maps");
+    return HGV_OK;
 }
 
 /* ---- bounds and default guess ----------------------------------------------- */
@@ -580,6 +659,9 @@ static hgv_status allocate(hgv_colloc *c)
     c->cvar = hgv_calloc((size_t)(PP * (nx + o->nu) + c->K * (nx + 1)), sizeof *c->cvar);
     c->jet = hgv_calloc((size_t)njet, sizeof *c->jet);
     c->jgroup = hgv_calloc((size_t)njet, sizeof(int));
+    c->jgm = hgv_calloc((size_t)njet, sizeof *c->jgm);
+    c->ghm = hgv_calloc((size_t)c->ngroup, sizeof *c->ghm);
+    c->gcm = hgv_calloc((size_t)c->ngroup, sizeof *c->gcm);
     c->alpha = hgv_calloc((size_t)njet, sizeof(double));
     c->beta = hgv_calloc((size_t)njet, sizeof(double));
     c->lin = hgv_malloc(sizeof *c->lin * (size_t)nlin);
@@ -595,7 +677,7 @@ static hgv_status allocate(hgv_colloc *c)
     c->lam0 = hgv_calloc((size_t)(c->m + 1), sizeof(double));
     int ok = c->mesh && c->tau && c->is_node && c->interval && c->xcol && c->ucol && c->owner && c->group &&
              c->cvar && c->jet && c->jgroup && c->alpha && c->beta && c->lin && c->use && c->z_lo && c->z_hi &&
-             c->z0 && c->zcache && c->zl0 && c->zu0 && c->g_lo && c->g_hi && c->lam0;
+             c->z0 && c->zcache && c->zl0 && c->zu0 && c->g_lo && c->g_hi && c->lam0 && c->jgm && c->ghm && c->gcm;
     return ok ? HGV_OK : HGV_ERR_NOMEM;
 }
 
@@ -673,15 +755,14 @@ hgv_status hgv_colloc_create_phases(int K, const hgv_ocp *ocp, hgv_method method
         set_groups(c);
         set_terms(c);
         set_bounds(c);
-        s = build_jacobian(c);
+        default_guess(c); /* the pattern's evaluation point */
+        s = build_pattern(c);
     }
-    if (!s) s = build_hessian(c);
     if (s) {
         if (s == HGV_ERR_NOMEM) hgv_error_set(err, s, f, "cannot allocate the transcription");
         hgv_colloc_free(&c);
         return s;
     }
-    default_guess(c);
     *out = c;
     return HGV_OK;
 }
@@ -723,7 +804,7 @@ void hgv_colloc_free(hgv_colloc **cp)
                       c->cvar, c->jet, c->alpha, c->beta, c->use, c->lin, c->jrow, c->jcol,
                       c->jop, c->ljop, c->gop, c->hrow, c->hcol, c->hop, c->cop, c->z_lo,
                       c->z_hi, c->g_lo, c->g_hi, c->z0, c->lam0, c->zl0, c->zu0, c->zcache,
-                      c->owner, c->jgroup, c->pocp};
+                      c->owner, c->jgroup, c->pocp, c->jgm, c->ghm, c->gcm};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) hgv_free(arrays[i]);
     hgv_free(c);
     *cp = NULL;
@@ -767,8 +848,7 @@ static int normalise(hgv_jet *j, int n)
     if (!isfinite(j->v)) return 1;
     if (n == 0) return 0;
     if (j->n == 0) {
-        memset(j->g, 0, sizeof(double) * (size_t)n);
-        memset(j->h, 0, sizeof(double) * (size_t)hsize(n));
+        *j = hgv_jet_lift(j->v, n);
     } else if (j->n != n) {
         return 1;
     }
@@ -801,7 +881,10 @@ int hgv_colloc_eval_group(hgv_colloc *c, const hgv_cgroup *g, const double *z, i
         if (!rc && o->nend) rc = o->endpoint(o->ctx, in, in[o->nx], out + (g->mayer ? 1 : 0));
     }
     for (int j = 0; j < g->njet && !rc; j++) rc = normalise(&out[j], level > 1 ? g->nvar : 0);
-    return rc;
+    if (rc || level < 2 || !c->pattern_ready) return rc;
+    for (int j = 0; j < g->njet; j++) /* a derivative outside the setup's pattern would be lost */
+        if ((out[j].gm & ~c->jgm[g->jet0 + j]) || (out[j].hm & ~c->ghm[g - c->group])) return 1;
+    return 0;
 }
 
 hgv_status hgv_colloc_eval_jets(hgv_colloc *c, const double *z, int level)

@@ -82,7 +82,7 @@ hgv_status hgv_nlp_status(int ipopt_status, const char **name, const char **mess
 
 typedef struct {
     hgv_colloc *c;
-    double eval_time;
+    double eval_time, deriv_time;
     int nf, ng, njac, nhess, iter;
     int stopped;
 } solve_ctx;
@@ -104,7 +104,9 @@ static Bool cb_grad(Index n, Number *x, Bool new_x, Number *grad, UserDataPtr ud
     double t0 = hgv_clock_s();
     (void)n, (void)new_x;
     hgv_status st = hgv_colloc_eval_gradient(s->c, x, grad);
-    s->eval_time += hgv_clock_s() - t0;
+    double dt = hgv_clock_s() - t0;
+    s->eval_time += dt;
+    s->deriv_time += dt;
     return st == HGV_OK;
 }
 
@@ -131,7 +133,9 @@ static Bool cb_jac(Index n, Number *x, Bool new_x, Index m, Index nele, Index *r
     double t0 = hgv_clock_s();
     hgv_status st = hgv_colloc_eval_jacobian(s->c, x, values);
     s->njac++;
-    s->eval_time += hgv_clock_s() - t0;
+    double dt = hgv_clock_s() - t0;
+    s->eval_time += dt;
+    s->deriv_time += dt;
     return st == HGV_OK;
 }
 
@@ -148,7 +152,9 @@ static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Num
     double t0 = hgv_clock_s();
     hgv_status st = hgv_colloc_eval_hessian(s->c, x, obj_factor, lambda, values);
     s->nhess++;
-    s->eval_time += hgv_clock_s() - t0;
+    double dt = hgv_clock_s() - t0;
+    s->eval_time += dt;
+    s->deriv_time += dt;
     return st == HGV_OK;
 }
 
@@ -477,7 +483,7 @@ static hgv_status fill_result(hgv_colloc_result *r, hgv_colloc *c, const double 
 
 static hgv_status run_ipopt(hgv_colloc *c, IpoptProblem nlp, hgv_colloc_result *res, hgv_error *err)
 {
-    solve_ctx s = {c, 0.0, 0, 0, 0, 0, 0, 0};
+    solve_ctx s = {c, 0.0, 0.0, 0, 0, 0, 0, 0, 0};
     double *g = hgv_calloc((size_t)c->m + 1, sizeof(double)), F = 0.0;
     if (!g || alloc_result(res, c)) {
         hgv_free(g);
@@ -495,6 +501,8 @@ static hgv_status run_ipopt(hgv_colloc *c, IpoptProblem nlp, hgv_colloc_result *
     int st = IpoptSolve(nlp, res->z, g, &F, res->lambda, res->z_lo_mult, res->z_hi_mult, &s);
     res->solve_time_s = hgv_clock_s() - t0;
     res->eval_time_s = s.eval_time;
+    res->deriv_time_s = s.deriv_time;
+    res->nnz_jac = c->nnz_jac, res->nnz_hess = c->nnz_hess;
     res->iterations = s.iter;
     res->n_eval_f = s.nf, res->n_eval_g = s.ng, res->n_eval_jac = s.njac, res->n_eval_hess = s.nhess;
     hgv_status filled = fill_result(res, c, g, F);

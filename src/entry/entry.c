@@ -29,8 +29,9 @@ hgv_jet hgv_entry_zone_eval(const hgv_entry *e, int z, const hgv_jet *x)
     if (!isfinite(ceil)) return g;
     /* above the ceiling: subtract 2 (1 - cos) S(t), S the C2 smootherstep (entry.h) */
     hgv_jet t = hgv_jet_scale(hgv_jet_addc(x[HGV_X_H], -ceil), 1.0 / e->zone[z].band);
-    if (t.v <= 0.0) return g;
-    if (t.v >= 1.0) return hgv_jet_addc(g, -2.0 * (1.0 - cr));
+    hgv_jet band = hgv_jet_sq(t); /* the pattern of the band's quintic, on all three sides */
+    if (t.v <= 0.0) return hgv_jet_widen(g, band);
+    if (t.v >= 1.0) return hgv_jet_widen(hgv_jet_addc(g, -2.0 * (1.0 - cr)), band);
     static const double smoother[6] = {0.0, 0.0, 0.0, 10.0, -15.0, 6.0};
     return hgv_jet_axpy(g, -2.0 * (1.0 - cr), hgv_jet_poly(t, smoother, 5));
 }
@@ -51,8 +52,9 @@ hgv_jet hgv_entry_equilibrium_eval(const hgv_entry *e, const hgv_jet *x, const h
     /* held below equilibrium_altitude, faded out by 1 - S over 5 km above it (thin air cannot hold it) */
     if (!isfinite(e->equilibrium_altitude)) return res;
     hgv_jet t = hgv_jet_scale(hgv_jet_addc(x[HGV_X_H], -e->equilibrium_altitude), 1.0 / (5.0 * HGV_ENTRY_ZONE_BAND));
-    if (t.v <= 0.0) return res;
-    if (t.v >= 1.0) return hgv_jet_scale(res, 0.0);
+    hgv_jet band = hgv_jet_mul(res, hgv_jet_sq(t)); /* the pattern of res times the fade's quintic */
+    if (t.v <= 0.0) return hgv_jet_widen(res, band);
+    if (t.v >= 1.0) return hgv_jet_widen(hgv_jet_scale(res, 0.0), band);
     static const double fade[6] = {1.0, 0.0, 0.0, -10.0, 15.0, -6.0};
     return hgv_jet_mul(res, hgv_jet_poly(t, fade, 5));
 }

@@ -15,14 +15,10 @@ hgv_jet hgv_jet_asin(hgv_jet a)
     return hgv_jet_chain(a, asin(a.v), 1.0 / s, a.v / (c * s)); /* (1-x^2)^(-1/2), x (1-x^2)^(-3/2) */
 }
 
-/* Operand b seen with a's variable count (a constant b is promoted). */
+/* Operand b seen with n variables (a constant b is lifted, zero derivatives). */
 static hgv_jet promote(hgv_jet b, int n)
 {
-    if (b.n == n) return b;
-    hgv_jet r = hgv_jet_var(b.v, 0, n > 0 ? n : 1);
-    r.n = n;
-    if (n > 0) r.g[0] = 0.0;
-    return r;
+    return b.n == n ? b : hgv_jet_lift(b.v, n);
 }
 
 hgv_jet hgv_jet_chain2(hgv_jet a, hgv_jet b, double f, double fa, double fb,
@@ -31,14 +27,17 @@ hgv_jet hgv_jet_chain2(hgv_jet a, hgv_jet b, double f, double fa, double fb,
     int n = a.n > b.n ? a.n : b.n;
     a = promote(a, n);
     b = promote(b, n);
-    hgv_jet r;
-    r.n = n;
-    r.v = f;
-    for (int i = 0, k = 0; i < n; i++) {
+    hgv_jet r = hgv_jet_lift(f, n);
+    unsigned m = a.gm | b.gm;
+    r.gm = m;
+    r.hm = hgv_jet_outer(m); /* nonlinear in both: every pair of their variables */
+    HGV_JET_FOR_BIT(i, m) {
         r.g[i] = fa * a.g[i] + fb * b.g[i];
-        for (int j = 0; j <= i; j++, k++)
+        HGV_JET_FOR_BIT(j, m & ((2u << i) - 1u)) {
+            int k = HGV_JET_IDX(i, j);
             r.h[k] = fa * a.h[k] + fb * b.h[k] + faa * a.g[i] * a.g[j] + fbb * b.g[i] * b.g[j] +
                      fab * (a.g[i] * b.g[j] + b.g[i] * a.g[j]);
+        }
     }
     return r;
 }
@@ -55,6 +54,5 @@ hgv_jet hgv_jet_atan2(hgv_jet y, hgv_jet x)
 
 hgv_jet hgv_jet_max(hgv_jet a, hgv_jet b)
 {
-    if (a.v >= b.v) return b.n > a.n ? promote(a, b.n) : a;
-    return a.n > b.n ? promote(b, a.n) : b;
+    return a.v >= b.v ? hgv_jet_widen(a, b) : hgv_jet_widen(b, a);
 }

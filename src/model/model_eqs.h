@@ -6,6 +6,10 @@
  *   J            the number type
  *   ADD SUB MUL DIV ADDC SCALE NEG RDIV SQ POWC SQRT EXP SIN COS TAN POLY
  *   CONST(c)     a constant, VAL(a) the value of a
+ *   WIDEN(a, b)  a, with the derivative pattern of b added (jet.h): where a
+ *                branch on a value drops a dependency, the branch keeps
+ *                the pattern of the others, so that one pattern holds at
+ *                every point (the value instantiation: a, b unevaluated)
  *   FN(name)     the name of the instantiated function
  * A translation unit includes this header (it has no include guard) once
  * per instantiation:
@@ -46,6 +50,7 @@
 #define POLY hgv_val_poly
 #define CONST(c) ((double)(c))
 #define VAL(a) (a)
+#define WIDEN(a, b) (a)
 #else
 #define J hgv_jet
 #define FN(x) x##_j
@@ -67,6 +72,7 @@
 #define POLY hgv_jet_poly
 #define CONST hgv_jet_const
 #define VAL(a) ((a).v)
+#define WIDEN hgv_jet_widen
 #endif
 
 #ifndef HGV_EQS_CONSTANTS
@@ -125,8 +131,8 @@ static inline void FN(ussa76_upper)(J h, J *t, J *p, J *rho)
     J dh = ADDC(h, -h0);
     *rho = SCALE(EXP(SCALE(dh, slope)), s[1]);
     double tslope = (s[5] - s[2]) / (h1 - h0);
-    if (VAL(h) > h1) /* isothermal beyond the table, at its last temperature */
-        *t = CONST(s[5]);
+    if (VAL(h) > h1) /* isothermal beyond the table, at its last temperature (pattern of the slope below) */
+        *t = WIDEN(CONST(s[5]), dh);
     else
         *t = ADDC(SCALE(dh, tslope), s[2]);
     *p = MUL(SCALE(*rho, HGV_R_STAR / HGV_M0_AIR), *t); /* ideal gas, M0 */
@@ -239,14 +245,14 @@ static inline int FN(spline_weights)(const double *x, int n, J v, J w[4])
         J d = ADDC(v, -x[0]);
         w[0] = ADDC(SCALE(d, -1.0 / h), 1.0);
         w[1] = SCALE(d, 1.0 / h);
-        w[2] = SCALE(d, -h / 3.0);
-        w[3] = SCALE(d, -h / 6.0);
+        w[2] = WIDEN(SCALE(d, -h / 3.0), SQ(d)); /* the cubic's pattern of the cells */
+        w[3] = WIDEN(SCALE(d, -h / 6.0), SQ(d));
     } else if (vv > x[n - 1]) { /* d = v - xn > 0: fn + d [(fn - fn-1)/h + h/6 f''n-1 + h/3 f''n] */
         J d = ADDC(v, -x[n - 1]);
         w[0] = SCALE(d, -1.0 / h);
         w[1] = ADDC(SCALE(d, 1.0 / h), 1.0);
-        w[2] = SCALE(d, h / 6.0);
-        w[3] = SCALE(d, h / 3.0);
+        w[2] = WIDEN(SCALE(d, h / 6.0), SQ(d));
+        w[3] = WIDEN(SCALE(d, h / 3.0), SQ(d));
     } else {
         J b = SCALE(ADDC(v, -x[k]), 1.0 / h), a = ADDC(NEG(b), 1.0);
         w[0] = a;
@@ -413,3 +419,4 @@ static inline void FN(dynamics_eval)(const hgv_model *m, const J x[HGV_NX], cons
 #undef POLY
 #undef CONST
 #undef VAL
+#undef WIDEN

@@ -6,15 +6,19 @@
  * markdown table: Ipopt iterations (coarse stages + first mesh), solve
  * wall time over every solve, time in hgvopt's callbacks (eval) and in
  * Ipopt (the rest: MUMPS and Ipopt's own linear algebra), time per
- * iteration (cold rows: every iteration is on N), and the peak resident
- * set of the solve. Times are the best of R runs (R in the table): the
+ * iteration (cold rows: every iteration is on N), the non-zeros of the
+ * constraint Jacobian and of the Lagrangian Hessian's lower triangle that
+ * Ipopt was given on N, the time of the N solve's derivative callbacks
+ * (gradient, Jacobian, Hessian: the jets with derivatives and their
+ * scatter), and the peak resident set of the solve. Times are the best of R runs (R in the table): the
  * machine is shared, and the best run is the one least disturbed.
  *
  * Each solve runs in a forked child, so that its peak RSS (getrusage
  * ru_maxrss) is its own and not the largest so far. The recheck is off:
  * this measures the NLP solve.
  *
- * Run: OMP_NUM_THREADS=1 ./bench_solve [NMAX]     (NMAX default 1600) */
+ * Run: OMP_NUM_THREADS=1 ./bench_solve [NMAX [PROBLEM]]   (NMAX default 1600;
+ * PROBLEM: one of the two names, alone) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -26,8 +30,8 @@
 #include "hgvopt/hgvopt.h"
 
 typedef struct {
-    int status, iterations, coarse_iterations, nvars, ncons;
-    double solve_s, eval_s, setup_s, objective, tf, rss_mb;
+    int status, iterations, coarse_iterations, nvars, ncons, nnz_jac, nnz_hess;
+    double solve_s, eval_s, deriv_s, setup_s, objective, tf, rss_mb;
 } bench_row;
 
 static void run_child(const char *file, int n, int coarse, int fd)
@@ -50,6 +54,9 @@ static void run_child(const char *file, int n, int coarse, int fd)
         b.coarse_iterations = s.mesh.iterations_total - s.r.iterations;
         b.nvars = s.r.nvars;
         b.ncons = s.r.ncons;
+        b.nnz_jac = s.r.nnz_jac;
+        b.nnz_hess = s.r.nnz_hess;
+        b.deriv_s = s.r.deriv_time_s;
         b.solve_s = s.mesh.solve_time_s;
         b.eval_s = s.mesh.eval_time_s;
         b.setup_s = s.setup_time_s;
@@ -114,7 +121,7 @@ static void row(const char *name, const char *file, int n, int coarse)
            ipopt, 100.0 * b.eval_s / b.solve_s);
     if (coarse) printf("— | — | ");
     else printf("%.2f | %.1f | ", per_it, 1e3 * per_it / n);
-    printf("%.1f | %.10g | %.3f |\n", b.rss_mb, b.objective, b.tf);
+    printf("%d | %d | %.4f | %.1f | %.10g | %.3f |\n", b.nnz_jac, b.nnz_hess, b.deriv_s, b.rss_mb, b.objective, b.tf);
     fflush(stdout);
 }
 
@@ -125,10 +132,11 @@ int main(int argc, char **argv)
     static const int ns[] = {25, 50, 100, 200, 400, 800, 1600};
     static const char *names[] = {"shuttle-max-crossrange", "hgv-a1-max-range"};
     printf("| problem | N | start | variables | constraints | iterations | status | runs | solve [s] | eval [s] | "
-           "Ipopt [s] | eval share | per iteration [ms] | per iteration / N [us] | peak RSS [MB] | objective | "
-           "tf [s] |\n");
-    printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+           "Ipopt [s] | eval share | per iteration [ms] | per iteration / N [us] | nnz jac | nnz hess | deriv N [s] | "
+           "peak RSS [MB] | objective | tf [s] |\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (int k = 0; k < 2; k++) {
+        if (argc > 2 && strcmp(argv[2], names[k])) continue;
         char file[512];
         snprintf(file, sizeof file, HGV_SOURCE_DIR "/problems/%s.ini", names[k]);
         for (size_t i = 0; i < sizeof ns / sizeof ns[0] && ns[i] <= nmax; i++)
