@@ -21,6 +21,7 @@
 #include "hgvopt/hgvopt.h"
 #include "ocp_examples.h"
 #include "entry/entry_phases.h"
+#include "model/ussa76.h"
 
 #define FD_STEP 1e-4
 #define FD_TOL 1e-6
@@ -387,6 +388,52 @@ static void check_second(hgv_colloc *c, double *z, int n, int m, double of, cons
     free(H), free(A), free(lp), free(lm), free(mask);
 }
 
+/* 1 at every (row, col) of the Jacobian pattern, row-major m x n. */
+static void jacobian_mask(hgv_colloc *c, int n, int m, char *mask)
+{
+    hgv_colloc_sizes sz;
+    hgv_colloc_get_sizes(c, &sz);
+    int *r = malloc(sizeof(int) * (size_t)sz.nnz_jac), *k = malloc(sizeof(int) * (size_t)sz.nnz_jac);
+    hgv_colloc_jacobian_structure(c, r, k);
+    memset(mask, 0, (size_t)(n * m));
+    for (int q = 0; q < sz.nnz_jac; q++) mask[r[q] * n + k[q]] = 1;
+    free(r), free(k);
+}
+
+/* The structural pattern against the dense blocks of the same jets at z:
+ * an entry that the structural pattern leaves out must be exactly zero in
+ * the dense matrices (the jets' unused entries are zeros, not small
+ * numbers: a pattern that missed a dependency shows here as a non-zero),
+ * and an entry in both must have the same value (exactly: the same jets,
+ * the same sums with zeros added). */
+static void check_pattern(hgv_colloc *c, const double *z, int n, int m, double of, const double *lam)
+{
+    double *A = malloc(sizeof(double) * (size_t)(n * m)), *Ad = malloc(sizeof(double) * (size_t)(n * m));
+    double *H = malloc(sizeof(double) * (size_t)(n * n)), *Hd = malloc(sizeof(double) * (size_t)(n * n));
+    char *ja = malloc((size_t)(n * m)), *hm = malloc((size_t)(n * n)), *hmd = malloc((size_t)(n * n));
+    hgv_error err;
+    jacobian_mask(c, n, m, ja);
+    dense_jacobian(c, z, n, m, A);
+    dense_hessian(c, z, of, lam, n, H, hm);
+    hgv_colloc_sizes sp, sd;
+    hgv_colloc_get_sizes(c, &sp);
+    assert_int_equal(hgv_colloc_set_dense_pattern(c, 1, &err), HGV_OK);
+    hgv_colloc_get_sizes(c, &sd);
+    assert_true(sp.nnz_jac <= sd.nnz_jac && sp.nnz_hess <= sd.nnz_hess);
+    dense_jacobian(c, z, n, m, Ad);
+    dense_hessian(c, z, of, lam, n, Hd, hmd);
+    assert_int_equal(hgv_colloc_set_dense_pattern(c, 0, &err), HGV_OK);
+    for (int q = 0; q < n * m; q++)
+        if (ja[q] ? Ad[q] != A[q] : Ad[q] != 0.0)
+            fail_msg("jacobian (%d, %d)%s: dense %.17g, structural %.17g", q / n, q % n,
+                     ja[q] ? "" : " (outside the pattern)", Ad[q], A[q]);
+    for (int q = 0; q < n * n; q++)
+        if (hm[q] ? Hd[q] != H[q] : Hd[q] != 0.0)
+            fail_msg("hessian (%d, %d)%s: dense %.17g, structural %.17g", q / n, q % n,
+                     hm[q] ? "" : " (outside the pattern)", Hd[q], H[q]);
+    free(A), free(Ad), free(H), free(Hd), free(ja), free(hm), free(hmd);
+}
+
 static void check_transcription(hgv_method method)
 {
     hgv_ocp o;
@@ -405,6 +452,7 @@ static void check_transcription(hgv_method method)
         for (int r = 0; r < m; r++) lam[r] = urand(-2.0, 2.0);
         check_first(c, z, n, m);
         check_second(c, z, n, m, urand(0.5, 2.0), lam);
+        check_pattern(c, z, n, m, urand(0.5, 2.0), lam);
     }
     free(z), free(lam);
     hgv_colloc_free(&c);
@@ -459,6 +507,7 @@ static void check_phase_transcription(hgv_method method)
         for (int r = 0; r < m; r++) lam[r] = urand(-2.0, 2.0);
         check_first(c, z, n, m);
         check_second(c, z, n, m, urand(0.5, 2.0), lam);
+        check_pattern(c, z, n, m, urand(0.5, 2.0), lam);
     }
     free(z), free(lam);
     hgv_colloc_free(&c);
@@ -525,6 +574,13 @@ static void check_entry_transcription_w(const char *file, double rate_weight)
         check_first(c, z, n, m);
         check_second(c, z, n, m, urand(0.5, 2.0), lam);
     }
+    /* the pattern at points spread 0.2 (scaled) about the guess: other
+     * table cells, bands and layers than the guess's */
+    for (int t = 0; t < 4; t++) {
+        for (int i = 0; i < n; i++) z[i] = z0[i] * (1.0 + urand(-0.2, 0.2)) + urand(-0.05, 0.05);
+        for (int r = 0; r < m; r++) lam[r] = urand(-2.0, 2.0);
+        check_pattern(c, z, n, m, urand(0.5, 2.0), lam);
+    }
     fd_step = FD_STEP;
     free(z0), free(z), free(lam);
     hgv_colloc_free(&c);
@@ -563,6 +619,95 @@ static void test_transcription_entry(void **state)
     entry_fd_step = 1e-5;
     check_entry_transcription_w("shuttle-max-crossrange-rate.ini", 0.0); /* equilibrium with control states */
     problem_edit = NULL;
+}
+
+/* ---- one pattern on every branch ---------------------------------------------- */
+
+/* The transcription takes each function's derivative pattern from one
+ * evaluation (collocation.c, "pattern"), so every branch the model takes on
+ * a value must give the same masks (jet.h). Each function is evaluated on
+ * every side of each of its branches and the masks compared exactly. */
+static void same_pattern(const J *ref, const J *a, const char *what, double at)
+{
+    if (a->gm != ref->gm || a->hm != ref->hm)
+        fail_msg("%s at %g: pattern gm %#x hm %#llx, at the first point gm %#x hm %#llx", what, at, a->gm, a->hm,
+                 ref->gm, ref->hm);
+}
+
+/* Jets x[HGV_NX] (variables 0 .. HGV_NX - 1) and c[HGV_NU] (the next ones)
+ * of n = HGV_NX + HGV_NU at altitude h, elsewhere a glide state. */
+static void glide_state(double h, J *x, J *c)
+{
+    static const double x0[HGV_NX] = {0.0, 0.3, 0.1, 5000.0, -0.02, 0.4}, c0[HGV_NU] = {0.2, 0.5};
+    int n = HGV_NX + HGV_NU;
+    for (int i = 0; i < HGV_NX; i++) x[i] = hgv_jet_var(i == HGV_X_H ? h : x0[i], i, n);
+    for (int i = 0; i < HGV_NU; i++) c[i] = hgv_jet_var(c0[i], HGV_NX + i, n);
+}
+
+static void test_pattern_branches(void **state)
+{
+    (void)state;
+    hgv_problem *p = malloc(sizeof *p);
+    hgv_entry *e = malloc(sizeof *e);
+    hgv_error err;
+    hgv_ocp o;
+    assert_int_equal(hgv_problem_read(HGV_SOURCE_DIR "/problems/cavh-max-range.ini", p, &err), HGV_OK);
+    assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, &o, &err), HGV_OK);
+    const hgv_model *m = &e->model;
+    assert_int_equal(m->atmosphere.kind, HGV_ATMOSPHERE_USSA76);
+    int nu;
+    const double *rows = hgv_ussa76_upper_rows(&nu);
+    /* the layers, their rounded corners (11 km), the 86 km switch, the upper
+     * table and beyond its last row (isothermal) */
+    const double hs[] = {5e3, 11e3, 47e3, 85e3, 86e3, 87e3, 150e3, rows[3 * (nu - 1)] - 1e3, rows[3 * (nu - 1)] + 50e3};
+    J a0 = hgv_atmosphere_sound_speed(&m->atmosphere, hgv_jet_var(hs[0], 0, 1));
+    J r0 = hgv_atmosphere_density(&m->atmosphere, hgv_jet_var(hs[0], 0, 1));
+    for (size_t i = 1; i < sizeof hs / sizeof hs[0]; i++) {
+        J a = hgv_atmosphere_sound_speed(&m->atmosphere, hgv_jet_var(hs[i], 0, 1));
+        J r = hgv_atmosphere_density(&m->atmosphere, hgv_jet_var(hs[i], 0, 1));
+        same_pattern(&a0, &a, "sound speed", hs[i]);
+        same_pattern(&r0, &r, "density", hs[i]);
+    }
+    /* the aerodynamic table: inside its cells and beyond each end of both axes */
+    const hgv_aero_table *t = &m->vehicle.aero.table;
+    assert_int_equal(m->vehicle.aero.kind, HGV_AERO_TABLE);
+    double ms[3] = {t->mach[0] - 1.0, 0.5 * (t->mach[1] + t->mach[2]), t->mach[t->nm - 1] + 2.0};
+    double as[3] = {t->alpha[0] - 0.05, 0.5 * (t->alpha[1] + t->alpha[2]), t->alpha[t->na - 1] + 0.05};
+    J cl0, cd0;
+    hgv_aero_coefficients(&m->vehicle.aero, hgv_jet_var(as[1], 0, 2), hgv_jet_var(ms[1], 1, 2), &cl0, &cd0);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            J cl, cd;
+            hgv_aero_coefficients(&m->vehicle.aero, hgv_jet_var(as[j], 0, 2), hgv_jet_var(ms[i], 1, 2), &cl, &cd);
+            same_pattern(&cl0, &cl, "C_L (Mach)", ms[i]);
+            same_pattern(&cd0, &cd, "C_D (alpha)", as[j]);
+        }
+    /* keep-out zones with ceilings, and the equilibrium glide: below the
+     * band, in it, above it */
+    assert_int_equal(hgv_problem_read(HGV_SOURCE_DIR "/problems/hgv-a1-keep-out.ini", p, &err), HGV_OK);
+    zones_and_equilibrium(p);
+    assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, &o, &err), HGV_OK);
+    assert_true(e->nzones == 2 && isfinite(e->equilibrium_altitude));
+    J x[HGV_NX], c[HGV_NU];
+    for (int z = 0; z < e->nzones; z++) {
+        double h0 = e->zone[z].ceiling, b = e->zone[z].band, at[3] = {h0 - 5e3, h0 + 0.5 * b, h0 + b + 5e3};
+        glide_state(at[0], x, c);
+        J ref = hgv_entry_zone_eval(e, z, x);
+        for (int i = 1; i < 3; i++) {
+            glide_state(at[i], x, c);
+            J g = hgv_entry_zone_eval(e, z, x);
+            same_pattern(&ref, &g, "zone", at[i]);
+        }
+    }
+    double h0 = e->equilibrium_altitude, b = 5.0 * HGV_ENTRY_ZONE_BAND, at[3] = {h0 - 5e3, h0 + 0.5 * b, h0 + b + 5e3};
+    glide_state(at[0], x, c);
+    J ref = hgv_entry_equilibrium_eval(e, x, c);
+    for (int i = 1; i < 3; i++) {
+        glide_state(at[i], x, c);
+        J g = hgv_entry_equilibrium_eval(e, x, c);
+        same_pattern(&ref, &g, "equilibrium glide", at[i]);
+    }
+    free(e), free(p);
 }
 
 /* The waypoint legs (entry_phases.c) of problems/cavh-waypoints.ini as the
@@ -729,6 +874,7 @@ int main(void)
         cmocka_unit_test(test_transcription_hs_mean),
         cmocka_unit_test(test_transcription_entry),
         cmocka_unit_test(test_transcription_waypoints),
+        cmocka_unit_test(test_pattern_branches),
         cmocka_unit_test(test_ipopt_derivative_checker),
         cmocka_unit_test(test_ipopt_checker_catches_error),
     };
