@@ -644,15 +644,38 @@ static void glide_state(double h, J *x, J *c)
     for (int i = 0; i < HGV_NU; i++) c[i] = hgv_jet_var(c0[i], HGV_NX + i, n);
 }
 
+/* The pattern of zone z (z >= 0) or of the equilibrium glide (z < 0) below
+ * its band [h0, h0 + b], in it and above it. */
+static void check_band(const hgv_entry *e, int z, double h0, double b)
+{
+    J x[HGV_NX], c[HGV_NU], ref = hgv_jet_const(0.0);
+    const double at[3] = {h0 - 5e3, h0 + 0.5 * b, h0 + b + 5e3};
+    for (int i = 0; i < 3; i++) {
+        glide_state(at[i], x, c);
+        J g = z >= 0 ? hgv_entry_zone_eval(e, z, x) : hgv_entry_equilibrium_eval(e, x, c);
+        if (i == 0) ref = g;
+        else same_pattern(&ref, &g, z >= 0 ? "zone" : "equilibrium glide", at[i]);
+    }
+}
+
+/* Reads problems/<file>, edits it (edit may be NULL) and sets up its OCP. */
+static void read_setup(const char *file, void (*edit)(hgv_problem *), hgv_problem *p, hgv_entry *e, hgv_ocp *o)
+{
+    char path[512];
+    hgv_error err;
+    snprintf(path, sizeof path, HGV_SOURCE_DIR "/problems/%s", file);
+    if (hgv_problem_read(path, p, &err)) fail_msg("%s: %s", path, err.message);
+    if (edit) edit(p);
+    if (hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, o, &err)) fail_msg("%s: %s", path, err.message);
+}
+
 static void test_pattern_branches(void **state)
 {
     (void)state;
     hgv_problem *p = malloc(sizeof *p);
     hgv_entry *e = malloc(sizeof *e);
-    hgv_error err;
     hgv_ocp o;
-    assert_int_equal(hgv_problem_read(HGV_SOURCE_DIR "/problems/cavh-max-range.ini", p, &err), HGV_OK);
-    assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, &o, &err), HGV_OK);
+    read_setup("cavh-max-range.ini", NULL, p, e, &o);
     const hgv_model *m = &e->model;
     assert_int_equal(m->atmosphere.kind, HGV_ATMOSPHERE_USSA76);
     int nu;
@@ -684,29 +707,10 @@ static void test_pattern_branches(void **state)
         }
     /* keep-out zones with ceilings, and the equilibrium glide: below the
      * band, in it, above it */
-    assert_int_equal(hgv_problem_read(HGV_SOURCE_DIR "/problems/hgv-a1-keep-out.ini", p, &err), HGV_OK);
-    zones_and_equilibrium(p);
-    assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, &o, &err), HGV_OK);
+    read_setup("hgv-a1-keep-out.ini", zones_and_equilibrium, p, e, &o);
     assert_true(e->nzones == 2 && isfinite(e->equilibrium_altitude));
-    J x[HGV_NX], c[HGV_NU];
-    for (int z = 0; z < e->nzones; z++) {
-        double h0 = e->zone[z].ceiling, b = e->zone[z].band, at[3] = {h0 - 5e3, h0 + 0.5 * b, h0 + b + 5e3};
-        glide_state(at[0], x, c);
-        J ref = hgv_entry_zone_eval(e, z, x);
-        for (int i = 1; i < 3; i++) {
-            glide_state(at[i], x, c);
-            J g = hgv_entry_zone_eval(e, z, x);
-            same_pattern(&ref, &g, "zone", at[i]);
-        }
-    }
-    double h0 = e->equilibrium_altitude, b = 5.0 * HGV_ENTRY_ZONE_BAND, at[3] = {h0 - 5e3, h0 + 0.5 * b, h0 + b + 5e3};
-    glide_state(at[0], x, c);
-    J ref = hgv_entry_equilibrium_eval(e, x, c);
-    for (int i = 1; i < 3; i++) {
-        glide_state(at[i], x, c);
-        J g = hgv_entry_equilibrium_eval(e, x, c);
-        same_pattern(&ref, &g, "equilibrium glide", at[i]);
-    }
+    for (int z = 0; z < e->nzones; z++) check_band(e, z, e->zone[z].ceiling, e->zone[z].band);
+    check_band(e, -1, e->equilibrium_altitude, 5.0 * HGV_ENTRY_ZONE_BAND);
     free(e), free(p);
 }
 
@@ -722,9 +726,8 @@ static void test_transcription_waypoints(void **state)
     hgv_entry *e = malloc(sizeof *e);
     hgv_error err;
     hgv_ocp o;
-    assert_int_equal(hgv_problem_read(HGV_SOURCE_DIR "/problems/cavh-waypoints.ini", p, &err), HGV_OK);
+    read_setup("cavh-waypoints.ini", NULL, p, e, &o);
     assert_int_equal(p->nwaypoints, 2);
-    assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, &o, &err), HGV_OK);
     hgv_colloc *c = NULL;
     if (hgv_entry_create_legs(p, 9, HGV_METHOD_HERMITE_SIMPSON, e, &o, &c, &err)) fail_msg("%s", err.message);
     assert_int_equal(hgv_colloc_get_nphases(c), 3);
