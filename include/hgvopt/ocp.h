@@ -61,14 +61,20 @@ typedef struct {
  * variables (states first, then controls) — or constants (n = 0) when only
  * values are needed. Fill f[nx] = dx/dt; path[npath] when path != NULL;
  * *lagrange = L(x, u) when lagrange != NULL. All values in physical units.
- * Return 0, or non-zero when the model cannot be evaluated there. */
+ * Return 0, or non-zero when the model cannot be evaluated there.
+ * The transcription takes each output's derivative pattern (jet.h) from one
+ * evaluation at setup (hgv_colloc_create) and gives Ipopt only those
+ * entries: every callback must give the same pattern at every point, so
+ * one that branches on a value gives each branch the union of the
+ * branches' patterns (hgv_jet_widen); an evaluation whose pattern leaves
+ * the setup's fails (HGV_ERR_EVAL) rather than drop a derivative. */
 typedef int (*hgv_ocp_dynamics_fn)(void *ctx, const hgv_jet *x, const hgv_jet *u, hgv_jet *f,
                                    hgv_jet *path, hgv_jet *lagrange);
 
 /* End-point function: xf[nx] and tf are jets in n = nx + 1 variables (final
  * state first, then tf) or constants. The Mayer term fills out[0] = phi;
  * the end-point constraint function fills out[nend] = e. Return 0 or
- * non-zero on failure. */
+ * non-zero on failure. The pattern rule of hgv_ocp_dynamics_fn holds. */
 typedef int (*hgv_ocp_endpoint_fn)(void *ctx, const hgv_jet *xf, hgv_jet tf, hgv_jet *out);
 
 typedef struct {
