@@ -23,6 +23,12 @@ Tolerances, |got - want| <= rtol max(|got|, |want|) + atol:
       solve (Ipopt's 1e-8 on quantities scaled by 1e3 .. 1e7).
   strings, integers and booleans (status, stop_reason, steps, intervals,
       recheck.passed) exactly.
+  per problem (TOL_PROBLEM): the final heading of hgv-a1-keep-out.ini, a
+      maximum downrange whose last stretch banks at low dynamic pressure, so
+      the heading barely moves the objective: with the objective equal to
+      1e-9 it came out -0.5508, -0.5571 and -0.5576 deg under three
+      orderings of the same KKT systems (dense and structural patterns,
+      fence constraints): rtol 1e-2, atol 1e-2 deg.
 """
 import json
 import sys
@@ -60,7 +66,14 @@ def flatten(d, prefix=""):
     return out
 
 
-def tolerance(kind, key):
+TOL_PROBLEM = {
+    ("problems/hgv-a1-keep-out.ini", "final.heading_deg"): (1e-2, 1e-2),
+}
+
+
+def tolerance(kind, key, problem=None):
+    if (problem, key) in TOL_PROBLEM:
+        return TOL_PROBLEM[(problem, key)]
     return TOL.get(kind + "." + key, TOL[kind])
 
 
@@ -74,7 +87,7 @@ def compare(answer, doc):
         w, g = want.get(key, "<missing>"), got.get(key, "<missing>")
         number = all(isinstance(v, float) or (isinstance(v, int) and not isinstance(v, bool)) for v in (w, g))
         if number and not (isinstance(w, int) and isinstance(g, int)):
-            rtol, atol = tolerance(kind, key)
+            rtol, atol = tolerance(kind, key, answer["problem"])
             if abs(g - w) > rtol * max(abs(g), abs(w)) + atol:
                 bad.append(f"{key}: {g!r}, answer {w!r} (rtol {rtol:g}, atol {atol:g}, "
                            f"off by {abs(g - w) / max(abs(w), 1e-300):.2e} relative)")
