@@ -412,6 +412,7 @@ static void check_pattern(hgv_colloc *c, const double *z, int n, int m, double o
     double *H = malloc(sizeof(double) * (size_t)(n * n)), *Hd = malloc(sizeof(double) * (size_t)(n * n));
     char *ja = malloc((size_t)(n * m)), *hm = malloc((size_t)(n * n)), *hmd = malloc((size_t)(n * n));
     hgv_error err;
+    assert_int_equal(hgv_colloc_set_dense_pattern(c, 0, &err), HGV_OK); /* dense blocks are the default */
     jacobian_mask(c, n, m, ja);
     dense_jacobian(c, z, n, m, A);
     dense_hessian(c, z, of, lam, n, H, hm);
@@ -419,7 +420,7 @@ static void check_pattern(hgv_colloc *c, const double *z, int n, int m, double o
     hgv_colloc_get_sizes(c, &sp);
     assert_int_equal(hgv_colloc_set_dense_pattern(c, 1, &err), HGV_OK);
     hgv_colloc_get_sizes(c, &sd);
-    assert_true(sp.nnz_jac <= sd.nnz_jac && sp.nnz_hess <= sd.nnz_hess);
+    assert_true(sp.nnz_jac < sd.nnz_jac && sp.nnz_hess <= sd.nnz_hess);
     dense_jacobian(c, z, n, m, Ad);
     dense_hessian(c, z, of, lam, n, Hd, hmd);
     assert_int_equal(hgv_colloc_set_dense_pattern(c, 0, &err), HGV_OK);

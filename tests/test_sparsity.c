@@ -40,7 +40,7 @@ static solve_out solve_shuttle(int dense)
     assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, &o, &err), HGV_OK);
     assert_int_equal(hgv_colloc_create(&o, HGV_METHOD_HERMITE_SIMPSON, 100, NULL, &c, &err), HGV_OK);
     assert_int_equal(hgv_entry_guess_straight_line(p, e, c, &err), HGV_OK);
-    if (dense) assert_int_equal(hgv_colloc_set_dense_pattern(c, 1, &err), HGV_OK);
+    assert_int_equal(hgv_colloc_set_dense_pattern(c, dense, &err), HGV_OK);
     if (hgv_colloc_solve(c, p->solver_options, p->nsolver_options, &r, &err)) fail_msg("%s", err.message);
     solve_out s = {r.iterations, r.nnz_jac, r.nnz_hess, r.objective};
     hgv_colloc_result_free(&r);

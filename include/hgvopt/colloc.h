@@ -80,12 +80,19 @@ int hgv_colloc_get_phase_intervals(const hgv_colloc *c, int k);
 
 void hgv_colloc_get_sizes(const hgv_colloc *c, hgv_colloc_sizes *s);
 
-/* The Jacobian and Hessian patterns hold only the structural non-zeros:
- * each model function's dependencies, found once at create from the jets'
- * patterns (jet.h). dense = 1 gives every function of a collocation point
- * or of the end point every variable of it instead (dense blocks: larger,
- * the same values); dense = 0 goes back. Rebuilds the maps (allocates);
+/* The Jacobian and Hessian patterns Ipopt gets. dense = 0: only the
+ * structural non-zeros, each model function's dependencies found once at
+ * create from the jets' patterns (jet.h). dense = 1: every function of a
+ * collocation point or of the end point gets every variable of it (dense
+ * blocks: larger, the same values, the same iterates). Dense blocks are
+ * the default (HGV_COLLOC_DENSE_DEFAULT): on Debian's MUMPS 5.5 the
+ * structural pattern (Shuttle N = 400: 36 % fewer Jacobian non-zeros)
+ * costs 59 % more factorisation instructions, its ordering finding fewer
+ * supervariables (results/bench/solve.md). Rebuilds the maps (allocates);
  * HGV_ERR_NOMEM leaves c unusable but freeable. */
+#ifndef HGV_COLLOC_DENSE_DEFAULT /* -DHGV_COLLOC_DENSE_DEFAULT=0 builds the structural default */
+#define HGV_COLLOC_DENSE_DEFAULT 1
+#endif
 hgv_status hgv_colloc_set_dense_pattern(hgv_colloc *c, int dense, hgv_error *err);
 /* tau[npoints] of the collocation points, in [0, 1] (several phases: t / T
  * at the current guess's phase durations). */

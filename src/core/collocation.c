@@ -756,6 +756,7 @@ hgv_status hgv_colloc_create_phases(int K, const hgv_ocp *ocp, hgv_method method
         set_terms(c);
         set_bounds(c);
         default_guess(c); /* the pattern's evaluation point */
+        c->dense = HGV_COLLOC_DENSE_DEFAULT;
         s = build_pattern(c);
     }
     if (s) {
