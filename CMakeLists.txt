@@ -31,7 +31,12 @@ find_library(UMFPACK_LIBRARY umfpack REQUIRED)
 find_library(CXSPARSE_LIBRARY cxsparse REQUIRED)
 find_library(AMD_LIBRARY amd REQUIRED)
 
-# ---- the library: every src/LAYER/*.c but the command's src/cli ----
+# Only what a program uses is loaded: a library that no object references
+# is not recorded as needed (the start-up cost of each is paid by every run).
+add_link_options(LINKER:--as-needed)
+
+# ---- the library: every src/LAYER/*.c but the command's src/cli and the
+# drawing code (the plot module, below) ----
 # One set of position-independent objects makes both libhgvopt.so.0 (target
 # hgvopt) and libhgvopt.a (target hgvopt_static). -fno-semantic-interposition
 # keeps calls inside the library inlinable, as in a non-PIC build.
@@ -41,6 +46,8 @@ foreach(layer ${HGV_LAYERS})
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${layer}/*.c)
   list(APPEND HGV_LIB_SOURCES ${layer_sources})
 endforeach()
+set(HGV_PLOT_SOURCES ${CMAKE_SOURCE_DIR}/src/io/plot.c ${CMAKE_SOURCE_DIR}/src/study/plot_study.c)
+list(REMOVE_ITEM HGV_LIB_SOURCES ${HGV_PLOT_SOURCES} ${CMAKE_SOURCE_DIR}/src/io/plot_module.c)
 add_library(hgvopt_objects OBJECT ${HGV_LIB_SOURCES})
 set_target_properties(hgvopt_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
@@ -49,9 +56,15 @@ endif()
 target_include_directories(hgvopt_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${SUITESPARSE_INCLUDE_DIR})
-target_link_libraries(hgvopt_objects PRIVATE PkgConfig::IPOPT PkgConfig::INIH PkgConfig::JANSSON PkgConfig::PLPLOT)
-set(HGV_LIB_DEPS PkgConfig::IPOPT PkgConfig::INIH PkgConfig::JANSSON PkgConfig::PLPLOT
-    ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${CXSPARSE_LIBRARY} ${AMD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY} m)
+target_link_libraries(hgvopt_objects PRIVATE PkgConfig::IPOPT PkgConfig::INIH PkgConfig::JANSSON)
+# Where plot_load.c looks for the plot module when installed: from BINDIR
+# (a program linked with the static library) and the absolute LIBDIR/hgvopt.
+file(RELATIVE_PATH HGV_PLOT_FROM_BINDIR /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR}/hgvopt)
+set_property(SOURCE ${CMAKE_SOURCE_DIR}/src/io/plot_load.c APPEND PROPERTY COMPILE_DEFINITIONS
+  HGV_PLOT_FROM_BINDIR="${HGV_PLOT_FROM_BINDIR}" HGV_PLOT_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/hgvopt")
+set(HGV_LIB_DEPS PkgConfig::IPOPT PkgConfig::INIH PkgConfig::JANSSON
+    ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${CXSPARSE_LIBRARY} ${AMD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY}
+    ${CMAKE_DL_LIBS} m)
 # No public header includes a dependency's header: they are link-time only.
 foreach(lib hgvopt hgvopt_static)
   if(lib STREQUAL "hgvopt")
@@ -68,12 +81,30 @@ endforeach()
 add_library(hgvopt::hgvopt ALIAS hgvopt)
 add_library(hgvopt::hgvopt_static ALIAS hgvopt_static)
 
+# ---- the plot module: plot.c and plot_study.c with PLplot, as
+# hgvopt-plot.so, loaded by the library on the first figure (plot_module.h,
+# plot_load.c). Every symbol but its table is hidden; the rest of hgvopt it
+# takes from libhgvopt.so.0 (beside it in the build tree, one directory up
+# when installed in LIBDIR/hgvopt). ----
+add_library(hgvopt_plot_objects OBJECT ${HGV_PLOT_SOURCES})
+set_target_properties(hgvopt_plot_objects PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
+target_include_directories(hgvopt_plot_objects PRIVATE ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(hgvopt_plot_objects PRIVATE PkgConfig::PLPLOT PkgConfig::JANSSON)
+add_library(hgvopt_plot MODULE $<TARGET_OBJECTS:hgvopt_plot_objects> ${CMAKE_SOURCE_DIR}/src/io/plot_module.c)
+set_target_properties(hgvopt_plot PROPERTIES OUTPUT_NAME hgvopt-plot PREFIX "" C_VISIBILITY_PRESET hidden
+  BUILD_RPATH "$ORIGIN" INSTALL_RPATH "$ORIGIN/..")
+target_include_directories(hgvopt_plot PRIVATE ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(hgvopt_plot PRIVATE hgvopt PkgConfig::PLPLOT PkgConfig::JANSSON m)
+target_link_options(hgvopt_plot PRIVATE LINKER:--no-undefined)
+install(TARGETS hgvopt_plot LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/hgvopt)
+
 # ---- the command: src/cli/*.c ----
 file(GLOB HGV_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)
 add_executable(hgvopt_cli ${HGV_CLI_SOURCES})
 set_target_properties(hgvopt_cli PROPERTIES OUTPUT_NAME hgvopt)
 target_include_directories(hgvopt_cli PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/src/cli)
 target_link_libraries(hgvopt_cli PRIVATE hgvopt_static)
+add_dependencies(hgvopt_cli hgvopt_plot)  # the commands that draw load it
 
 install(TARGETS hgvopt_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/hgvopt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
@@ -134,6 +165,9 @@ foreach(src ${HGV_TESTS})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE HGV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE hgvopt_static PkgConfig::CMOCKA)
+  if(name STREQUAL "test_plot")  # the drawing code itself, not through the module
+    target_link_libraries(${name} PRIVATE hgvopt_plot_objects PkgConfig::PLPLOT)
+  endif()
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
@@ -198,8 +232,7 @@ if(HGV_FUZZ)
   target_link_libraries(hgvopt_fuzz  # as hgvopt's
     PUBLIC PkgConfig::IPOPT PkgConfig::INIH PkgConfig::JANSSON
            ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${CXSPARSE_LIBRARY} ${AMD_LIBRARY}
-           ${SUITESPARSE_CONFIG_LIBRARY} m)
-  target_link_libraries(hgvopt_fuzz PRIVATE PkgConfig::PLPLOT)  # plot.c needs <plplot.h>
+           ${SUITESPARSE_CONFIG_LIBRARY} ${CMAKE_DL_LIBS} m)
   add_executable(fuzz_problem ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_problem.c)
   target_compile_options(fuzz_problem PRIVATE -fsanitize=fuzzer ${HGV_FUZZ_FLAGS})
   target_link_options(fuzz_problem PRIVATE -fsanitize=fuzzer ${HGV_FUZZ_FLAGS})

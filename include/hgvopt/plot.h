@@ -12,7 +12,15 @@
  * intercepted (see plot.c), so the library still never exits.
  *
  * PLplot keeps global state: these functions are not thread-safe. They use
- * a stream of their own and restore the caller's current PLplot stream. */
+ * a stream of their own and restore the caller's current PLplot stream.
+ *
+ * The drawing code is a module of its own, hgvopt-plot.so (in LIBDIR/hgvopt/
+ * when installed), loaded on the first call of any function here or of
+ * hgv_study_plot, so that a program that draws nothing never loads PLplot.
+ * $HGVOPT_PLOT_MODULE, when set, is the module's path. Without the module
+ * the hgv_status functions return HGV_ERR_IO (hgv_plot_available says
+ * why), hgv_plot_figures() an empty set, hgv_plot_format_ext "",
+ * hgv_plot_limit_altitude 0; hgv_plot_options_default zeroes *o. */
 #ifndef HGVOPT_PLOT_H
 #define HGVOPT_PLOT_H
 
@@ -26,6 +34,11 @@ extern "C" {
 #endif
 
 typedef enum { HGV_PLOT_PNG, HGV_PLOT_PDF, HGV_PLOT_SVG } hgv_plot_format;
+
+/* HGV_OK when the plot module loads (it is loaded once per process);
+ * HGV_ERR_IO naming where it was looked for, or why it failed, when not.
+ * A program checks it before work whose figures it means to draw. */
+hgv_status hgv_plot_available(hgv_error *err);
 
 /* One trajectory to draw. The caller owns everything pointed to. */
 typedef struct {

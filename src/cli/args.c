@@ -2,6 +2,7 @@
  * (args.h). */
 #include "args.h"
 #include "problem/units.h"
+#include "hgvopt/plot.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -282,6 +283,14 @@ int hgv_cli_check_outputs(const char *cmd, const hgv_cli_output *outs, int n)
         return hgv_status_exit_code(err.status);
     }
     return -1;
+}
+
+int hgv_cli_check_plot(const char *cmd)
+{
+    hgv_error err;
+    if (hgv_plot_available(&err) == HGV_OK) return -1;
+    fprintf(stderr, "hgvopt %s: cannot draw figures: %s (nothing was computed)\n", cmd, err.message);
+    return hgv_status_exit_code(err.status);
 }
 
 /* ---- errors ------------------------------------------------------------------ */

@@ -135,6 +135,11 @@ typedef struct {
  * "hgvopt CMD: OPTION PATH: why" and returns 3 (README, exit codes). */
 int hgv_cli_check_outputs(const char *cmd, const hgv_cli_output *outs, int n);
 
+/* Before anything is computed, for a command that will draw figures: does
+ * the plot module load (plot.h, hgv_plot_available)? -1 when so; else
+ * prints "hgvopt CMD: cannot draw figures: why" and returns 3. */
+int hgv_cli_check_plot(const char *cmd);
+
 /* ---- errors ----------------------------------------------------------------- */
 
 /* Print "hgvopt CMD: " and the formatted error record; its exit code. */

@@ -41,6 +41,7 @@ int hgv_cmd_merge(int argc, char **argv)
     int rc = hgv_args_end(&g, !out || ndirs < 1);
     hgv_cli_output o = {"--out", out, HGV_PATH_DIR};
     if (rc < 0) rc = hgv_cli_check_outputs("merge", &o, 1);
+    if (rc < 0 && !no_plots) rc = hgv_cli_check_plot("merge");
     if (rc >= 0) {
         free(dirs);
         return rc;

@@ -95,7 +95,8 @@ static int parse_args(int argc, char **argv, plot_args *a)
 hgv_status hgv_cli_plot_standard(const char *dir, hgv_plot_format fmt, const hgv_plot_series *s, int n,
                                  const hgv_plot_options *o, int quiet, hgv_error *err)
 {
-    hgv_status st = hgv_report_make_dir(dir, err);
+    hgv_status st = hgv_plot_available(err);
+    if (st == HGV_OK) st = hgv_report_make_dir(dir, err);
     for (const hgv_plot_figure *fig = hgv_plot_figures(); st == HGV_OK && fig->name; fig++) {
         char path[1024];
         if ((size_t)snprintf(path, sizeof path, "%s/%s.%s", dir, fig->name, hgv_plot_format_ext(fmt)) >=
@@ -342,6 +343,7 @@ int hgv_cmd_plot(int argc, char **argv)
     int code = parse_args(argc, argv, &a);
     hgv_cli_output out = {"--out", a.out, HGV_PATH_DIR};
     if (code < 0) code = hgv_cli_check_outputs("plot", &out, 1);
+    if (code < 0) code = hgv_cli_check_plot("plot");
     if (code >= 0) {
         free(a.results);
         return code;

@@ -248,6 +248,7 @@ int hgv_cmd_simulate(int argc, char **argv)
     hgv_cli_output out[3] = {
         {"--json", a.json, HGV_PATH_FILE}, {"--csv", a.csv, HGV_PATH_DIR}, {"--plot", a.plot, HGV_PATH_DIR}};
     if (code < 0 && !a.list_laws) code = hgv_cli_check_outputs("simulate", out, 3);
+    if (code < 0 && !a.list_laws && a.plot) code = hgv_cli_check_plot("simulate");
     if (code >= 0) return code;
     if (a.list_laws) {
         list_laws();

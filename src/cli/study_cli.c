@@ -131,6 +131,7 @@ int hgv_study_cli_main(const hgv_study_cli *a, const char *need_solve, hgv_study
     study_main m = {a, need_solve, build, ctx};
     hgv_cli_output out = {"--out", a->out, HGV_PATH_DIR};
     int rc = hgv_cli_check_outputs(a->cmd, &out, 1);
+    if (rc < 0 && !a->no_plots) rc = hgv_cli_check_plot(a->cmd);
     if (rc >= 0) return rc;
     return hgv_cli_run_problem(a->cmd, a->problem, &a->overrides, run_study, &m);
 }
