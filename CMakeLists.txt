@@ -209,8 +209,9 @@ foreach(src ${HGV_BENCH})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)
-  target_compile_definitions(${name} PRIVATE HGV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_link_libraries(${name} PRIVATE hgvopt_static)
+  target_compile_definitions(${name} PRIVATE HGV_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                              HGV_CLI_PATH="$<TARGET_FILE:hgvopt_cli>")
+  target_link_libraries(${name} PRIVATE hgvopt_static PkgConfig::JANSSON)
 endforeach()
 
 # ---- fuzzing (tests/fuzz, .ci/fuzz): HGV_FUZZ=ON, clang only --------------
