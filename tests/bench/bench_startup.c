@@ -6,41 +6,17 @@
  * date cost as much as hgvopt --help on a busy machine).
  *
  * Run: ./build/bench_startup RUNS COMMAND [ARG ...]   (COMMAND a path) */
-#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <time.h>
-#include <unistd.h>
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "bench_run.h"
 
-static double tv_s(struct timeval t) { return (double)t.tv_sec + 1e-6 * (double)t.tv_usec; }
-
-/* One run of argv: wall and CPU [s]; 0 when it ran and exited 0. */
+/* One run of argv: wall and CPU [s]; its exit code (-1: did not run or exit). */
 static int run(char *const argv[], double *wall, double *cpu)
 {
-    double t0 = now_s();
-    pid_t pid = fork();
-    if (pid < 0) return -1;
-    if (pid == 0) {
-        int fd = open("/dev/null", O_WRONLY);
-        if (fd >= 0) dup2(fd, 1), dup2(fd, 2);
-        execv(argv[0], argv);
-        _exit(127);
-    }
-    int status;
-    struct rusage ru;
-    if (wait4(pid, &status, 0, &ru) != pid) return -1;
-    *wall = now_s() - t0;
-    *cpu = tv_s(ru.ru_utime) + tv_s(ru.ru_stime);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    bench_run_result r = bench_run(argv);
+    *wall = r.wall_s, *cpu = r.cpu_s;
+    return r.exit_code;
 }
 
 static int cmp_double(const void *a, const void *b)

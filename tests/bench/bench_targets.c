@@ -22,17 +22,15 @@
  *      take ceil(RUNS / 2); CPU default 0; HGVOPT default the build's) */
 #define _GNU_SOURCE /* sched_setaffinity */
 #include <errno.h>
-#include <fcntl.h>
 #include <jansson.h>
 #include <math.h>
 #include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
+
+#include "bench_run.h"
 
 #ifndef HGV_CLI_PATH
 #error "HGV_CLI_PATH: the hgvopt command (CMakeLists.txt, benchmarks)"
@@ -48,42 +46,6 @@ static char *cli = HGV_CLI_PATH; /* the command measured (argv[3] overrides) */
 #define N100_SOLVE_BEFORE_S 0.147
 #define SCAN_ITERATIONS 20
 #define LINEAR_SLACK 0.15
-
-typedef struct {
-    double wall_s;  /* fork to reap [s] */
-    double rss_mb;  /* the child's peak resident set [MB] */
-    int exit_code;  /* its exit status, or -1 when it did not exit */
-} run_result;
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* Run argv (argv[0] a path) with stdout and stderr to /dev/null. */
-static run_result run(char *const argv[])
-{
-    run_result r = {NAN, NAN, -1};
-    fflush(stdout);
-    double t0 = now_s();
-    pid_t pid = fork();
-    if (pid < 0) return r;
-    if (pid == 0) {
-        int fd = open("/dev/null", O_WRONLY);
-        if (fd >= 0) dup2(fd, 1), dup2(fd, 2);
-        execv(argv[0], argv);
-        _exit(127);
-    }
-    int status;
-    struct rusage ru;
-    if (wait4(pid, &status, 0, &ru) != pid) return r;
-    r.wall_s = now_s() - t0;
-    r.rss_mb = (double)ru.ru_maxrss / 1024.0; /* Linux: kB */
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -128,7 +90,7 @@ static void shuttle_n100(const char *tmp, int runs)
     double wall[100], solve[100], lat = NAN, rss = 0;
     int bad = 0;
     for (int i = 0; i < runs; i++) {
-        run_result r = run(argv);
+        bench_run_result r = bench_run(argv);
         bad |= r.exit_code != 0;
         wall[i] = r.wall_s, solve[i] = json_number(json, "timing.solve_time_s");
         lat = json_number(json, "final.latitude_deg"), rss = fmax(rss, r.rss_mb);
@@ -159,7 +121,7 @@ static void shuttle_n1600(const char *tmp, int runs)
     double wall[100], setup[100], rss = 0;
     int bad = 0;
     for (int i = 0; i < runs; i++) {
-        run_result r = run(argv);
+        bench_run_result r = bench_run(argv);
         bad |= r.exit_code != 0;
         wall[i] = r.wall_s, setup[i] = json_number(json, "timing.setup_time_s"), rss = fmax(rss, r.rss_mb);
     }
@@ -185,11 +147,11 @@ static void sweep_vs_cold(const char *tmp, int runs)
     double tc[100], ts[100];
     int bad = 0;
     for (int i = 0; i < runs; i++) {
-        run_result r = run(cold);
+        bench_run_result r = bench_run(cold);
         bad |= r.exit_code != 0;
         tc[i] = r.wall_s;
         snprintf(out, sizeof out, "%s/sweep%d", tmp, i); /* a fresh study: no point is kept */
-        r = run(sweep);
+        r = bench_run(sweep);
         bad |= r.exit_code != 0;
         ts[i] = r.wall_s;
     }
@@ -237,7 +199,7 @@ static void scan(const char *tmp, int runs)
         return;
     }
     char *floor_argv[] = {cli, "check", ini, NULL}; /* the process without a solve */
-    double floor_mb = run(floor_argv).rss_mb;
+    double floor_mb = bench_run(floor_argv).rss_mb;
     char *argv[] = {cli, "solve", ini, "--intervals", nbuf, "--coarse", "0", "--json", json, "--quiet",
                     NULL};
     enum { NN = 5 };
@@ -249,7 +211,7 @@ static void scan(const char *tmp, int runs)
         snprintf(nbuf, sizeof nbuf, "%d", ns[k]);
         double t[100], rss = 0, its = NAN;
         for (int i = 0; i < runs; i++) {
-            run_result r = run(argv); /* exit 7: the iteration cap, as asked */
+            bench_run_result r = bench_run(argv); /* exit 7: the iteration cap, as asked */
             its = json_number(json, "iterations_total");
             t[i] = json_number(json, "timing.solve_time_s") / its, rss = fmax(rss, r.rss_mb);
         }
@@ -290,6 +252,6 @@ int main(int argc, char **argv)
     sweep_vs_cold(tmp, few);
     scan(tmp, few);
     char *rm[] = {"/bin/rm", "-rf", tmp, NULL};
-    run(rm);
+    bench_run(rm);
     return 0;
 }
