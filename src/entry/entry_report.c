@@ -229,6 +229,7 @@ static json_t *zones_json(const hgv_problem *p, const hgv_entry_solution *s)
         json_object_set_new(o, "solved_pass", have ? side_json(s->zone_pass[z]) : json_null());
         json_object_set_new(o, "side", have ? side_json(s->zone_side[z]) : json_null());
         json_object_set_new(o, "clearance_km", have ? num(s->zone_clearance[z] / 1e3) : json_null());
+        json_object_set_new(o, "side_constraint_min", have ? num(s->zone_fence[z]) : json_null());
         json_object_set_new(o, "recheck_clearance_km",
                             s->has_recheck ? num(s->recheck.zone_clearance[z] / 1e3) : json_null());
         json_object_set_new(o, "recheck_clearance_time_s",
@@ -251,10 +252,11 @@ static json_t *sides_json(const hgv_problem *p, const hgv_entry_solution *s)
             json_object_set_new(side, p->zones[z].name, side_json(sd->side[z]));
             json_object_set_new(cl, p->zones[z].name, num(sd->clearance[z] / 1e3));
         }
-        json_array_append_new(a, json_pack("{s:o, s:o, s:s, s:o, s:o, s:i, s:o, s:b}", "pass", pass, "side", side,
-                                           "status", status_token(sd->status), "objective_value",
-                                           num(sd->objective_value), "clearance_km", cl, "iterations",
-                                           sd->iterations, "time_s", num(sd->time_s), "chosen", sd->chosen));
+        json_array_append_new(
+            a, json_pack("{s:o, s:o, s:s, s:o, s:o, s:i, s:o, s:b, s:o}", "pass", pass, "side", side, "status",
+                         status_token(sd->status), "objective_value", num(sd->objective_value), "clearance_km", cl,
+                         "iterations", sd->iterations, "time_s", num(sd->time_s), "chosen", sd->chosen, "stopped_at",
+                         sd->stopped_at >= 0 ? json_string(p->zones[sd->stopped_at].name) : json_null()));
     }
     return a;
 }
@@ -374,7 +376,18 @@ static void csv_header(FILE *f, const hgv_problem *p, const hgv_entry_solution *
     if (s->rate) /* controls flown as states (entry.h, "Rate limits"): their rates and costates */
         fprintf(f, ",%s,bank_rate_deg_s,costate_lift_control,costate_bank",
                 alpha ? "angle_of_attack_rate_deg_s" : "lift_coefficient_rate_1_s");
+    if (s->r.nphases > 1) fputs(",phase", f); /* several legs: each point's (README, CSV columns) */
     fputc('\n', f);
+}
+
+/* Leg (1 ..) of point k: the first whose last point is at or after k, so
+ * that a boundary point, shared, ends the earlier leg. */
+static int point_leg(const hgv_colloc_result *r, int k)
+{
+    int leg = 1;
+    while (leg < r->nphases && k > r->phase_point[leg])
+        leg++;
+    return leg;
 }
 
 /* Multiplier of quantity q at point k: dJopt/d(limit), 0 when unconstrained. */
@@ -408,6 +421,7 @@ static void csv_row(FILE *f, const hgv_problem *p, const hgv_entry_solution *s, 
             if (s->control_state[i] >= 0) fprintf(f, ",%.12g", r->costate[(size_t)k * r->nx + s->control_state[i]]);
             else fputc(',', f);
     }
+    if (r->nphases > 1) fprintf(f, ",%d", point_leg(r, k));
     fputc('\n', f);
 }
 

@@ -124,10 +124,22 @@ void hgv_plot_options_problem(hgv_plot_options *o, const hgv_problem *p)
     if (m) m->options_problem(o, p);
 }
 
+int hgv_plot_boundaries(const hgv_problem *p, int nlegs, const double *leg_end, hgv_plot_boundary *b)
+{
+    const hgv_plot_module *m = plot_module(NULL);
+    return m ? m->boundaries(p, nlegs, leg_end, b) : 0;
+}
+
 void hgv_plot_zone_circle(const hgv_zone *z, double R, int n, double *lon, double *lat)
 {
     const hgv_plot_module *m = plot_module(NULL);
     if (m) m->zone_circle(z, R, n, lon, lat);
+}
+
+void hgv_plot_waypoint_circle(const hgv_waypoint *w, double R, int n, double *lon, double *lat)
+{
+    const hgv_plot_module *m = plot_module(NULL);
+    if (m) m->waypoint_circle(w, R, n, lon, lat);
 }
 
 hgv_status hgv_plot_format_of(const char *path, hgv_plot_format *f, hgv_error *err)

@@ -27,7 +27,9 @@ typedef struct {
     size_t size; /* sizeof(hgv_plot_module) */
     void (*options_default)(hgv_plot_options *o);
     void (*options_problem)(hgv_plot_options *o, const hgv_problem *p);
+    int (*boundaries)(const hgv_problem *p, int nlegs, const double *leg_end, hgv_plot_boundary *b);
     void (*zone_circle)(const hgv_zone *z, double R, int n, double *lon, double *lat);
+    void (*waypoint_circle)(const hgv_waypoint *w, double R, int n, double *lon, double *lat);
     hgv_status (*format_of)(const char *path, hgv_plot_format *f, hgv_error *err);
     const char *(*format_ext)(hgv_plot_format f);
     hgv_plot_fn corridor, states, path, ground_track;
