@@ -295,26 +295,32 @@ static void find_pattern(hgv_colloc *c)
 
 /* ---- sparsity ------------------------------------------------------------- */
 
-static int cmp_key(const void *a, const void *b)
+/* The sorted unique keys row * n + col of key[0 .. nkey) (0 <= row < nrows,
+ * 0 <= col < n) into uniq (their count returned), and each key's index
+ * among them into slot: two stable counting sorts, by column and then by
+ * row, O(nkey + n + nrows); -1 when out of memory. */
+static int key_slots(const long long *key, int nkey, long long n, int nrows, long long *uniq, int *slot)
 {
-    long long x = *(const long long *)a, y = *(const long long *)b;
-    return (x > y) - (x < y);
-}
-
-/* Sort and deduplicate keys; returns the count kept. */
-static int unique_keys(long long *key, int nkey)
-{
-    qsort(key, (size_t)nkey, sizeof *key, cmp_key);
-    int m = 0;
-    for (int i = 0; i < nkey; i++)
-        if (m == 0 || key[i] != key[m - 1]) key[m++] = key[i];
+    int *cnt = hgv_calloc((size_t)(n > nrows ? n : nrows) + 1, sizeof(int));
+    int *by_col = hgv_malloc(sizeof(int) * (size_t)(nkey + 1)), *by_row = hgv_malloc(sizeof(int) * (size_t)(nkey + 1));
+    int m = -1;
+    if (cnt && by_col && by_row) {
+        for (int q = 0; q < nkey; q++) cnt[key[q] % n + 1]++;
+        for (long long j = 0; j < n; j++) cnt[j + 1] += cnt[j];
+        for (int q = 0; q < nkey; q++) by_col[cnt[key[q] % n]++] = q;
+        memset(cnt, 0, sizeof(int) * ((size_t)(n > nrows ? n : nrows) + 1));
+        for (int q = 0; q < nkey; q++) cnt[key[q] / n + 1]++;
+        for (int r = 0; r < nrows; r++) cnt[r + 1] += cnt[r];
+        for (int i = 0; i < nkey; i++) by_row[cnt[key[by_col[i]] / n]++] = by_col[i];
+        m = 0;
+        for (int i = 0; i < nkey; i++) {
+            long long k = key[by_row[i]];
+            if (m == 0 || uniq[m - 1] != k) uniq[m++] = k;
+            slot[by_row[i]] = m - 1;
+        }
+    }
+    hgv_free(cnt), hgv_free(by_col), hgv_free(by_row);
     return m;
-}
-
-static int find_slot(const long long *key, int nkey, long long k)
-{
-    const long long *f = bsearch(&k, key, (size_t)nkey, sizeof k, cmp_key);
-    return (int)(f - key);
 }
 
 static int jet_group(const hgv_colloc *c, int jet) { return c->jgroup[jet]; }
@@ -342,7 +348,7 @@ static int use_jac_entries(const hgv_colloc *c, const hgv_cuse *u, long long *ke
  * each term of each jet variable v, plus coef J on z_tf for a beta use.
  * Constraint rows go to the Jacobian (slot looked up in key), the
  * objective (row -1) to the dense gradient (slot = column). */
-static void use_ops(hgv_colloc *c, const hgv_cuse *u, const long long *key)
+static void use_ops(hgv_colloc *c, const hgv_cuse *u, const int *slot, int *next)
 {
     const hgv_cgroup *g = &c->group[jet_group(c, u->jet)];
     int jac = u->row >= 0;
@@ -350,66 +356,62 @@ static void use_ops(hgv_colloc *c, const hgv_cuse *u, const long long *key)
         const hgv_cvar *v = &c->cvar[g->var0 + i];
         if (!(c->jgm[u->jet] >> i & 1u)) continue;
         for (int t = 0; t < v->nterm; t++) {
-            long long k = (long long)u->row * c->n + v->col[t];
-            hgv_cjop op = {jac ? find_slot(key, c->nnz_jac, k) : v->col[t], u->jet, i,
-                           u->coef * v->w[t], u->beta, u->tcol};
+            hgv_cjop op = {jac ? slot[(*next)++] : v->col[t], u->jet, i, u->coef * v->w[t], u->beta, u->tcol};
             if (jac) c->jop[c->njop++] = op;
             else c->gop[c->ngop++] = op;
         }
     }
     if (!u->beta) return;
-    long long k = (long long)u->row * c->n + u->tcol;
-    hgv_cjop op = {jac ? find_slot(key, c->nnz_jac, k) : u->tcol, u->jet, -1, u->coef, 0, u->tcol};
+    hgv_cjop op = {jac ? slot[(*next)++] : u->tcol, u->jet, -1, u->coef, 0, u->tcol};
     if (jac) c->jop[c->njop++] = op;
     else c->gop[c->ngop++] = op;
 }
 
-/* Sorted unique Jacobian keys row * n + col of the linear terms and the
- * constraint uses; *nkey gets their count. */
-static long long *jacobian_keys(hgv_colloc *c, int *nkey, int *nj, int *ng)
-{
-    *nj = *ng = 0;
-    for (int k = 0; k < c->nuse; k++) {
-        int e = use_jac_entries(c, &c->use[k], NULL);
-        if (c->use[k].row >= 0) *nj += e;
-        else *ng += e;
-    }
-    long long *key = hgv_malloc(sizeof *key * (size_t)(c->nlin + *nj + 1));
-    if (!key) return NULL;
-    int q = 0;
-    for (int k = 0; k < c->nlin; k++) key[q++] = (long long)c->lin[k].row * c->n + c->lin[k].col;
-    for (int k = 0; k < c->nuse; k++)
-        if (c->use[k].row >= 0) q += use_jac_entries(c, &c->use[k], key + q);
-    *nkey = unique_keys(key, q);
-    return key;
-}
-
-/* Jacobian pattern and ops; gradient ops (uses of row -1). */
+/* Jacobian pattern and ops; gradient ops (uses of row -1). The keys
+ * row * n + col of the linear terms, then of the constraint uses in the
+ * order use_ops visits them, so that op q's slot is slot[q]. */
 static hgv_status build_jacobian(hgv_colloc *c)
 {
-    int nj, ng;
-    long long *key = jacobian_keys(c, &c->nnz_jac, &nj, &ng);
+    int nj = 0, ng = 0;
+    for (int k = 0; k < c->nuse; k++) {
+        int e = use_jac_entries(c, &c->use[k], NULL);
+        if (c->use[k].row >= 0) nj += e;
+        else ng += e;
+    }
+    int nkey = c->nlin + nj;
+    long long *key = hgv_malloc(sizeof *key * (size_t)(nkey + 1)), *uniq = hgv_malloc(sizeof *key * (size_t)(nkey + 1));
+    int *slot = hgv_malloc(sizeof(int) * (size_t)(nkey + 1));
     c->jop = hgv_malloc(sizeof *c->jop * (size_t)(nj + 1));
     c->gop = hgv_malloc(sizeof *c->gop * (size_t)(ng + 1));
     c->ljop = hgv_malloc(sizeof *c->ljop * (size_t)(c->nlin + 1));
-    c->jrow = hgv_malloc(sizeof(int) * (size_t)(c->nnz_jac + 1));
-    c->jcol = hgv_malloc(sizeof(int) * (size_t)(c->nnz_jac + 1));
-    if (!key || !c->jop || !c->gop || !c->ljop || !c->jrow || !c->jcol) {
-        hgv_free(key);
-        return HGV_ERR_NOMEM;
+    hgv_status s = key && uniq && slot && c->jop && c->gop && c->ljop ? HGV_OK : HGV_ERR_NOMEM;
+    if (!s) {
+        int q = 0;
+        for (int k = 0; k < c->nlin; k++) key[q++] = (long long)c->lin[k].row * c->n + c->lin[k].col;
+        for (int k = 0; k < c->nuse; k++)
+            if (c->use[k].row >= 0) q += use_jac_entries(c, &c->use[k], key + q);
+        c->nnz_jac = key_slots(key, nkey, c->n, c->m, uniq, slot);
+        if (c->nnz_jac < 0) s = HGV_ERR_NOMEM;
     }
-    for (int k = 0; k < c->nlin; k++) {
-        long long kk = (long long)c->lin[k].row * c->n + c->lin[k].col;
-        hgv_chop op = {find_slot(key, c->nnz_jac, kk), 0, c->lin[k].c};
-        c->ljop[c->nljop++] = op;
+    if (!s) {
+        c->jrow = hgv_malloc(sizeof(int) * (size_t)(c->nnz_jac + 1));
+        c->jcol = hgv_malloc(sizeof(int) * (size_t)(c->nnz_jac + 1));
+        if (!c->jrow || !c->jcol) s = HGV_ERR_NOMEM;
     }
-    for (int k = 0; k < c->nuse; k++) use_ops(c, &c->use[k], key);
-    for (int k = 0; k < c->nnz_jac; k++) {
-        c->jrow[k] = (int)(key[k] / c->n);
-        c->jcol[k] = (int)(key[k] % c->n);
+    if (!s) {
+        int next = c->nlin;
+        for (int k = 0; k < c->nlin; k++) {
+            hgv_chop op = {slot[k], 0, c->lin[k].c};
+            c->ljop[c->nljop++] = op;
+        }
+        for (int k = 0; k < c->nuse; k++) use_ops(c, &c->use[k], slot, &next);
+        for (int k = 0; k < c->nnz_jac; k++) {
+            c->jrow[k] = (int)(uniq[k] / c->n);
+            c->jcol[k] = (int)(uniq[k] % c->n);
+        }
     }
-    hgv_free(key);
-    return HGV_OK;
+    hgv_free(key), hgv_free(uniq), hgv_free(slot);
+    return s;
 }
 
 static long long lower_key(int n, int a, int b)
@@ -495,25 +497,26 @@ static hgv_status build_hessian(hgv_colloc *c)
     }
     int nkey = c->nhop + c->ncop + c->K;
     long long *key = hgv_malloc(sizeof *key * (size_t)nkey), *sorted = hgv_malloc(sizeof *key * (size_t)nkey);
+    int *slot = hgv_malloc(sizeof(int) * (size_t)nkey);
     c->hop = hgv_malloc(sizeof *c->hop * (size_t)(c->nhop + 1));
     c->cop = hgv_malloc(sizeof *c->cop * (size_t)(c->ncop + 1));
     c->hrow = hgv_malloc(sizeof(int) * (size_t)nkey);
     c->hcol = hgv_malloc(sizeof(int) * (size_t)nkey);
-    hgv_status s = key && sorted && c->hop && c->cop && c->hrow && c->hcol ? HGV_OK : HGV_ERR_NOMEM;
+    hgv_status s = key && sorted && slot && c->hop && c->cop && c->hrow && c->hcol ? HGV_OK : HGV_ERR_NOMEM;
     if (!s) {
         hessian_keys(c, key);
-        memcpy(sorted, key, sizeof *key * (size_t)nkey);
-        c->nnz_hess = unique_keys(sorted, nkey);
-        for (int k = 0; k < c->nhop; k++) c->hop[k].slot = find_slot(sorted, c->nnz_hess, key[k]);
-        for (int k = 0; k < c->ncop; k++)
-            c->cop[k].slot = find_slot(sorted, c->nnz_hess, key[c->nhop + k]);
+        c->nnz_hess = key_slots(key, nkey, c->n, c->n, sorted, slot); /* lower triangle: row < n */
+        if (c->nnz_hess < 0) s = HGV_ERR_NOMEM;
+    }
+    if (!s) {
+        for (int k = 0; k < c->nhop; k++) c->hop[k].slot = slot[k];
+        for (int k = 0; k < c->ncop; k++) c->cop[k].slot = slot[c->nhop + k];
         for (int k = 0; k < c->nnz_hess; k++) {
             c->hrow[k] = (int)(sorted[k] / c->n);
             c->hcol[k] = (int)(sorted[k] % c->n);
         }
     }
-    hgv_free(key);
-    hgv_free(sorted);
+    hgv_free(key), hgv_free(sorted), hgv_free(slot);
     return s;
 }
 
