@@ -369,6 +369,9 @@ static void test_zones_hold_in_a_footprint(void **state)
         assert_true(isfinite(rec[i].zone_clearance));
         assert_true(rec[i].zone_clearance >= p->zones[0].margin - 1e-3);
     }
+    hgv_study_records_free(&rec);
+    hgv_study_free(&s), hgv_study_free(&t);
+    free(p);
 }
 
 /* HGV-A1's footprint is convex, so for a direction a in (0, pi) its
