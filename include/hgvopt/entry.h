@@ -172,13 +172,16 @@ hgv_status hgv_entry_guess_straight_line(const hgv_problem *p, const hgv_entry *
  * zone's centre on its pass side over the zone's along-track extent, faded
  * out by a cosine over HGV_ENTRY_GUESS_TAPER radii on either side (never
  * before the start); zones on the same side take the largest offset. The
- * heading follows the bent track. This is that table: n >= 2 rows at
+ * heading follows the bent track. With waypoints the legs' great circles
+ * are bent the same way, each zone in the leg passing nearest it, the leg
+ * ends held (entry_phases.c). This is that table: n >= 2 rows at
  * tau = k / (n - 1), x[n * HGV_NX], u[n * HGV_NU], *tf. */
 hgv_status hgv_entry_guess_track(const hgv_problem *p, const hgv_entry *e, int n, double *tau, double *x,
                                  double *u, double *tf, hgv_error *err);
 /* The side the guess passes zone z on: its pass, or for auto the side of
- * the smaller bend (right when the centre lies on or left of the initial
- * great circle). */
+ * the smaller bend (right when the centre lies on or left of the zone's
+ * frame: the initial great circle, or with waypoints the nearest leg's;
+ * entry_phases.h, hgv_entry_zone_frame). */
 hgv_zone_pass hgv_entry_guess_side(const hgv_problem *p, int z);
 
 /* Fly law `law` (a name of laws.h) from p->x0 with the 3-DOF simulator at
