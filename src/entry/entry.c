@@ -3,7 +3,7 @@
  * [solve] section. Guesses are in entry_guess.c, the solve driver in
  * entry_solve.c. */
 #include "hgvopt/entry.h"
-#include "entry/entry_phases.h"
+#include "entry/track_frame.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -225,10 +225,7 @@ static void path_constraints(const hgv_problem *p, hgv_entry *e, hgv_ocp *o)
     double R = p->model.planet.radius;
     for (int z = 0; z < p->nzones; z++, j++) {
         const hgv_zone *zn = &p->zones[z];
-        double *c = e->zone[z].centre;
-        c[0] = cos(zn->latitude) * cos(zn->longitude);
-        c[1] = cos(zn->latitude) * sin(zn->longitude);
-        c[2] = sin(zn->latitude);
+        hgv_track_unit_vector(zn->latitude, zn->longitude, e->zone[z].centre);
         e->zone[z].cos_radius = cos((zn->radius + zn->margin) / R); /* the margin keeps chords outside */
         e->zone[z].ceiling = zn->ceiling;
         e->zone[z].band = HGV_ENTRY_ZONE_BAND;

@@ -8,25 +8,13 @@
  * are the leg's final-state bounds. The last leg ends at [final] and
  * carries the total time bound final_time_min .. final_time_max. */
 #include "entry/entry_phases.h"
+#include "entry/track_frame.h"
 #include "hgvopt/jet_ops.h"
 #include "base/alloc.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-
-static void unit_vector(double lat, double lon, double v[3])
-{
-    v[0] = cos(lat) * cos(lon);
-    v[1] = cos(lat) * sin(lon);
-    v[2] = sin(lat);
-}
-
-static double angle_between(const double a[3], const double b[3])
-{
-    double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-    return atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
-}
 
 /* Waypoint end-point constraint of leg k: the chord^2 to waypoint k. One
  * function per k (below): every leg's ctx is the hgv_entry its dynamics need. */
@@ -69,53 +57,13 @@ static int total_time_end(void *ctx, const hgv_jet *xf, hgv_jet tf, hgv_jet *out
     return 0;
 }
 
-/* Leg end points: the start, the waypoints, the final point ([final]
- * latitude / longitude when both fixed, else one more mean leg length on
- * along the last leg's great circle). pts[nlegs + 1][3]. */
-static void leg_points(const hgv_problem *p, double pts[][3], double *len)
-{
-    int W = p->nwaypoints, K = hgv_problem_nlegs(p);
-    unit_vector(p->x0[HGV_X_PHI], p->x0[HGV_X_THETA], pts[0]);
-    for (int k = 0; k < W; k++)
-        unit_vector(p->waypoints[k].latitude, p->waypoints[k].longitude, pts[k + 1]);
-    const hgv_bound *la = &p->xf[HGV_X_PHI], *lo = &p->xf[HGV_X_THETA];
-    double total = 0.0;
-    for (int k = 0; k < W; k++)
-        total += len[k] = angle_between(pts[k], pts[k + 1]);
-    if (W < K - 1 || !(la->lo == la->hi && lo->lo == lo->hi)) { /* extra legs / free end: continue on */
-        double mean = W ? total / W : 0.5 * (p->x0[HGV_X_V]) * p->time_guess / p->model.planet.radius / K;
-        for (int k = W; k < K; k++) {
-            const double *a = pts[k];
-            double d[3]; /* direction: along the previous leg, or the initial heading */
-            if (k > 0) {
-                const double *b = pts[k - 1];
-                double dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-                for (int i = 0; i < 3; i++)
-                    d[i] = a[i] * dot - b[i];
-            } else {
-                double th = p->x0[HGV_X_THETA], ph = p->x0[HGV_X_PHI], psi = p->x0[HGV_X_PSI];
-                double east[3] = {-sin(th), cos(th), 0.0}, north[3] = {-sin(ph) * cos(th), -sin(ph) * sin(th), cos(ph)};
-                for (int i = 0; i < 3; i++)
-                    d[i] = cos(psi) * east[i] + sin(psi) * north[i];
-            }
-            double n = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-            for (int i = 0; i < 3; i++)
-                pts[k + 1][i] = cos(mean) * a[i] + sin(mean) * d[i] / (n > 0.0 ? n : 1.0);
-            len[k] = mean;
-        }
-    } else {
-        unit_vector(la->lo, lo->lo, pts[K]);
-        len[K - 1] = angle_between(pts[K - 1], pts[K]);
-    }
-}
-
 hgv_status hgv_entry_create_legs(const hgv_problem *p, int intervals, hgv_method method, hgv_entry *e,
                                  hgv_ocp *base, hgv_colloc **c, hgv_error *err)
 {
     int K = hgv_problem_nlegs(p), W = p->nwaypoints;
     double R = p->model.planet.radius, pts[HGV_MAX_PHASES + 1][3], len[HGV_MAX_PHASES];
     static const char *pn[HGV_NP] = {"heat flux", "dynamic pressure", "load factor"};
-    leg_points(p, pts, len);
+    hgv_track_leg_points(p, pts, len);
     e->nlegs = K;
     /* path functions: the setup's (the [limits] ones first, any others after them untouched);
      * a leg overrides the upper bound of a limit's function, so a [phase] limit needs the
@@ -204,7 +152,7 @@ hgv_status hgv_entry_guess_legs(const hgv_problem *p, const hgv_entry *e, hgv_co
 {
     int K = e->nlegs, nx = e->nx, n = K * (GUESS_ROWS - 1) + 1;
     double pts[HGV_MAX_PHASES + 1][3], len[HGV_MAX_PHASES], total = 0.0, t_end[HGV_MAX_PHASES];
-    leg_points(p, pts, len);
+    hgv_track_leg_points(p, pts, len);
     for (int k = 0; k < K; k++)
         total += len[k];
     double tf = fmin(fmax(p->time_guess, p->final_time.lo), p->final_time.hi);
@@ -217,7 +165,7 @@ hgv_status hgv_entry_guess_legs(const hgv_problem *p, const hgv_entry *e, hgv_co
     int row = 0;
     for (int k = 0; k < K; k++) {
         const double *a = pts[k], *b = pts[k + 1];
-        double ang = angle_between(a, b);
+        double ang = hgv_track_angle(a, b);
         for (int j = k ? 1 : 0; j < GUESS_ROWS; j++, row++) {
             double s = (double)j / (GUESS_ROWS - 1), f = total > 0.0 ? (done + s * len[k]) / total : 0.0;
             double q[3], d[3]; /* slerp point and its direction of motion */
@@ -274,81 +222,6 @@ hgv_status hgv_entry_guess_legs(const hgv_problem *p, const hgv_entry *e, hgv_co
 
 /* ---- misses ------------------------------------------------------------------ */
 
-/* Closest approach to unit vector w of the segment a..b (unit vectors),
- * as a central angle, and the fraction along it. */
-static double segment_angle(const double a[3], const double b[3], const double w[3], double *frac)
-{
-    double d[3], dd = 0.0, wd = 0.0;
-    for (int i = 0; i < 3; i++)
-        d[i] = b[i] - a[i], dd += d[i] * d[i], wd += (w[i] - a[i]) * d[i];
-    double s = dd > 0.0 ? fmin(fmax(wd / dd, 0.0), 1.0) : 0.0, q[3];
-    for (int i = 0; i < 3; i++)
-        q[i] = a[i] + s * d[i];
-    *frac = s;
-    return angle_between(q, w);
-}
-
-/* ---- zone frames ---------------------------------------------------------- */
-
-static void cross3(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-void hgv_entry_zone_frame(const hgv_problem *p, int z, hgv_zone_frame *f)
-{
-    f->leg = -1;
-    if (p->nwaypoints == 0) {
-        double t0 = p->x0[HGV_X_THETA], f0 = p->x0[HGV_X_PHI], psi = p->x0[HGV_X_PSI];
-        double east[3] = {-sin(t0), cos(t0), 0.0}, north[3] = {-sin(f0) * cos(t0), -sin(f0) * sin(t0), cos(f0)};
-        unit_vector(f0, t0, f->p0);
-        for (int i = 0; i < 3; i++)
-            f->e0[i] = cos(psi) * east[i] + sin(psi) * north[i];
-    } else {
-        double pts[HGV_MAX_PHASES + 1][3], len[HGV_MAX_PHASES], w[3], best = INFINITY, fr;
-        int K = hgv_problem_nlegs(p);
-        leg_points(p, pts, len);
-        unit_vector(p->zones[z].latitude, p->zones[z].longitude, w);
-        for (int k = 0; k < K; k++) {
-            double a = segment_angle(pts[k], pts[k + 1], w, &fr);
-            if (a < best) best = a, f->leg = k;
-        }
-        const double *a = pts[f->leg], *b = pts[f->leg + 1];
-        double ab = a[0] * b[0] + a[1] * b[1] + a[2] * b[2], n = 0.0;
-        for (int i = 0; i < 3; i++)
-            f->p0[i] = a[i], f->e0[i] = b[i] - ab * a[i], n += f->e0[i] * f->e0[i];
-        for (int i = 0; i < 3; i++)
-            f->e0[i] /= n > 0.0 ? sqrt(n) : 1.0;
-    }
-    cross3(f->p0, f->e0, f->n0);
-}
-
-void hgv_zone_frame_coords(const hgv_zone_frame *f, double theta, double phi, double *s, double *c)
-{
-    double q[3], along = 0.0, radial = 0.0, normal = 0.0;
-    unit_vector(phi, theta, q);
-    for (int i = 0; i < 3; i++)
-        along += q[i] * f->e0[i], radial += q[i] * f->p0[i], normal += q[i] * f->n0[i];
-    *s = atan2(along, radial);
-    *c = asin(fmin(fmax(normal, -1.0), 1.0));
-}
-
-void hgv_zone_frame_point(const hgv_zone_frame *f, double s, double c, double theta_ref, double *theta,
-                          double *phi)
-{
-    double q[3];
-    for (int i = 0; i < 3; i++)
-        q[i] = cos(c) * (cos(s) * f->p0[i] + sin(s) * f->e0[i]) + sin(c) * f->n0[i];
-    *phi = asin(fmin(fmax(q[2], -1.0), 1.0));
-    *theta = atan2(q[1], q[0]);
-    while (*theta - theta_ref > M_PI)
-        *theta -= 2.0 * M_PI;
-    while (*theta - theta_ref < -M_PI)
-        *theta += 2.0 * M_PI;
-}
-
 /* The recheck's path limits per leg ([phase] overrides): each re-flown
  * step against the limit of the leg it lies in (by the optimiser's leg
  * times). Replaces the recheck's peaks' violations and its verdict. */
@@ -383,10 +256,10 @@ hgv_status hgv_entry_waypoint_recheck(const hgv_problem *p, hgv_entry_solution *
     for (int k = 0; k < W; k++) {
         double w[3], q[3];
         const double *xb = s->r.x + (size_t)s->r.phase_point[k + 1] * s->r.nx;
-        unit_vector(p->waypoints[k].latitude, p->waypoints[k].longitude, w);
-        unit_vector(xb[HGV_X_PHI], xb[HGV_X_THETA], q);
+        hgv_track_unit_vector(p->waypoints[k].latitude, p->waypoints[k].longitude, w);
+        hgv_track_unit_vector(xb[HGV_X_PHI], xb[HGV_X_THETA], q);
         s->waypoint_time[k] = s->r.phase_t[k + 1];
-        s->waypoint_miss[k] = R * angle_between(q, w);
+        s->waypoint_miss[k] = R * hgv_track_angle(q, w);
         s->waypoint_flown_miss[k] = s->waypoint_flown_time[k] = NAN;
     }
     if (!fly) return HGV_OK;
@@ -402,11 +275,11 @@ hgv_status hgv_entry_waypoint_recheck(const hgv_problem *p, hgv_entry_solution *
     double worst_excess = 0.0;
     for (int k = 0; k < W; k++) {
         double w[3], best = INFINITY, bt = NAN, a[3], b[3], fr;
-        unit_vector(p->waypoints[k].latitude, p->waypoints[k].longitude, w);
+        hgv_track_unit_vector(p->waypoints[k].latitude, p->waypoints[k].longitude, w);
         for (int i = 0; i + 1 < tr.n; i++) {
-            unit_vector(tr.s[i].x[HGV_X_PHI], tr.s[i].x[HGV_X_THETA], a);
-            unit_vector(tr.s[i + 1].x[HGV_X_PHI], tr.s[i + 1].x[HGV_X_THETA], b);
-            double ang = segment_angle(a, b, w, &fr);
+            hgv_track_unit_vector(tr.s[i].x[HGV_X_PHI], tr.s[i].x[HGV_X_THETA], a);
+            hgv_track_unit_vector(tr.s[i + 1].x[HGV_X_PHI], tr.s[i + 1].x[HGV_X_THETA], b);
+            double ang = hgv_track_segment_angle(a, b, w, &fr);
             if (ang < best) best = ang, bt = tr.s[i].t + fr * (tr.s[i + 1].t - tr.s[i].t);
         }
         s->waypoint_flown_miss[k] = R * best;

@@ -3,6 +3,7 @@
 #define HGV_ENTRY_PHASES_H
 
 #include "hgvopt/entry.h"
+#include "entry/track_frame.h"
 
 /* Re-flown miss allowance [m] beyond capture_radius (1 + recheck_path_tolerance):
  * the RK4 track and the collocation polynomial differ by tens of metres
@@ -18,20 +19,6 @@ hgv_status hgv_entry_guess_legs(const hgv_problem *p, const hgv_entry *e, hgv_co
 /* Misses of s at its leg ends and, re-flying it with RK4, closest approaches;
  * HGV_ERR_RECHECK (diagnosis filled) when a re-flown miss is too large. */
 hgv_status hgv_entry_waypoint_recheck(const hgv_problem *p, hgv_entry_solution *s, int fly, hgv_error *err);
-/* The great circle a zone's sides are judged from: through p0 along e0,
- * left towards n0 = p0 x e0. Without waypoints it is the initial point and
- * heading (leg -1: the whole track); with them, the leg that passes
- * nearest the zone's centre, from its start towards its end (leg k). */
-typedef struct {
-    double p0[3], e0[3], n0[3];
-    int leg;
-} hgv_zone_frame;
-void hgv_entry_zone_frame(const hgv_problem *p, int z, hgv_zone_frame *f);
-/* Along- and cross-track angles [rad] of (theta, phi) in f, and back (the
- * longitude continued from theta_ref). */
-void hgv_zone_frame_coords(const hgv_zone_frame *f, double theta, double phi, double *s, double *c);
-void hgv_zone_frame_point(const hgv_zone_frame *f, double s, double c, double theta_ref, double *theta,
-                          double *phi);
 /* Bends rows x[0 .. n) (stride nx) of leg `leg` (-1: the whole track) around
  * the zones whose frame is that leg, as hgv_entry_guess_track does (entry.h);
  * row 0 stays, and so does row n - 1 when s_end (its along-track angle) is
