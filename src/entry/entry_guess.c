@@ -49,27 +49,16 @@ static double final_value(hgv_bound b, double dflt)
     return dflt;
 }
 
-/* Position after flying the central angle delta [rad] along the great
- * circle through (theta0, phi0) with heading psi0 (from east toward north):
- * p = cos(delta) p0 + sin(delta) e0 in Earth-centred unit vectors. */
-static void great_circle_point(double theta0, double phi0, double psi0, double delta, double *theta,
-                               double *phi)
-{
-    double ct = cos(theta0), st = sin(theta0), cf = cos(phi0), sf = sin(phi0);
-    double p0[3] = {cf * ct, cf * st, sf};
-    double east[3] = {-st, ct, 0.0}, north[3] = {-sf * ct, -sf * st, cf}, q[3];
-    for (int i = 0; i < 3; i++)
-        q[i] = cos(delta) * p0[i] + sin(delta) * (cos(psi0) * east[i] + sin(psi0) * north[i]);
-    *phi = asin(clip(q[2], -1.0, 1.0));
-    *theta = atan2(q[1], q[0]);
-    /* keep longitude continuous with theta0 (no jump at +-pi) */
-    while (*theta - theta0 > M_PI)
-        *theta -= 2.0 * M_PI;
-    while (*theta - theta0 < -M_PI)
-        *theta += 2.0 * M_PI;
-}
 
 /* ---- the track around keep-out zones ---------------------------------------- */
+
+/* The side of zone zn, its centre at cross-track angle cz in its frame:
+ * its pass, or for auto the side of the smaller bend. */
+static hgv_zone_pass pass_side(const hgv_zone *zn, double cz)
+{
+    if (zn->pass != HGV_PASS_AUTO) return zn->pass;
+    return cz >= 0.0 ? HGV_PASS_RIGHT : HGV_PASS_LEFT;
+}
 
 hgv_zone_pass hgv_entry_guess_side(const hgv_problem *p, int z)
 {
@@ -79,52 +68,63 @@ hgv_zone_pass hgv_entry_guess_side(const hgv_problem *p, int z)
     double sz, cz;
     hgv_entry_zone_frame(p, z, &f);
     hgv_zone_frame_coords(&f, zn->longitude, zn->latitude, &sz, &cz);
-    return cz >= 0.0 ? HGV_PASS_RIGHT : HGV_PASS_LEFT; /* the side of the smaller bend */
+    return pass_side(zn, cz);
 }
 
-/* Cross-track offset [rad] of the guess at along-track angle s of frame f:
- * for each zone z with that frame (mine[z]), the offset that clears it by
- * HGV_ENTRY_GUESS_MARGIN radii on its side, held over the zone's
- * along-track extent (at that margin) and faded out by a cosine over
- * HGV_ENTRY_GUESS_TAPER radii either side, never past the start nor past
- * s_end; the largest leftward and the largest rightward offsets add. */
-static double bend(const hgv_problem *p, const hgv_zone_frame *f, const int *mine, double s, double s_end)
+/* One zone's bend in its frame: its centre's along- and cross-track
+ * angles, the half-width held at HGV_ENTRY_GUESS_MARGIN radii, the taper
+ * either side (never past the start nor past s_end), and its side. */
+typedef struct {
+    double sz, cz, core, taper;
+    int left;
+} zone_bend;
+
+/* Cross-track offset [rad] of the guess at along-track angle s: for each
+ * zone, the offset that clears it by HGV_ENTRY_GUESS_MARGIN radii on its
+ * side, held over the zone's along-track extent (at that margin) and faded
+ * out by a cosine over the taper; the largest leftward and the largest
+ * rightward offsets add. */
+static double bend(const zone_bend *zb, int nb, double s)
 {
-    double left = 0.0, right = 0.0, R = p->model.planet.radius;
-    for (int z = 0; z < p->nzones; z++) {
-        if (!mine[z]) continue;
-        const hgv_zone *zn = &p->zones[z];
-        double sz, cz, rho = (zn->radius + zn->margin) / R, core = HGV_ENTRY_GUESS_MARGIN * rho;
-        hgv_zone_frame_coords(f, zn->longitude, zn->latitude, &sz, &cz);
-        double taper = HGV_ENTRY_GUESS_TAPER * rho;
-        if (sz - core - taper < 0.0) taper = fmax(sz - core, 0.0);
-        if (sz + core + taper > s_end) taper = fmax(s_end - sz - core, 0.0);
-        double a = fabs(s - sz), w = a <= core ? 1.0 : a >= core + taper ? 0.0 : 0.5 * (1.0 + cos(M_PI * (a - core) / taper));
-        if (hgv_entry_guess_side(p, z) == HGV_PASS_LEFT)
-            left = fmax(left, w * fmax(0.0, cz + core));
+    double left = 0.0, right = 0.0;
+    for (int j = 0; j < nb; j++) {
+        const zone_bend *b = &zb[j];
+        double a = fabs(s - b->sz), core = b->core, taper = b->taper;
+        double w = a <= core ? 1.0 : a >= core + taper ? 0.0 : 0.5 * (1.0 + cos(M_PI * (a - core) / taper));
+        if (b->left)
+            left = fmax(left, w * fmax(0.0, b->cz + core));
         else
-            right = fmin(right, w * fmin(0.0, cz - core));
+            right = fmin(right, w * fmin(0.0, b->cz - core));
     }
     return left + right;
 }
 
 void hgv_entry_guess_bend(const hgv_problem *p, int leg, double s_end, int n, double *x, int nx)
 {
-    int mine[HGV_MAX_ZONES], any = 0;
+    zone_bend zb[HGV_MAX_ZONES];
+    int nb = 0;
     hgv_zone_frame f, fz;
-    memset(&f, 0, sizeof f);
+    double R = p->model.planet.radius;
     for (int z = 0; z < p->nzones; z++) {
         hgv_entry_zone_frame(p, z, &fz);
-        mine[z] = fz.leg == leg;
-        if (mine[z]) f = fz, any = 1;
+        if (fz.leg != leg) continue;
+        const hgv_zone *zn = &p->zones[z];
+        zone_bend *b = &zb[nb++];
+        double rho = (zn->radius + zn->margin) / R;
+        f = fz; /* every zone of the leg has the leg's frame */
+        hgv_zone_frame_coords(&f, zn->longitude, zn->latitude, &b->sz, &b->cz);
+        b->core = HGV_ENTRY_GUESS_MARGIN * rho;
+        b->taper = HGV_ENTRY_GUESS_TAPER * rho;
+        if (b->sz - b->core - b->taper < 0.0) b->taper = fmax(b->sz - b->core, 0.0);
+        if (b->sz + b->core + b->taper > s_end) b->taper = fmax(s_end - b->sz - b->core, 0.0);
+        b->left = pass_side(zn, b->cz) == HGV_PASS_LEFT;
     }
-    if (!any) return;
+    if (!nb) return;
     int last = isfinite(s_end) ? n - 1 : n;
     for (int k = 1; k < last; k++) {
         double *xk = x + (size_t)k * nx, sk, ck;
         hgv_zone_frame_coords(&f, xk[HGV_X_THETA], xk[HGV_X_PHI], &sk, &ck);
-        hgv_zone_frame_point(&f, sk, ck + bend(p, &f, mine, sk, s_end), xk[HGV_X_THETA], &xk[HGV_X_THETA],
-                             &xk[HGV_X_PHI]);
+        hgv_zone_frame_point(&f, sk, ck + bend(zb, nb, sk), xk[HGV_X_THETA], &xk[HGV_X_THETA], &xk[HGV_X_PHI]);
     }
 }
 
@@ -155,7 +155,9 @@ hgv_status hgv_entry_guess_track(const hgv_problem *p, const hgv_entry *e, int n
         xf[i] = final_value(p->xf[i], x0[i]);
     *tf = clip(p->time_guess, p->final_time.lo, p->final_time.hi);
     double delta = 0.5 * (x0[HGV_X_V] + xf[HGV_X_V]) * *tf / p->model.planet.radius, th, ph;
-    great_circle_point(x0[HGV_X_THETA], x0[HGV_X_PHI], x0[HGV_X_PSI], delta, &th, &ph);
+    hgv_zone_frame f0; /* delta along the initial great circle */
+    hgv_track_frame(x0[HGV_X_THETA], x0[HGV_X_PHI], x0[HGV_X_PSI], &f0);
+    hgv_zone_frame_point(&f0, delta, 0.0, x0[HGV_X_THETA], &th, &ph);
     xf[HGV_X_THETA] = final_value(p->xf[HGV_X_THETA], th);
     xf[HGV_X_PHI] = final_value(p->xf[HGV_X_PHI], ph);
     double lift = best_lift_control(p), bank = clip(0.0, p->bank_min, p->bank_max);
@@ -196,7 +198,9 @@ hgv_status hgv_entry_guess_straight_line(const hgv_problem *p, const hgv_entry *
     double tf = clip(p->time_guess, p->final_time.lo, p->final_time.hi);
     /* free position: the point 0.5 (V0 + Vf) tf along the initial great circle */
     double delta = 0.5 * (x0[HGV_X_V] + xf[HGV_X_V]) * tf / p->model.planet.radius, th, ph;
-    great_circle_point(x0[HGV_X_THETA], x0[HGV_X_PHI], x0[HGV_X_PSI], delta, &th, &ph);
+    hgv_zone_frame f0; /* delta along the initial great circle */
+    hgv_track_frame(x0[HGV_X_THETA], x0[HGV_X_PHI], x0[HGV_X_PSI], &f0);
+    hgv_zone_frame_point(&f0, delta, 0.0, x0[HGV_X_THETA], &th, &ph);
     xf[HGV_X_THETA] = final_value(p->xf[HGV_X_THETA], th);
     xf[HGV_X_PHI] = final_value(p->xf[HGV_X_PHI], ph);
     u[HGV_U_LIFT] = best_lift_control(p);
