@@ -48,13 +48,11 @@ hgv_status hgv_problem_set_number(hgv_problem *p, const char *key, double value,
 {
     hgv_error_clear(err);
     if (!p || !key) return hgv_error_set(err, HGV_ERR_INTERNAL, __func__, "p and key must not be NULL");
-    hgv_dim wdim;
-    int wkind, widx;
-    double *wslot = hgv_problem_wp_number(p, key, &wdim, &wkind, &widx);
-    if (wslot) { /* a waypoint's or phase's number */
-        const char *why = hgv_problem_wp_number_check(p, wkind, widx, value);
+    hgv_wp_number w;
+    if (hgv_problem_wp_number(p, key, &w)) { /* a waypoint's or phase's number */
+        const char *why = hgv_problem_wp_number_check(p, &w, value);
         if (why) return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p->file, 0, key, "%s, got %.9g", why, value);
-        *wslot = value;
+        *w.slot = value;
         return HGV_OK;
     }
     int z, i = find_numeric_in(p, key, &z);
@@ -95,11 +93,9 @@ hgv_status hgv_problem_get_number(const hgv_problem *p, const char *key, double 
     if (!p || !key || !si)
         return hgv_error_set(err, HGV_ERR_INTERNAL, __func__, "p, key and si must not be NULL");
     *si = NAN;
-    hgv_dim wdim;
-    int wkind, widx;
-    const double *wslot = hgv_problem_wp_number(p, key, &wdim, &wkind, &widx);
-    if (wslot) {
-        *si = *wslot;
+    hgv_wp_number w;
+    if (hgv_problem_wp_number(p, key, &w)) {
+        *si = *w.slot;
         return HGV_OK;
     }
     int z, i = find_numeric_in(p, key, &z);
@@ -127,11 +123,10 @@ hgv_status hgv_problem_parse_number(const hgv_problem *p, const char *key, const
                                     hgv_error *err)
 {
     hgv_error_clear(err);
-    hgv_dim wdim;
-    int wkind, widx;
+    hgv_wp_number w;
     char msg[200];
-    if (p && key && text && si && hgv_problem_wp_number(p, key, &wdim, &wkind, &widx)) {
-        if (hgv_units_parse(text, wdim, si, msg, sizeof msg))
+    if (p && key && text && si && hgv_problem_wp_number(p, key, &w)) {
+        if (hgv_units_parse(text, w.dim, si, msg, sizeof msg))
             return hgv_error_set_at(err, HGV_ERR_INPUT, __func__, p->file, 0, key, "%s", msg);
         return HGV_OK;
     }
@@ -147,9 +142,8 @@ hgv_status hgv_problem_parse_number(const hgv_problem *p, const char *key, const
 
 const char *hgv_problem_key_unit(const hgv_problem *p, const char *key)
 {
-    hgv_dim wdim;
-    int wkind, widx;
-    if (p && key && hgv_problem_wp_number(p, key, &wdim, &wkind, &widx)) return hgv_units_si(wdim);
+    hgv_wp_number w;
+    if (p && key && hgv_problem_wp_number(p, key, &w)) return hgv_units_si(w.dim);
     int i = p && key ? find_numeric(p, key) : -1;
     if (i < 0) return NULL;
     return hgv_units_si((hgv_dim)hgv_problem_key_dim(p, hgv_problem_keys[i].dim));

@@ -70,12 +70,13 @@ int hgv_problem_wp_header(hgv_problem *p, const char *text, int line, const char
             return 1;
         }
     }
+    int most = k == WP_WAYPOINT ? HGV_MAX_WAYPOINTS : HGV_MAX_PHASES;
+    if (count == most) {
+        snprintf(msg, sizeof msg, "too many %ss (at most %d)", word, most);
+        *st = bad(err, file, line, fk, msg);
+        return 1;
+    }
     if (k == WP_WAYPOINT) {
-        if (p->nwaypoints == HGV_MAX_WAYPOINTS) {
-            snprintf(msg, sizeof msg, "too many waypoints (at most %d)", HGV_MAX_WAYPOINTS);
-            *st = bad(err, file, line, fk, msg);
-            return 1;
-        }
         hgv_waypoint *w = &p->waypoints[p->nwaypoints++];
         memset(w, 0, sizeof *w);
         snprintf(w->name, sizeof w->name, "%s", name);
@@ -85,11 +86,6 @@ int hgv_problem_wp_header(hgv_problem *p, const char *text, int line, const char
         w->altitude_max = INFINITY;
         w->line = line;
     } else {
-        if (p->nphases == HGV_MAX_PHASES) {
-            snprintf(msg, sizeof msg, "too many phases (at most %d)", HGV_MAX_PHASES);
-            *st = bad(err, file, line, fk, msg);
-            return 1;
-        }
         hgv_phase *ph = &p->phases[p->nphases++];
         memset(ph, 0, sizeof *ph);
         snprintf(ph->name, sizeof ph->name, "%s", name);
@@ -146,37 +142,35 @@ static const char *value_check(int kind, int i, double v)
     return NULL;
 }
 
-double *hgv_problem_wp_number(const hgv_problem *p, const char *key, hgv_dim *dim, int *kind, int *index)
+int hgv_problem_wp_number(const hgv_problem *p, const char *key, hgv_wp_number *w)
 {
     int k = !strncmp(key, "waypoint.", 9) ? WP_WAYPOINT : !strncmp(key, "phase.", 6) ? WP_PHASE : WP_NONE;
-    if (!p || k == WP_NONE) return NULL;
+    if (!p || k == WP_NONE) return 0;
     const char *name = key + (k == WP_WAYPOINT ? 9 : 6), *last = strrchr(name, '.');
-    if (!last) return NULL;
+    if (!last) return 0;
     const wp_key *keys = k == WP_WAYPOINT ? waypoint_keys : phase_keys;
     int i = 0;
     for (; keys[i].key && strcmp(keys[i].key, last + 1); i++)
         ;
-    if (!keys[i].key || (k == WP_PHASE && i == 0)) return NULL; /* a phase's intervals: not a number key */
+    if (!keys[i].key || (k == WP_PHASE && i == 0)) return 0; /* a phase's intervals: not a number key */
     int count = k == WP_WAYPOINT ? p->nwaypoints : p->nphases;
     for (int n = 0; n < count; n++) {
         const char *nm = k == WP_WAYPOINT ? p->waypoints[n].name : p->phases[n].name;
         if (strlen(nm) == (size_t)(last - name) && !strncmp(nm, name, (size_t)(last - name))) {
-            *dim = keys[i].dim;
-            *kind = k * 16 + i;
-            *index = n;
-            return slot_of((hgv_problem *)p, k, n, i);
+            *w = (hgv_wp_number){slot_of((hgv_problem *)p, k, n, i), keys[i].dim, k, i, n};
+            return 1;
         }
     }
-    return NULL;
+    return 0;
 }
 
-const char *hgv_problem_wp_number_check(const hgv_problem *p, int kind, int index, double v)
+const char *hgv_problem_wp_number_check(const hgv_problem *p, const hgv_wp_number *w, double v)
 {
-    int k = kind / 16, i = kind % 16;
+    int k = w->kind, i = w->key;
     const char *why = !isfinite(v) && !(k == WP_PHASE && i >= 3) ? "must be finite" : value_check(k, i, v);
     if (why || k != WP_WAYPOINT) return why;
-    const hgv_waypoint *w = &p->waypoints[index];
-    if ((i == 3 && v > w->altitude_max) || (i == 4 && v < w->altitude_min)) return "altitude_min must not exceed altitude_max";
+    const hgv_waypoint *wp = &p->waypoints[w->index];
+    if ((i == 3 && v > wp->altitude_max) || (i == 4 && v < wp->altitude_min)) return "altitude_min must not exceed altitude_max";
     return NULL;
 }
 

@@ -19,12 +19,17 @@ hgv_status hgv_problem_wp_key(hgv_problem *p, int kind, const char *key, const c
                               const char *file, hgv_error *err);
 /* End of the open section: required keys, cross-checks. */
 hgv_status hgv_problem_wp_close(hgv_problem *p, int kind, const char *file, hgv_error *err);
-/* The numeric key "waypoint.NAME.key" or "phase.NAME.key" of p (every key
- * but a phase's intervals): its slot, *dim, and *kind / *index for the
- * check below; NULL when key is not one. */
-double *hgv_problem_wp_number(const hgv_problem *p, const char *key, hgv_dim *dim, int *kind, int *index);
-/* Why v does not do for that key (NULL: it does). */
-const char *hgv_problem_wp_number_check(const hgv_problem *p, int kind, int index, double v);
+/* A numeric key "waypoint.NAME.key" or "phase.NAME.key" of a problem
+ * (every key but a phase's intervals): where its value lives and what it is. */
+typedef struct {
+    double *slot;
+    hgv_dim dim;
+    int kind, key, index; /* WP_WAYPOINT / WP_PHASE, the key's number, the section's */
+} hgv_wp_number;
+/* Finds key in p into *w; 0 when key is not one. */
+int hgv_problem_wp_number(const hgv_problem *p, const char *key, hgv_wp_number *w);
+/* Why v does not do for w (NULL: it does). */
+const char *hgv_problem_wp_number_check(const hgv_problem *p, const hgv_wp_number *w, double v);
 /* After the whole file: phases against waypoints, [solve] present. */
 hgv_status hgv_problem_wp_finish(hgv_problem *p, const char *file, hgv_error *err);
 
