@@ -435,6 +435,23 @@ static void check_pattern(hgv_colloc *c, const double *z, int n, int m, double o
     free(A), free(Ad), free(H), free(Hd), free(ja), free(hm), free(hmd);
 }
 
+/* First and second derivatives and the pattern of c at 3 random points
+ * (variables in -1 .. 1, the last ntime, the durations, in 0.2 .. 0.8)
+ * with random multipliers in -2 .. 2. */
+static void check_random_points(hgv_colloc *c, int n, int m, int ntime)
+{
+    double *z = malloc(sizeof(double) * (size_t)n), *lam = malloc(sizeof(double) * (size_t)m);
+    for (int t = 0; t < 3; t++) {
+        for (int i = 0; i < n; i++) z[i] = urand(-1.0, 1.0);
+        for (int k = 0; k < ntime; k++) z[n - ntime + k] = urand(0.2, 0.8);
+        for (int r = 0; r < m; r++) lam[r] = urand(-2.0, 2.0);
+        check_first(c, z, n, m);
+        check_second(c, z, n, m, urand(0.5, 2.0), lam);
+        check_pattern(c, z, n, m, urand(0.5, 2.0), lam);
+    }
+    free(z), free(lam);
+}
+
 static void check_transcription(hgv_method method)
 {
     hgv_ocp o;
@@ -446,16 +463,7 @@ static void check_transcription(hgv_method method)
     hgv_colloc_sizes s;
     hgv_colloc_get_sizes(c, &s);
     int n = s.nvars, m = s.ncons;
-    double *z = malloc(sizeof(double) * (size_t)n), *lam = malloc(sizeof(double) * (size_t)m);
-    for (int t = 0; t < 3; t++) {
-        for (int i = 0; i < n; i++) z[i] = urand(-1.0, 1.0);
-        z[n - 1] = urand(0.2, 0.8); /* tf */
-        for (int r = 0; r < m; r++) lam[r] = urand(-2.0, 2.0);
-        check_first(c, z, n, m);
-        check_second(c, z, n, m, urand(0.5, 2.0), lam);
-        check_pattern(c, z, n, m, urand(0.5, 2.0), lam);
-    }
-    free(z), free(lam);
+    check_random_points(c, n, m, 1); /* tf */
     hgv_colloc_free(&c);
 }
 
@@ -501,16 +509,7 @@ static void check_phase_transcription(hgv_method method)
     assert_int_equal(s.intervals, 7);
     assert_int_equal(s.npoints, hs ? 15 : 8); /* each boundary once */
     assert_int_equal(m, (hs ? 2 : 1) * 7 * 3 + ((hs ? 5 : 3) + (hs ? 7 : 4) + (hs ? 5 : 3)) * 2 + 2 + 1 + 2);
-    double *z = malloc(sizeof(double) * (size_t)n), *lam = malloc(sizeof(double) * (size_t)m);
-    for (int t = 0; t < 3; t++) {
-        for (int i = 0; i < n; i++) z[i] = urand(-1.0, 1.0);
-        for (int k = 0; k < 3; k++) z[n - 3 + k] = urand(0.2, 0.8); /* durations */
-        for (int r = 0; r < m; r++) lam[r] = urand(-2.0, 2.0);
-        check_first(c, z, n, m);
-        check_second(c, z, n, m, urand(0.5, 2.0), lam);
-        check_pattern(c, z, n, m, urand(0.5, 2.0), lam);
-    }
-    free(z), free(lam);
+    check_random_points(c, n, m, 3); /* the durations */
     hgv_colloc_free(&c);
 }
 

@@ -26,6 +26,16 @@ static hgv_problem *read_keep_out(void)
     return p;
 }
 
+/* p's OCP into o, and its entry (malloc'ed). */
+static hgv_entry *setup(const hgv_problem *p, hgv_ocp *o)
+{
+    hgv_entry *e = malloc(sizeof *e);
+    hgv_error err;
+    assert_non_null(e);
+    assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, o, &err), HGV_OK);
+    return e;
+}
+
 /* The state jets (h, theta, phi, ...) with theta, phi (and h) as variables 0, 1, 2. */
 static void seed(hgv_jet x[HGV_NX], double h, double theta, double phi)
 {
@@ -45,10 +55,8 @@ static void test_zone_geometry(void **state)
     (void)state;
     hgv_problem *p = read_keep_out();
     p->zones[1].margin = 0.0;
-    hgv_entry *e = malloc(sizeof *e);
     hgv_ocp o;
-    hgv_error err;
-    assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, &o, &err), HGV_OK);
+    hgv_entry *e = setup(p, &o);
     assert_int_equal(e->nzones, 2);
     assert_int_equal(o.npath, 3 + 2);
     const hgv_zone *z = &p->zones[1]; /* 500 km at (1.8 deg, 53.96 deg) */
@@ -79,10 +87,8 @@ static void test_zone_ceiling(void **state)
     (void)state;
     hgv_problem *p = read_keep_out();
     p->zones[0].ceiling = 40e3;
-    hgv_entry *e = malloc(sizeof *e);
     hgv_ocp o;
-    hgv_error err;
-    assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, &o, &err), HGV_OK);
+    hgv_entry *e = setup(p, &o);
     const hgv_zone *z = &p->zones[0];
     double c = 1.0 - e->zone[0].cos_radius, band = HGV_ENTRY_ZONE_BAND;
     hgv_jet x[HGV_NX];
@@ -120,10 +126,8 @@ static void test_zone_side(void **state)
     (void)state;
     hgv_problem *p = read_keep_out();
     p->zones[1].pass = HGV_PASS_LEFT;
-    hgv_entry *e = malloc(sizeof *e);
     hgv_ocp o;
-    hgv_error err;
-    assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, &o, &err), HGV_OK);
+    hgv_entry *e = setup(p, &o);
     assert_int_equal(o.npath, 3 + 2 + 1); /* zone b's side after the zones */
     assert_int_equal(e->zone[0].side, 0);
     assert_int_equal(e->zone[1].side, 1);
@@ -154,10 +158,8 @@ static void test_equilibrium_residual(void **state)
     (void)state;
     hgv_problem *p = read_keep_out();
     p->equilibrium_glide = 0.1;
-    hgv_entry *e = malloc(sizeof *e);
     hgv_ocp o;
-    hgv_error err;
-    assert_int_equal(hgv_entry_setup(p, HGV_ENTRY_SCALE_VARIABLE, e, &o, &err), HGV_OK);
+    hgv_entry *e = setup(p, &o);
     assert_int_equal(e->path_equilibrium, 3);
     assert_true(o.path_lo[3] == -0.1 && o.path_hi[3] == 0.1);
     double h = 40e3, V = 4000.0, r = 6371e3 + h, g = 3.986004418e14 / (r * r);
