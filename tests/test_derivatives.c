@@ -482,6 +482,13 @@ static void test_transcription_hs_mean(void **state)
     (void)state;
     check_transcription(HGV_METHOD_HERMITE_SIMPSON_MEAN);
 }
+/* Radau: degree 1 (one point per segment, its end's control shared with
+ * the point before), 3 and 5 (dense d x (d + 1) differentiation blocks). */
+static void test_transcription_radau(void **state)
+{
+    (void)state;
+    for (int d = 1; d <= 5; d += 2) check_transcription(hgv_method_radau(d));
+}
 
 /* Three phases of the toy OCP (colloc.h, "Phases") on 2, 3 and 2
  * intervals, the middle one on a non-uniform mesh, with their own duration
@@ -505,10 +512,12 @@ static void check_phase_transcription(hgv_method method)
     if (hgv_colloc_create_phases(3, o, method, N, mesh, &c, &err)) fail_msg("%s", err.message);
     hgv_colloc_sizes s;
     hgv_colloc_get_sizes(c, &s);
-    int n = s.nvars, m = s.ncons, hs = method != HGV_METHOD_TRAPEZOIDAL;
+    int n = s.nvars, m = s.ncons, np = hgv_method_points(method); /* points per interval */
     assert_int_equal(s.intervals, 7);
-    assert_int_equal(s.npoints, hs ? 15 : 8); /* each boundary once */
-    assert_int_equal(m, (hs ? 2 : 1) * 7 * 3 + ((hs ? 5 : 3) + (hs ? 7 : 4) + (hs ? 5 : 3)) * 2 + 2 + 1 + 2);
+    assert_int_equal(s.npoints, 7 * np + 1); /* each boundary once */
+    assert_int_equal(m, np * 7 * 3 + ((2 * np + 1) + (3 * np + 1) + (2 * np + 1)) * 2 + 2 + 1 + 2);
+    if (hgv_method_degree(method)) /* Radau: every point's controls but the end's, and 3 durations */
+        assert_int_equal(n, s.npoints * 3 + (s.npoints - 1) * 2 + 3);
     check_random_points(c, n, m, 3); /* the durations */
     hgv_colloc_free(&c);
 }
@@ -527,6 +536,13 @@ static void test_phases_hs_mean(void **state)
 {
     (void)state;
     check_phase_transcription(HGV_METHOD_HERMITE_SIMPSON_MEAN);
+}
+/* Radau: a boundary point starts the next phase's first segment (its
+ * control that phase's), only the last phase's end shares a control. */
+static void test_phases_radau(void **state)
+{
+    (void)state;
+    for (int d = 1; d <= 5; d += 2) check_phase_transcription(hgv_method_radau(d));
 }
 
 /* The re-entry transcription (entry.c) as the solver sees it: gradient,
@@ -881,6 +897,7 @@ static void test_ipopt_derivative_checker(void **state)
     hgv_ocp o;
     toy_setup(&o);
     for (int m = 0; m < 3; m++) assert_true(ipopt_checker_clean(&o, (hgv_method)m));
+    assert_true(ipopt_checker_clean(&o, hgv_method_radau(3)));
 }
 
 /* The checker (and this test's reading of it) does catch a wrong derivative:
@@ -915,8 +932,10 @@ int main(void)
         cmocka_unit_test(test_phases_trapezoidal),
         cmocka_unit_test(test_phases_hs),
         cmocka_unit_test(test_phases_hs_mean),
+        cmocka_unit_test(test_phases_radau),
         cmocka_unit_test(test_transcription_hs),
         cmocka_unit_test(test_transcription_hs_mean),
+        cmocka_unit_test(test_transcription_radau),
         cmocka_unit_test(test_transcription_entry),
         cmocka_unit_test(test_transcription_waypoints),
         cmocka_unit_test(test_pattern_branches),

@@ -42,11 +42,12 @@ typedef struct hgv_colloc hgv_colloc;
 
 /* Sizes of the NLP. Collocation points are the mesh nodes and, for the
  * Hermite-Simpson methods, the interval midpoints, in time order
- * (node 0, mid 0, node 1, ..., node N). */
+ * (node 0, mid 0, node 1, ..., node N); for Radau of degree d each
+ * interval's d Radau points (its node first), then node N. */
 typedef struct {
     hgv_method method;
     int intervals;  /* N */
-    int npoints;    /* N + 1 (trapezoidal) or 2N + 1 (Hermite-Simpson) */
+    int npoints;    /* N + 1 (trapezoidal), 2N + 1 (Hermite-Simpson), dN + 1 (Radau) */
     int nvars;      /* NLP variables: states and controls at the points, then tf */
     int ncons;      /* defects, path constraints, end-point constraints */
     int nnz_jac;    /* constraint Jacobian non-zeros */
@@ -131,7 +132,9 @@ hgv_status hgv_colloc_guess_straight_line(hgv_colloc *c, double tf, const double
  *    Lagrangian f + mu^T g) at the interval midpoint; node values are
  *    interpolated linearly in tau between interval midpoints (extrapolated
  *    at the two ends). For Hermite-Simpson the midpoint values are the
- *    Simpson multipliers themselves.
+ *    Simpson multipliers themselves. Radau: -mu_r obj_scale / (x_scale_i w_r)
+ *    at each Radau point r (w_r its quadrature weight on [-1, 1]), and at
+ *    the end the last segment's polynomial through them.
  *  - path_mult[p*npath + j]: sensitivity of the optimal objective to the
  *    active limit of path constraint j at point p, dJopt/d(limit) in objective
  *    units per path unit (0 when inactive). Raising an active upper limit
@@ -146,14 +149,15 @@ hgv_status hgv_colloc_guess_straight_line(hgv_colloc *c, double tf, const double
  *    it equals the costate lambda(0).
  *  - end_mult[j]: the same for end-point constraint j.
  *  - HS-mean midpoints store the mean control in u (it is not an NLP
- *    variable) and 0 in u_bound_mult. */
+ *    variable) and 0 in u_bound_mult; so does a Radau end point, whose
+ *    control is the point before's. */
 typedef struct {
     hgv_method method;
     int nx, nu, npath, nend;
     int intervals, npoints;
     double *tau;          /* [npoints] */
     double *t;            /* [npoints] t = tf tau [s] */
-    int *is_node;         /* [npoints] 1 = mesh node, 0 = interval midpoint */
+    int *is_node;         /* [npoints] 1 = mesh node, 0 = interval midpoint (Radau: inside point) */
     double *x, *u;        /* [npoints*nx], [npoints*nu] */
     double *path;         /* [npoints*npath] path function values */
     double *path_mult;    /* [npoints*npath] dJopt/d(path limit) */
@@ -196,13 +200,22 @@ void hgv_colloc_result_free(hgv_colloc_result *r);
 
 /* Control the transcription represents at time t [s] (clamped to [0, tf]):
  * linear between nodes (trapezoidal, HS-mean), quadratic through node,
- * midpoint and node (Hermite-Simpson). u_out[nu]. */
+ * midpoint and node (Hermite-Simpson), on a Radau segment the degree d - 1
+ * polynomial through its d collocation points (so not continuous across
+ * segments). u_out[nu]. */
 void hgv_colloc_control_at(const hgv_colloc_result *r, double t, double *u_out);
 /* Integral of that control from 0 to t [control unit x s] (t clamped to
  * [0, tf]): exact for the interpolant (Simpson's rule on whole
  * Hermite-Simpson intervals), so a state whose rate is a control
  * (dx/dt = u) is x(0) plus this. out[nu]. */
 void hgv_colloc_control_integral(const hgv_colloc_result *r, double t, double *out);
+
+/* The transcription's quadrature weights [s] on interval k: w[q] of its
+ * point k np + q, q = 0 .. np (np = hgv_method_points; the last is the
+ * next interval's first). Summed over the intervals, sum w v(t_p)
+ * integrates v over [0, tf] as the Lagrange term does (trapezoid; Simpson
+ * on Hermite-Simpson intervals; Radau on Radau segments, w[np] = 0). */
+void hgv_colloc_interval_weights(const hgv_colloc_result *r, int k, double *w);
 
 /* Start from a previous solution. Same transcription (same sizes and tau):
  * its scaled primal vector is used as is and, when with_multipliers is 1,

@@ -11,7 +11,9 @@
  *                    u~ linear between the nodes;
  *   Hermite-Simpson  x~ the cubic Hermite through (x_k, f_k), (x_k+1, f_k+1),
  *                    u~ quadratic through node, midpoint and node
- *                    (HS-mean: linear, the midpoint being the mean),
+ *                    (HS-mean: linear, the midpoint being the mean);
+ *   Radau degree d   x~ the degree-d polynomial through the segment's d + 1
+ *                    states, u~ the degree d - 1 one through its d controls,
  * with f_k = f(x_k, u_k). In between the collocation points the residual
  *   eps_i(t) = x~_i'(t) - f_i(x~(t), u~(t))
  * measures how far x~ is from a solution. The relative local error of
@@ -26,8 +28,9 @@
  * Refinement (Betts sec. 4.7.4, simplified: intervals are only split).
  * An interval with eta_k > tol is split into n_k equal pieces,
  * n_k = ceil((eta_k / (kappa tol))^(1/p)) clamped to 2 .. HGV_MESH_MAX_SPLIT,
- * p = 4 for Hermite-Simpson and 3 for trapezoidal (the order at which eta
- * falls with the interval length), kappa = 1/4 (aim below the tolerance).
+ * p = 4 for Hermite-Simpson, 3 for trapezoidal and d + 1 for Radau (the
+ * order at which eta falls with the interval length; a Radau interval keeps
+ * its degree), kappa = 1/4 (aim below the tolerance).
  * When the splits would exceed max_intervals the worst intervals go first.
  *
  * Warm start. Each refined pass starts from the previous solution's

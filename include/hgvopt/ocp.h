@@ -41,8 +41,21 @@ extern "C" {
 typedef enum {
     HGV_METHOD_TRAPEZOIDAL,
     HGV_METHOD_HERMITE_SIMPSON,      /* free control at each midpoint */
-    HGV_METHOD_HERMITE_SIMPSON_MEAN  /* midpoint control = mean of its nodes */
+    HGV_METHOD_HERMITE_SIMPSON_MEAN, /* midpoint control = mean of its nodes */
+    HGV_METHOD_RADAU = 0x100         /* + degree d: hgv_method_radau(d) */
 } hgv_method;
+
+/* Radau (Legendre-Gauss-Radau) collocation of degree d: every interval is
+ * a segment with d collocation points, the flipped Radau points (its start
+ * and d - 1 interior points), and the state a degree-d polynomial through
+ * them and the segment's end (collocation.c). 1 <= d <= HGV_RADAU_MAX_DEGREE. */
+#define HGV_RADAU_MAX_DEGREE 12
+hgv_method hgv_method_radau(int degree);
+/* d of a Radau method, 0 for the others. */
+int hgv_method_degree(hgv_method m);
+/* Points per interval, its start included and its end not: 1 trapezoidal,
+ * 2 Hermite-Simpson (node, midpoint), d Radau. 0 for no such method. */
+int hgv_method_points(hgv_method m);
 
 /* A solver (Ipopt) option by name, as typed by the user. */
 typedef enum { HGV_OPT_INT, HGV_OPT_NUM, HGV_OPT_STR } hgv_opt_type;

@@ -106,7 +106,7 @@ int hgv_args_override_int(hgv_args *a, const char *name, const char *key, hgv_cl
  * problem file reads it (a unit for dimensional keys). */
 int hgv_args_set(hgv_args *a, const char *name, hgv_cli_overrides *ov);
 /* The message of a bad --method. */
-#define HGV_CLI_METHOD_HELP "--method takes trapezoidal, hermite-simpson or hermite-simpson-mean"
+#define HGV_CLI_METHOD_HELP "--method takes trapezoidal, hermite-simpson, hermite-simpson-mean, radau-1 .. radau-12 or radau (radau-4)"
 
 /* Set the overrides in p in command-line order (hgv_problem_set_number);
  * on a bad one, err names the key and, in its message, the option. */

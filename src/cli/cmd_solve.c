@@ -1,6 +1,6 @@
 /* hgvopt solve PROBLEM... [--json FILE] [--csv FILE] [--flown FILE]
  *                         [--out DIR [--out-flown]] [--intervals N]
- *                         [--method trapezoidal|hermite-simpson|hermite-simpson-mean]
+ *                         [--method trapezoidal|hermite-simpson|hermite-simpson-mean|radau-D]
  *                         [--guess straight-line|LAW|RESULT.csv|RESULT.json]
  *                         [--mesh-tolerance TOL] [--coarse N] [--quiet]
  *
@@ -50,7 +50,7 @@ static void usage(FILE *out)
 {
     fprintf(out, "usage: hgvopt solve PROBLEM... [--json FILE] [--csv FILE] [--flown FILE]\n"
                  "                    [--out DIR [--out-flown]] [--intervals N]\n"
-                 "                    [--method trapezoidal|hermite-simpson|hermite-simpson-mean]\n"
+                 "                    [--method trapezoidal|hermite-simpson|hermite-simpson-mean|radau-D]\n"
                  "                    [--guess straight-line|LAW|RESULT.csv|RESULT.json]\n"
                  "                    [--mesh-tolerance TOL] [--coarse N] [--quiet]\n\n"
                  "Solves the [solve] section of PROBLEM by direct collocation and Ipopt, re-flies the\n"
@@ -65,7 +65,8 @@ static void usage(FILE *out)
                  "                   PROBLEMs, and not with --json, --csv or --flown\n"
                  "  --out-flown      with --out: also DIR/NAME.flown.csv\n"
                  "  --intervals N    mesh intervals (overrides solve.intervals)\n"
-                 "  --method M       transcription (overrides solve.method)\n"
+                 "  --method M       transcription (overrides solve.method); radau-D: Radau collocation\n"
+                 "                   of degree D = 1 .. 12 on each interval (radau: radau-4)\n"
                  "  --guess G        initial guess (overrides solve.guess): straight-line, a law name,\n"
                  "                   or an earlier result: a trajectory CSV, or a solve's JSON naming\n"
                  "                   one, on any mesh or method (then no coarse start)\n"

@@ -78,8 +78,8 @@ static void defect_violation(const hgv_colloc *c, const hgv_cphase *ph, const do
 {
     const hgv_ocp *o = &c->ocp;
     int q = (int)(ph - c->ph), rl = r - ph->row0;
-    int hs = c->method != HGV_METHOD_TRAPEZOIDAL, blk = rl / o->nx, i = rl % o->nx;
-    int k = hs ? blk / 2 : blk, mid = hs && blk % 2 == 0;
+    int blk = rl / o->nx, i = rl % o->nx, k = blk / c->np;
+    int mid = !c->deg && c->np == 2 && blk % 2 == 0; /* HS: the interpolation defect */
     double tf = z[ph->dcol] * c->pocp[q].t_scale, t0 = c->K == 1 ? 0.0 : T[q];
     const double *mesh = c->mesh + ph->m0;
     hgv_colloc_violation cand = {HGV_VIOL_DEFECT, i, -1, ph->k0 + k, mid, t0 + tf * mesh[k], t0 + tf * mesh[k + 1],

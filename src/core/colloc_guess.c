@@ -3,6 +3,7 @@
  * and the control as the transcription represents it. */
 #include "base/alloc.h"
 #include "core/colloc_impl.h"
+#include "core/radau.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -214,22 +215,23 @@ static void quadratic_weights(double s, int integral, double w[3])
     w[2] = 2.0 * s * (s - 0.5);
 }
 
-/* The interval lo holding s = t / tf (clamped to [0, 1]): node lo <= s <
- * node lo + 1; *sig the fraction of the interval. */
-static int find_interval(const hgv_colloc_result *r, double t, double *sig)
+int hgv_colloc_result_interval(const hgv_colloc_result *r, double t, double *sig)
 {
-    int stride = r->method == HGV_METHOD_TRAPEZOIDAL ? 1 : 2;
-    double s = r->tf > 0.0 ? t / r->tf : 0.0;
-    s = fmin(fmax(s, 0.0), 1.0);
-    int lo = 0, hi = r->intervals;
-    while (hi - lo > 1) {
+    int stride = hgv_method_points(r->method), lo = 0, hi = r->intervals;
+    t = fmin(fmax(t, r->t[0]), r->t[r->npoints - 1]);
+    while (hi - lo > 1) { /* by time, not tau: t = r->t[p] finds p's own interval */
         int m = (lo + hi) / 2;
-        if (r->tau[m * stride] <= s) lo = m;
+        if (r->t[m * stride] <= t) lo = m;
         else hi = m;
     }
     int pa = lo * stride, pb = (lo + 1) * stride;
-    *sig = (s - r->tau[pa]) / (r->tau[pb] - r->tau[pa]);
+    *sig = (t - r->t[pa]) / (r->t[pb] - r->t[pa]);
     return lo;
+}
+
+static int find_interval(const hgv_colloc_result *r, double t, double *sig)
+{
+    return hgv_colloc_result_interval(r, t, sig);
 }
 
 /* Weights of interval k's node a, midpoint and node b in the control at
@@ -250,10 +252,42 @@ static void interval_weights(const hgv_colloc_result *r, double sig, int integra
 /* Add c times interval k's control combination w into out[nu]. */
 static void add_interval(const hgv_colloc_result *r, int k, const double w[3], double c, double *out)
 {
-    int nu = r->nu, stride = r->method == HGV_METHOD_TRAPEZOIDAL ? 1 : 2, pa = k * stride, pb = pa + stride;
+    int nu = r->nu, stride = hgv_method_points(r->method), pa = k * stride, pb = pa + stride;
     const double *ua = r->u + pa * nu, *ub = r->u + pb * nu, *um = stride == 2 ? r->u + (pa + 1) * nu : ua;
     for (int i = 0; i < nu; i++)
         out[i] += c * (w[0] * ua[i] + w[1] * um[i] + w[2] * ub[i]);
+}
+
+/* Radau segment k: the polynomial through its d collocation points' controls
+ * at fraction sig of it (integral = 0), or c times its integral over
+ * [0, sig] in units of the segment's length, added into out[nu]. */
+static void radau_control(const hgv_colloc_result *r, int k, double sig, int integral, double c, double *out)
+{
+    int d = hgv_method_degree(r->method), pa = k * d;
+    double s[HGV_RADAU_MAX_DEGREE], l[HGV_RADAU_MAX_DEGREE], len = r->tau[pa + d] - r->tau[pa];
+    for (int q = 0; q < d; q++) s[q] = 2.0 * (r->tau[pa + q] - r->tau[pa]) / len - 1.0; /* on [-1, 1) */
+    if (integral)
+        hgv_lagrange_integral(d, s, 2.0 * sig - 1.0, l);
+    else
+        hgv_lagrange_basis(d, s, 2.0 * sig - 1.0, 0, l);
+    double f = integral ? 0.5 * c : c; /* d tau / d s = len / 2 */
+    for (int q = 0; q < d; q++)
+        for (int i = 0; i < r->nu; i++) out[i] += f * l[q] * r->u[(pa + q) * r->nu + i];
+}
+
+void hgv_colloc_interval_weights(const hgv_colloc_result *r, int k, double *w)
+{
+    int np = hgv_method_points(r->method), d = hgv_method_degree(r->method), pa = k * np;
+    double h = r->t[pa + np] - r->t[pa], s[HGV_RADAU_MAX_DEGREE];
+    if (d) {
+        hgv_radau_points(d, s, w);
+        for (int q = 0; q < d; q++) w[q] *= 0.5 * h;
+        w[d] = 0.0;
+    } else if (np == 2) {
+        w[0] = w[2] = h / 6.0, w[1] = 4.0 * h / 6.0;
+    } else {
+        w[0] = w[1] = 0.5 * h;
+    }
 }
 
 void hgv_colloc_control_at(const hgv_colloc_result *r, double t, double *u_out)
@@ -261,6 +295,11 @@ void hgv_colloc_control_at(const hgv_colloc_result *r, double t, double *u_out)
     if (r->nu == 0 || r->npoints < 1) return;
     double sig, w[3];
     int k = find_interval(r, t, &sig);
+    if (hgv_method_degree(r->method)) {
+        for (int i = 0; i < r->nu; i++) u_out[i] = 0.0;
+        radau_control(r, k, sig, 0, 1.0, u_out);
+        return;
+    }
     interval_weights(r, sig, 0, w);
     for (int i = 0; i < r->nu; i++)
         u_out[i] = 0.0;
@@ -270,11 +309,16 @@ void hgv_colloc_control_at(const hgv_colloc_result *r, double t, double *u_out)
 void hgv_colloc_control_integral(const hgv_colloc_result *r, double t, double *out)
 {
     if (r->nu == 0 || r->npoints < 1) return;
-    int stride = r->method == HGV_METHOD_TRAPEZOIDAL ? 1 : 2;
+    int stride = hgv_method_points(r->method);
     double sig, w[3];
     int k = find_interval(r, t, &sig);
     for (int i = 0; i < r->nu; i++)
         out[i] = 0.0;
+    if (hgv_method_degree(r->method)) {
+        for (int j = 0; j < k; j++) radau_control(r, j, 1.0, 1, r->t[(j + 1) * stride] - r->t[j * stride], out);
+        radau_control(r, k, sig, 1, r->t[(k + 1) * stride] - r->t[k * stride], out);
+        return;
+    }
     interval_weights(r, 1.0, 1, w);
     for (int j = 0; j < k; j++)
         add_interval(r, j, w, r->t[(j + 1) * stride] - r->t[j * stride], out);

@@ -86,6 +86,10 @@ struct hgv_colloc {
     int *owner;        /* [P] phase that times point p: t = T_start + d tau[p] (a boundary: the later) */
     int *jgroup;       /* [njet] group of each jet */
     hgv_method method;
+    int np;            /* points per interval (hgv_method_points) */
+    int deg;           /* Radau degree, 0 for the others */
+    double rs[HGV_RADAU_MAX_DEGREE], rw[HGV_RADAU_MAX_DEGREE]; /* Radau points and weights on [-1, 1) */
+    double rd[HGV_RADAU_MAX_DEGREE * (HGV_RADAU_MAX_DEGREE + 1)]; /* their differentiation matrix */
     int N, P;          /* intervals, collocation points */
     int n, m;          /* NLP variables, constraints */
     int ndef;          /* defect rows (first in g) */
@@ -150,6 +154,11 @@ int hgv_colloc_eval_group(hgv_colloc *c, const hgv_cgroup *g, const double *z, i
  * there, instead of a BLAS that retries its mmap forever. */
 hgv_status hgv_blas_reserve(hgv_error *err);
 
+
+/* The interval k of result r holding time t [s] (clamped to [0, tf]):
+ * node k <= t < node k + 1 (the last interval holds tf); *sig the fraction
+ * of it (colloc_guess.c). */
+int hgv_colloc_result_interval(const hgv_colloc_result *r, double t, double *sig);
 
 /* Phase end times T[K + 1] (T[0] = 0) [s] of the durations in z. */
 void hgv_colloc_phase_times(const hgv_colloc *c, const double *z, double *T);

@@ -9,16 +9,22 @@
  *   trapezoidal     x_k+1 - x_k - tf h_k/2 (f_k + f_k+1)               = 0
  *   Hermite-Simpson x_m - (x_k + x_k+1)/2 - tf h_k/8 (f_k - f_k+1)     = 0
  *   (separated)     x_k+1 - x_k - tf h_k/6 (f_k + 4 f_m + f_k+1)       = 0
- * The Lagrange integral uses the matching quadrature (trapezoid, Simpson).
+ *   Radau degree d  sum_q D_rq x_q - tf h/2 f_r                      = 0
+ *   (r = 0 .. d-1 the segment's Radau points, q = 0 .. d its points and
+ *   its end; D the differentiation matrix of their Lagrange basis)
+ * The Lagrange integral uses the matching quadrature (trapezoid, Simpson,
+ * Radau). A Radau phase's last point is not collocated: its control is the
+ * point before's (the same NLP variables), for its path constraints and
+ * end-point functions.
  */
 #include "base/alloc.h"
 #include "core/colloc_impl.h"
+#include "core/radau.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-static int is_hs(hgv_method m) { return m != HGV_METHOD_TRAPEZOIDAL; }
 static int hsize(int n) { return n * (n + 1) / 2; }
 static double to_nlp(double v, double s)
 {
@@ -51,21 +57,25 @@ static hgv_status set_mesh(hgv_colloc *c, int k, const double *mesh, hgv_error *
  * midpoint) its controls, a phase boundary once; the durations last. */
 static void set_layout(hgv_colloc *c)
 {
-    int col = 0, hs = is_hs(c->method);
+    int col = 0, np = c->np;
     for (int k = 0; k < c->K; k++) {
         const hgv_cphase *ph = &c->ph[k];
         const double *mesh = c->mesh + ph->m0;
         for (int i = 0; i < ph->P; i++) {
-            int p = ph->p0 + i, j = hs ? i / 2 : i;
+            int p = ph->p0 + i, j = i / np, r = i % np;
             c->owner[p] = k;
-            c->is_node[p] = !hs || i % 2 == 0;
+            c->is_node[p] = r == 0;
             c->interval[p] = ph->k0 + (j < ph->N ? j : ph->N - 1);
-            c->tau[p] = c->is_node[p] ? mesh[j] : 0.5 * (mesh[j] + mesh[j + 1]);
+            c->tau[p] = mesh[j];
+            if (r > 0) /* an HS midpoint, or a Radau point inside segment j */
+                c->tau[p] += (c->deg ? 0.5 * (c->rs[r] + 1.0) : 0.5) * (mesh[j + 1] - mesh[j]);
             if (i == 0 && k > 0) continue; /* the boundary: laid out by the phase before */
             c->xcol[p] = col;
             col += c->ocp.nx;
             c->ucol[p] = -1;
-            if (c->is_node[p] || c->method == HGV_METHOD_HERMITE_SIMPSON) {
+            if (c->deg && k == c->K - 1 && i == ph->P - 1) {
+                c->ucol[p] = c->ucol[p - 1]; /* the Radau end: the last collocation point's control */
+            } else if (c->is_node[p] || c->method != HGV_METHOD_HERMITE_SIMPSON_MEAN) {
                 c->ucol[p] = col;
                 col += c->ocp.nu;
             }
@@ -203,12 +213,32 @@ static void hs_defects(hgv_colloc *c, const hgv_cphase *ph, int k)
     }
 }
 
+/* sum_q D_rq x_q - tf h/2 f_r for the d Radau points r of segment k, divided by x_scale. */
+static void radau_defects(hgv_colloc *c, const hgv_cphase *ph, int k)
+{
+    const hgv_ocp *o = &c->pocp[ph - c->ph];
+    const double *mesh = c->mesh + ph->m0;
+    int d = c->deg, p0 = k * d;
+    double h = mesh[k + 1] - mesh[k];
+    for (int r = 0; r < d; r++)
+        for (int i = 0; i < o->nx; i++) {
+            int row = ph->row0 + (p0 + r) * o->nx + i;
+            for (int q = 0; q <= d; q++) add_lin(c, row, c->xcol[ph->p0 + p0 + q] + i, c->rd[r * (d + 1) + q]);
+            add_use(c, fjet(c, ph, p0 + r, i), row, -o->t_scale * h / (2.0 * o->x_scale[i]), 1);
+        }
+}
+
 /* Quadrature weight of local point p of phase ph in its tau: trapezoid h/2
- * per adjacent interval, Simpson h/6 at nodes and 4h/6 at the midpoint. */
+ * per adjacent interval, Simpson h/6 at nodes and 4h/6 at the midpoint,
+ * Radau h/2 w_r (none at a phase's end). */
 static double quad_weight(const hgv_colloc *c, const hgv_cphase *ph, int p)
 {
     const double *mesh = c->mesh + ph->m0;
-    int hs = is_hs(c->method), k = hs ? p / 2 : p;
+    if (c->deg) {
+        int k = p / c->deg;
+        return k < ph->N ? 0.5 * (mesh[k + 1] - mesh[k]) * c->rw[p % c->deg] : 0.0;
+    }
+    int hs = c->np == 2, k = hs ? p / 2 : p;
     if (hs && p % 2) return 4.0 * (mesh[k + 1] - mesh[k]) / 6.0;
     double d = hs ? 6.0 : 2.0, w = 0.0;
     if (k > 0) w += (mesh[k] - mesh[k - 1]) / d;
@@ -222,7 +252,9 @@ static void set_terms(hgv_colloc *c)
         const hgv_cphase *ph = &c->ph[q];
         const hgv_ocp *o = &c->pocp[q];
         for (int k = 0; k < ph->N; k++) {
-            if (is_hs(c->method))
+            if (c->deg)
+                radau_defects(c, ph, k);
+            else if (c->np == 2)
                 hs_defects(c, ph, k);
             else
                 trapezoid_defects(c, ph, k);
@@ -642,14 +674,27 @@ static void default_guess(hgv_colloc *c)
 
 /* ---- create / free ---------------------------------------------------------- */
 
+/* The Radau points, weights and differentiation matrix D[d][d + 1] of c->deg. */
+static void radau_matrices(hgv_colloc *c)
+{
+    int d = c->deg;
+    double s[HGV_RADAU_MAX_DEGREE + 1];
+    hgv_radau_points(d, c->rs, c->rw);
+    for (int r = 0; r < d; r++) s[r] = c->rs[r];
+    s[d] = 1.0;
+    for (int r = 0; r < d; r++) hgv_lagrange_basis(d + 1, s, s[r], 1, c->rd + r * (d + 1));
+}
+
 static hgv_status allocate(hgv_colloc *c)
 {
     const hgv_ocp *o = &c->ocp;
-    int N = c->N, P = c->P, nx = o->nx, hs = is_hs(c->method), PP = 0, nend = 0;
+    int N = c->N, P = c->P, nx = o->nx, PP = 0, nend = 0;
     for (int k = 0; k < c->K; k++) PP += c->ph[k].P, nend += c->pocp[k].nend;
     int maxvar = P * (nx + o->nu) + c->K;
-    int nlin = (hs ? 5 : 2) * N * nx;
-    int nuse = (hs ? 5 : 2) * N * nx + PP * (o->npath + 1) + 1 + nend;
+    /* linear terms and f uses per interval and state */
+    int per_lin = c->deg ? c->deg * (c->deg + 1) : c->np == 2 ? 5 : 2, per_use = c->deg ? c->deg : per_lin;
+    int nlin = per_lin * N * nx;
+    int nuse = per_use * N * nx + PP * (o->npath + 1) + 1 + nend;
     int njet = PP * per_point_jets(o) + 1 + nend;
     c->mesh = hgv_malloc(sizeof(double) * (size_t)(N + c->K));
     c->tau = hgv_malloc(sizeof(double) * (size_t)P);
@@ -714,9 +759,9 @@ hgv_status hgv_colloc_create_phases(int K, const hgv_ocp *ocp, hgv_method method
     for (int k = 0; k < K && !s; k++) s = hgv_ocp_check(&ocp[k], err);
     if (!s) s = check_phases(K, ocp, err);
     if (s) return s;
-    if (method != HGV_METHOD_TRAPEZOIDAL && method != HGV_METHOD_HERMITE_SIMPSON &&
-        method != HGV_METHOD_HERMITE_SIMPSON_MEAN)
-        return hgv_error_set(err, HGV_ERR_INPUT, f, "unknown transcription method %d", (int)method);
+    if (hgv_method_points(method) < 1)
+        return hgv_error_set(err, HGV_ERR_INPUT, f, "unknown transcription method %d (Radau: degree 1 .. %d)",
+                             (int)method, HGV_RADAU_MAX_DEGREE);
     long total = 0;
     for (int k = 0; k < K; k++) {
         if (intervals[k] < 1 || intervals[k] > 1000000)
@@ -734,14 +779,17 @@ hgv_status hgv_colloc_create_phases(int K, const hgv_ocp *ocp, hgv_method method
     c->ocp = ocp[0];
     c->K = K;
     c->method = method;
-    int hs = is_hs(method), p0 = 0, k0 = 0, row = 0;
+    c->np = hgv_method_points(method);
+    c->deg = hgv_method_degree(method);
+    if (c->deg) radau_matrices(c);
+    int p0 = 0, k0 = 0, row = 0;
     c->ngroup = 0;
     for (int k = 0; k < K; k++) { /* sizes and offsets of each phase */
         hgv_cphase *ph = &c->ph[k];
         ph->N = intervals[k];
-        ph->P = hs ? 2 * ph->N + 1 : ph->N + 1;
+        ph->P = c->np * ph->N + 1;
         ph->p0 = p0, ph->k0 = k0, ph->m0 = k0 + k, ph->row0 = row;
-        ph->ndef = (hs ? 2 : 1) * ph->N * ocp[k].nx;
+        ph->ndef = c->np * ph->N * ocp[k].nx;
         row += ph->ndef + ph->P * ocp[k].npath + ocp[k].nend;
         p0 += ph->P - 1;
         k0 += ph->N;

@@ -5,6 +5,7 @@
 #include "base/clock.h"
 #include "base/alloc.h"
 #include "core/colloc_impl.h"
+#include "core/radau.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -17,7 +18,7 @@
 
 static int stride(const hgv_colloc_result *r)
 {
-    return r->method == HGV_METHOD_TRAPEZOIDAL ? 1 : 2;
+    return hgv_method_points(r->method);
 }
 
 /* f[nx] = f(x, u), values only. 0, or non-zero when the dynamics fail or
@@ -37,19 +38,6 @@ static int rates(const hgv_ocp *o, const double *x, const double *u, double *f)
     return 0;
 }
 
-/* The interval k with node k <= s < node k + 1 (s in tau, clamped). */
-static int interval_of(const hgv_colloc_result *r, double s)
-{
-    int lo = 0, hi = r->intervals, st = stride(r);
-    while (hi - lo > 1) {
-        int m = (lo + hi) / 2;
-        if (r->tau[m * st] <= s)
-            lo = m;
-        else
-            hi = m;
-    }
-    return lo;
-}
 
 /* State interpolant on interval [x_a, x_b] of time length h at sigma in
  * [0, 1], and its time derivative (mesh.h):
@@ -74,16 +62,48 @@ static void state_interp(hgv_method m, int nx, double h, double sg, const double
     }
 }
 
+/* Radau segment k: the degree-d polynomial through its d + 1 states at
+ * fraction sg of it, and its time derivative (segment time length h). */
+static void radau_state(const hgv_colloc_result *r, int k, double h, double sg, double *x, double *xd)
+{
+    int d = stride(r), pa = k * d, nx = r->nx;
+    double s[HGV_RADAU_MAX_DEGREE + 1], l[HGV_RADAU_MAX_DEGREE + 1], dl[HGV_RADAU_MAX_DEGREE + 1];
+    for (int q = 0; q <= d; q++) s[q] = 2.0 * (r->tau[pa + q] - r->tau[pa]) / (r->tau[pa + d] - r->tau[pa]) - 1.0;
+    hgv_lagrange_basis(d + 1, s, 2.0 * sg - 1.0, 0, l);
+    hgv_lagrange_basis(d + 1, s, 2.0 * sg - 1.0, 1, dl);
+    for (int i = 0; i < nx; i++) {
+        x[i] = xd[i] = 0.0;
+        for (int q = 0; q <= d; q++) {
+            x[i] += l[q] * r->x[(pa + q) * nx + i];
+            xd[i] += dl[q] * r->x[(pa + q) * nx + i] * 2.0 / h;
+        }
+    }
+}
+
+/* The state interpolant of interval k at fraction sg (time length h);
+ * fa, fb: f at its nodes (not used by Radau). */
+static void interval_state(const hgv_colloc_result *r, int k, double h, double sg, const double *fa,
+                           const double *fb, double *x, double *xd)
+{
+    if (hgv_method_degree(r->method)) {
+        radau_state(r, k, h, sg, x, xd);
+        return;
+    }
+    int pa = k * stride(r), pb = (k + 1) * stride(r);
+    state_interp(r->method, r->nx, h, sg, r->x + pa * r->nx, fa, r->x + pb * r->nx, fb, x, xd);
+}
+
 int hgv_mesh_interpolate(const hgv_ocp *o, const hgv_colloc_result *r, double t, double *x, double *u)
 {
-    double s = r->tf > 0.0 ? fmin(fmax(t / r->tf, 0.0), 1.0) : 0.0;
-    int k = interval_of(r, s), pa = k * stride(r), pb = (k + 1) * stride(r), nx = o->nx, nu = o->nu;
+    double sg;
+    int k = hgv_colloc_result_interval(r, t, &sg), pa = k * stride(r), pb = (k + 1) * stride(r), nx = o->nx, nu = o->nu;
     double fa[HGV_JET_MAX], fb[HGV_JET_MAX], xd[HGV_JET_MAX];
-    const double *xa = r->x + pa * nx, *xb = r->x + pb * nx;
-    if (rates(o, xa, r->u + pa * nu, fa) || rates(o, xb, r->u + pb * nu, fb)) return 1;
+    if (!hgv_method_degree(r->method) &&
+        (rates(o, r->x + pa * nx, r->u + pa * nu, fa) || rates(o, r->x + pb * nx, r->u + pb * nu, fb)))
+        return 1;
     double h = r->tf * (r->tau[pb] - r->tau[pa]);
-    state_interp(r->method, nx, h, (s - r->tau[pa]) / (r->tau[pb] - r->tau[pa]), xa, fa, xb, fb, x, xd);
-    hgv_colloc_control_at(r, s * r->tf, u);
+    interval_state(r, k, h, sg, fa, fb, x, xd);
+    hgv_colloc_control_at(r, fmin(fmax(t, r->t[0]), r->t[r->npoints - 1]), u);
     return 0;
 }
 
@@ -111,8 +131,7 @@ static int interval_error(const hgv_ocp *o, const hgv_colloc_result *r, const do
     double x[HGV_JET_MAX], xd[HGV_JET_MAX], u[HGV_JET_MAX], f[HGV_JET_MAX];
     for (int j = 1; j < M; j++) {
         double sg = (double)j / M, t = r->t[pa] + sg * h, wq = (j % 2 ? 4.0 : 2.0) * h / (3.0 * M);
-        state_interp(r->method, nx, h, sg, r->x + pa * nx, fn + k * nx, r->x + pb * nx, fn + (k + 1) * nx, x,
-                     xd);
+        interval_state(r, k, h, sg, fn + k * nx, fn + (k + 1) * nx, x, xd);
         hgv_colloc_control_at(r, t, u);
         if (rates(o, x, u, f)) {
             *t_bad = t;
@@ -217,7 +236,8 @@ hgv_status hgv_mesh_refine(const hgv_colloc_result *r, const double *error, doub
                            double **mesh, int *intervals, hgv_error *err)
 {
     static const char *f = "hgv_mesh_refine";
-    int N = r->intervals, order = r->method == HGV_METHOD_TRAPEZOIDAL ? 3 : 4;
+    int d = hgv_method_degree(r->method), N = r->intervals;
+    int order = d ? d + 1 : r->method == HGV_METHOD_TRAPEZOIDAL ? 3 : 4; /* of the error in h (mesh.h) */
     *mesh = NULL;
     *intervals = N;
     ranked *rk = hgv_malloc(sizeof *rk * (size_t)N);
@@ -421,7 +441,7 @@ static int stage_sizes(int n0, int N, int size[HGV_MESH_MAX_STAGES])
 static void node_table(const hgv_colloc *c, double *tau, double *x, double *u, double *tf)
 {
     const hgv_ocp *o = &c->ocp;
-    int st = c->method == HGV_METHOD_TRAPEZOIDAL ? 1 : 2;
+    int st = c->np;
     for (int k = 0; k <= c->N; k++) {
         int p = k * st;
         tau[k] = c->tau[p];

@@ -3,6 +3,7 @@
 #include "base/alloc.h"
 #include "base/clock.h"
 #include "core/colloc_impl.h"
+#include "core/radau.h"
 
 #include <IpStdCInterface.h>
 #include <fcntl.h>
@@ -331,13 +332,36 @@ static void unscale_points(hgv_colloc_result *r, const hgv_colloc *c)
         }
         for (int j = 0; j < o->nu; j++) {
             if (c->ucol[p] >= 0) {
-                int col = c->ucol[p] + j;
+                int col = c->ucol[p] + j, alias = p > 0 && c->ucol[p] == c->ucol[p - 1];
                 r->u[p * o->nu + j] = r->z[col] * o->u_scale[j];
-                r->u_bound_mult[p * o->nu + j] = o->obj_scale * (r->z_lo_mult[col] - r->z_hi_mult[col]) / o->u_scale[j];
+                if (!alias) /* a Radau end's control is the point before's: its bound counted there */
+                    r->u_bound_mult[p * o->nu + j] =
+                        o->obj_scale * (r->z_lo_mult[col] - r->z_hi_mult[col]) / o->u_scale[j];
             } else {
                 r->u[p * o->nu + j] = 0.5 * (r->z[c->ucol[p - 1] + j] + r->z[c->ucol[p + 1] + j]) * o->u_scale[j];
             }
         }
+    }
+}
+
+/* Radau: -mu obj_scale / (x_scale w_r) at each collocation point; at the
+ * phase's end the last segment's polynomial through them, extrapolated
+ * (not at a boundary: the next phase's first point). */
+static void radau_costates(hgv_colloc_result *r, const hgv_colloc *c, const hgv_cphase *ph)
+{
+    const hgv_ocp *o = &c->ocp;
+    int nx = o->nx, d = c->deg, last = ph->N * d;
+    double *cs = r->costate + (size_t)ph->p0 * nx, l[HGV_RADAU_MAX_DEGREE];
+    const double *lam = r->lambda + ph->row0;
+    for (int p = 0; p < last; p++)
+        for (int i = 0; i < nx; i++)
+            cs[p * nx + i] = -lam[p * nx + i] * o->obj_scale / (o->x_scale[i] * c->rw[p % d]);
+    if (ph + 1 < c->ph + c->K) return;
+    hgv_lagrange_basis(d, c->rs, 1.0, 0, l);
+    for (int i = 0; i < nx; i++) {
+        double v = 0.0;
+        for (int q = 0; q < d; q++) v += l[q] * cs[(last - d + q) * nx + i];
+        cs[last * nx + i] = v;
     }
 }
 
@@ -347,6 +371,10 @@ static void unscale_points(hgv_colloc_result *r, const hgv_colloc *c)
 static hgv_status phase_costates(hgv_colloc_result *r, const hgv_colloc *c, const hgv_cphase *ph)
 {
     const hgv_ocp *o = &c->ocp;
+    if (c->deg) {
+        radau_costates(r, c, ph);
+        return HGV_OK;
+    }
     int nx = o->nx, N = ph->N, hs = c->method != HGV_METHOD_TRAPEZOIDAL;
     const double *mesh = c->mesh + ph->m0;
     double *cs = r->costate + (size_t)ph->p0 * nx;

@@ -5,6 +5,24 @@
 #include <stdio.h>
 #include <string.h>
 
+hgv_method hgv_method_radau(int degree) { return (hgv_method)(HGV_METHOD_RADAU + degree); }
+
+int hgv_method_degree(hgv_method m)
+{
+    int d = (int)m - HGV_METHOD_RADAU;
+    return d >= 1 && d <= HGV_RADAU_MAX_DEGREE ? d : 0;
+}
+
+int hgv_method_points(hgv_method m)
+{
+    switch (m) {
+    case HGV_METHOD_TRAPEZOIDAL: return 1;
+    case HGV_METHOD_HERMITE_SIMPSON:
+    case HGV_METHOD_HERMITE_SIMPSON_MEAN: return 2;
+    default: return hgv_method_degree(m);
+    }
+}
+
 void hgv_ocp_init(hgv_ocp *ocp, int nx, int nu, int npath, int nend)
 {
     memset(ocp, 0, sizeof *ocp);

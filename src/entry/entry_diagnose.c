@@ -462,6 +462,7 @@ static void describe(const hgv_problem *p, const hgv_entry *e, const hgv_ocp *o,
         snprintf(buf, n, "the %s do not hold on mesh interval %d (t = %.6g .. %.6g s): its %s defect is %s",
                  name, v->interval, v->t, v->t_end,
                  p->method == HGV_METHOD_TRAPEZOIDAL ? "trapezoidal"
+                 : hgv_method_degree(p->method)      ? "Radau"
                  : v->midpoint                       ? "interpolation"
                                                      : "Simpson",
                  show(f->unit, v->value, a, sizeof a));
@@ -543,7 +544,7 @@ void hgv_entry_diagnose_mesh(const hgv_mesh_history *hist, const hgv_colloc_resu
                              hgv_entry_diagnosis *d, hgv_error *err)
 {
     const hgv_mesh_pass *ps = &hist->pass[hist->npasses - 1];
-    int stride = r->method == HGV_METHOD_TRAPEZOIDAL ? 1 : 2, k = ps->worst >= 0 ? ps->worst : 0;
+    int stride = hgv_method_points(r->method), k = ps->worst >= 0 ? ps->worst : 0;
     char msg[512];
     snprintf(msg, sizeof msg, "%s", err ? err->message : "mesh refinement failed");
     diag_fields f = fields(HGV_DIAG_MESH, "mesh error", r->t[k * stride], ps->max_error, hist->tolerance,

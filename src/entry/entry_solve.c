@@ -37,20 +37,15 @@ void hgv_entry_solution_free(hgv_entry_solution *s)
     s->path = s->x = s->u = s->rate = NULL;
 }
 
-/* Integral over the solution of v[k * stride] (one value per point):
- * Simpson's rule on each interval with a midpoint, else trapezoidal. */
+/* Integral over the solution of v[p * stride] (one value per point), by
+ * the transcription's quadrature (colloc.h). */
 static double integrate(const hgv_colloc_result *r, const double *v, int stride)
 {
-    double sum = 0.0;
-    for (int k = 0; k + 1 < r->npoints;) {
-        const double *a = v + (size_t)k * stride;
-        if (!r->is_node[k + 1] && k + 2 < r->npoints) { /* node, midpoint, node: Simpson */
-            sum += (r->t[k + 2] - r->t[k]) / 6.0 * (a[0] + 4.0 * a[stride] + a[2 * stride]);
-            k += 2;
-        } else {
-            sum += 0.5 * (r->t[k + 1] - r->t[k]) * (a[0] + a[stride]);
-            k += 1;
-        }
+    double sum = 0.0, w[HGV_RADAU_MAX_DEGREE + 1];
+    int np = hgv_method_points(r->method);
+    for (int k = 0; k < r->intervals; k++) {
+        hgv_colloc_interval_weights(r, k, w);
+        for (int q = 0; q <= np; q++) sum += w[q] * v[(size_t)(k * np + q) * stride];
     }
     return sum;
 }

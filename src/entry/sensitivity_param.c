@@ -177,7 +177,7 @@ static void copy_scales(hgv_ocp *dst, const hgv_ocp *src)
  * other one for Hermite-Simpson). mesh[r->intervals + 1]. */
 static void mesh_of(const hgv_colloc_result *r, double *mesh)
 {
-    int step = r->method == HGV_METHOD_TRAPEZOIDAL ? 1 : 2;
+    int step = hgv_method_points(r->method);
     for (int k = 0; k <= r->intervals; k++)
         mesh[k] = r->tau[step * k];
 }

@@ -41,7 +41,13 @@ static const enum_word pass_words[] = {
 static const enum_word method_words[] = {{"hermite-simpson", HGV_METHOD_HERMITE_SIMPSON},
                                          {"hermite-simpson-mean", HGV_METHOD_HERMITE_SIMPSON_MEAN},
                                          {"trapezoidal", HGV_METHOD_TRAPEZOIDAL},
+#define RADAU(d) {"radau-" #d, HGV_METHOD_RADAU + d}
+                                         RADAU(1), RADAU(2), RADAU(3), RADAU(4), RADAU(5), RADAU(6),
+                                         RADAU(7), RADAU(8), RADAU(9), RADAU(10), RADAU(11), RADAU(12),
+#undef RADAU
+                                         {"radau", HGV_METHOD_RADAU + 4}, /* GPOPS-II's first degree */
                                          {0, 0}};
+_Static_assert(HGV_RADAU_MAX_DEGREE == 12, "one method word per Radau degree");
 
 /* Enum fields are written through an int: they must have its size. */
 _Static_assert(sizeof(hgv_aero_kind) == sizeof(int) && sizeof(hgv_heating_kind) == sizeof(int) &&
