@@ -35,7 +35,9 @@
  * regression of the scaling, the guess or the coarse start. */
 #define MAX_ITER 160
 
-static void solve_file_tol(const char *name, double mesh_tolerance, hgv_problem **pp, hgv_entry_solution *s)
+/* method 0: the file's (Hermite-Simpson, 100 intervals), else that method on `intervals`. */
+static void solve_file_with(const char *name, double mesh_tolerance, hgv_method method, int intervals,
+                            hgv_problem **pp, hgv_entry_solution *s)
 {
     char path[512];
     hgv_error err;
@@ -49,9 +51,15 @@ static void solve_file_tol(const char *name, double mesh_tolerance, hgv_problem 
     assert_int_equal(o.method, HGV_METHOD_HERMITE_SIMPSON);
     assert_true(o.mesh_tolerance == 0.0 && o.mesh_max_passes == 8 && o.mesh_max_intervals == 2000);
     o.mesh_tolerance = mesh_tolerance;
+    if (method) o.method = method, o.intervals = intervals;
     hgv_status st = hgv_entry_solve(p, &o, s, &err);
     if (st != HGV_OK) fail_msg("%s: %s", name, err.message);
     *pp = p;
+}
+
+static void solve_file_tol(const char *name, double mesh_tolerance, hgv_problem **pp, hgv_entry_solution *s)
+{
+    solve_file_with(name, mesh_tolerance, 0, 0, pp, s);
 }
 
 static void solve_file(const char *name, hgv_problem **pp, hgv_entry_solution *s)
@@ -138,7 +146,8 @@ static void test_shuttle_heat_limit(void **state)
  * at 30.62547 deg, 2198.659 s (1e-7: 30.625472, 2198.6593; 1e-8:
  * 30.625463, 2198.6591), 0.011 s below Betts' tf: a band of 0.01 s would
  * assert his mesh rather than the problem. */
-static void check_refined(const hgv_entry_solution *s, double lat, double lat_tol, double tf, double tf_tol)
+static void check_refined_from(const hgv_entry_solution *s, int n0, double lat, double lat_tol, double tf,
+                               double tf_tol)
 {
     const double *x = check_final(s);
     const hgv_mesh_history *h = &s->mesh;
@@ -147,7 +156,7 @@ static void check_refined(const hgv_entry_solution *s, double lat, double lat_to
         h->npasses, s->r.intervals, h->pass[h->npasses - 1].max_error, x[HGV_X_PHI] * DEG, s->r.tf,
         h->pass[0].iterations, s->r.iterations);
     assert_true(h->met && h->tolerance == 1e-6 && h->pass[h->npasses - 1].max_error <= 1e-6);
-    assert_true(h->npasses >= 2 && h->pass[0].intervals == 100 &&
+    assert_true(h->npasses >= 2 && h->pass[0].intervals == n0 &&
                 s->r.intervals == h->pass[h->npasses - 1].intervals);
     assert_true(fabs(x[HGV_X_PHI] * DEG - lat) < lat_tol);
     assert_true(fabs(s->r.tf - tf) < tf_tol);
@@ -157,6 +166,11 @@ static void check_refined(const hgv_entry_solution *s, double lat, double lat_to
     for (int k = h->nstages > 0 ? 0 : 1; k < h->npasses; k++)
         assert_true(h->pass[k].iterations < cold / 2);
     assert_true(s->recheck.passed);
+}
+
+static void check_refined(const hgv_entry_solution *s, double lat, double lat_tol, double tf, double tf_tol)
+{
+    check_refined_from(s, 100, lat, lat_tol, tf, tf_tol);
 }
 
 static void test_shuttle_refined(void **state)
@@ -183,6 +197,26 @@ static void test_shuttle_heat_limit_refined(void **state)
     free(p);
 }
 
+/* The same two optima by Radau collocation of degree 4 (4 points per
+ * interval), refined from 25 intervals to 1e-6: an independent
+ * transcription, held to the same published digits. Found: 25 -> 78
+ * intervals, 34.1411844 deg, 2008.5890 s; 25 -> 69 -> 71, 30.6254756 deg,
+ * 2198.6488 s. */
+static void test_shuttle_radau_refined(void **state)
+{
+    (void)state;
+    hgv_problem *p;
+    hgv_entry_solution s;
+    solve_file_with("shuttle-max-crossrange.ini", 1e-6, hgv_method_radau(4), 25, &p, &s);
+    check_refined_from(&s, 25, 34.1412, 5e-5, 2008.59, 0.005);
+    hgv_entry_solution_free(&s);
+    free(p);
+    solve_file_with("shuttle-max-crossrange-heat.ini", 1e-6, hgv_method_radau(4), 25, &p, &s);
+    check_refined_from(&s, 25, 30.6255, 5e-5, 2198.67, 0.05);
+    hgv_entry_solution_free(&s);
+    free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -190,6 +224,7 @@ int main(void)
         cmocka_unit_test(test_shuttle_heat_limit),
         cmocka_unit_test(test_shuttle_refined),
         cmocka_unit_test(test_shuttle_heat_limit_refined),
+        cmocka_unit_test(test_shuttle_radau_refined),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
