@@ -4,8 +4,10 @@
 # --method and --intervals) on a ladder of meshes; k digits means
 # |J - J*| / |J*| <= 10^-k with the recheck passed, J* the objective of
 # Hermite-Simpson on REF_N intervals. For each method and k: the smallest
-# mesh reaching k digits from there on up the ladder, its NLP size, and
-# the least solve_time_s / whole-process wall time of RUNS runs.
+# mesh reaching k digits from there on up the ladder and its NLP size, and
+# of those meshes the fastest (one timed run each; the coarse start makes a
+# larger mesh faster at times), with the least solve_time_s and
+# whole-process wall time of RUNS more runs.
 #   bash tests/bench/digits.sh [-n RUNS] [-r REF_N] HGVOPT PROBLEM.ini [METHOD ...]
 set -u
 runs=3 ref_n=1600
@@ -41,8 +43,8 @@ read -r rc ref _ < <(solve hermite-simpson "$ref_n")
 [ "$rc" = 0 ] || { echo "digits.sh: the reference solve (hermite-simpson, $ref_n intervals) failed (exit $rc)" >&2; exit 1; }
 echo "# $(basename "$prob"): J* = $ref (hermite-simpson, $ref_n intervals); $(date -u '+%F %T UTC'), load $(cut -d' ' -f1 /proc/loadavg)"
 echo
-echo "| method | digits | intervals | NLP variables | constraints | iterations | solve_time_s (min of $runs) | whole process [s] (min of $runs) |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "| method | digits | smallest mesh: intervals | NLP variables | fastest mesh: intervals | NLP variables | iterations | solve_time_s (min of $runs) | whole process [s] (min of $runs) |"
+echo "|---|---|---|---|---|---|---|---|---|"
 for m in $methods; do
     np=$(points "$m")
     : >"$tmp/l"
@@ -50,21 +52,22 @@ for m in $methods; do
         read -r rc J nv nc it st wt < <(solve "$m" "$N")
         d=$(echo "$J $ref" | awk '$1 == "nan" {print 0; exit} {e = ($1 - $2) / $2; if (e < 0) e = -e; printf "%.2f", (e > 0 ? -log(e) / log(10) : 16)}')
         [ "$rc" = 0 ] || d=0
-        echo "$N $d $nv $nc $it" >>"$tmp/l"
+        echo "$N $d $nv $nc $it $st" >>"$tmp/l"
     done
-    for k in 4 6 8; do # the first mesh from which every larger one keeps k digits
-        row=$(tac "$tmp/l" | awk -v k=$k '$2 + 0 >= k {r = $0; next} {exit} END {print r}')
-        if [ -z "$row" ]; then
-            echo "| $m | $k | not reached by $(tail -1 "$tmp/l" | cut -d' ' -f1) intervals | | | | | |"
+    for k in 4 6 8; do # the meshes from which every larger one keeps k digits
+        tac "$tmp/l" | awk -v k=$k '$2 + 0 >= k {print; next} {exit}' >"$tmp/ok"
+        if [ ! -s "$tmp/ok" ]; then
+            echo "| $m | $k | not reached by $(tail -1 "$tmp/l" | cut -d' ' -f1) intervals | | | | | | |"
             continue
         fi
-        read -r N d nv nc it <<<"$row"
+        read -r N0 _ nv0 _ <<<"$(tail -1 "$tmp/ok")"
+        read -r N d nv nc it _ <<<"$(sort -g -k6 "$tmp/ok" | head -1)"
         bs=999 bw=999
         for ((i = 0; i < runs; i++)); do
             read -r rc J _ _ _ st wt < <(solve "$m" "$N")
-            bs=$(echo "$st $bs" | awk '{print ($1 < $2) ? $1 : $2}')
-            bw=$(echo "$wt $bw" | awk '{print ($1 < $2) ? $1 : $2}')
+            bs=$(echo "$st $bs" | awk '{print ($1 < $2 ? $1 : $2)}')
+            bw=$(echo "$wt $bw" | awk '{print ($1 < $2 ? $1 : $2)}')
         done
-        echo "| $m | $k ($d) | $N | $nv | $nc | $it | $(printf %.3f "$bs") | $(printf %.3f "$bw") |"
+        echo "| $m | $k ($d) | $N0 | $nv0 | $N | $nv | $it | $(printf %.3f "$bs") | $(printf %.3f "$bw") |"
     done
 done
