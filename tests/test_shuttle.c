@@ -199,9 +199,11 @@ static void test_shuttle_heat_limit_refined(void **state)
 
 /* The same two optima by Radau collocation of degree 4 (4 points per
  * interval), refined from 25 intervals to 1e-6: an independent
- * transcription, held to the same published digits. Found: 25 -> 78
- * intervals, 34.1411844 deg, 2008.5890 s; 25 -> 69 -> 71, 30.6254756 deg,
- * 2198.6488 s. */
+ * transcription, held to the same published digits. Its 101 points are
+ * preceded by a Hermite-Simpson coarse stage of 25 intervals (51 points,
+ * mesh.h). Found: 25 -> 78 intervals, 34.1411844 deg, 2008.5890 s; 25 ->
+ * 69 -> 71, 30.6254756 deg, 2198.6488 s; 6 and 8 iterations on the first
+ * Radau mesh after the stage (60 and 34 without it). */
 static void test_shuttle_radau_refined(void **state)
 {
     (void)state;
@@ -209,6 +211,7 @@ static void test_shuttle_radau_refined(void **state)
     hgv_entry_solution s;
     solve_file_with("shuttle-max-crossrange.ini", 1e-6, hgv_method_radau(4), 25, &p, &s);
     check_refined_from(&s, 25, 34.1412, 5e-5, 2008.59, 0.005);
+    assert_true(s.mesh.nstages == 1 && s.mesh.stage[0].intervals == 25 && s.mesh.stages_used);
     hgv_entry_solution_free(&s);
     free(p);
     solve_file_with("shuttle-max-crossrange-heat.ini", 1e-6, hgv_method_radau(4), 25, &p, &s);

@@ -41,9 +41,13 @@
  *
  * Coarse start (mesh continuation). With coarse_intervals = n0 >= 2 the
  * first mesh of N intervals is preceded by solves on uniform meshes of n0,
- * 4 n0, 16 n0, ... intervals (each at most N / 2), the first from the first
- * mesh's own guess, each next one and finally the first mesh warm from the
- * previous solution. Coarse solves stop at HGV_MESH_COARSE_TOL (or the
+ * 4 n0, 16 n0, ... intervals (each with at most half the first mesh's
+ * collocation points: N / 2 intervals of the same method), the first from
+ * the first mesh's own guess, each next one and finally the first mesh warm
+ * from the previous solution. Before a Radau mesh the stages are
+ * Hermite-Simpson (cheaper iterations from the guess; the Radau mesh then
+ * starts from their interpolant): radau-4 on 40 intervals (161 points)
+ * after 25 Hermite-Simpson intervals (51). Coarse solves stop at HGV_MESH_COARSE_TOL (or the
  * caller's looser tol). A coarse solve that fails ends the continuation and
  * the first mesh is solved from its own guess. Not used when the first mesh
  * starts from multipliers. On multimodal problems it is a different start

@@ -316,8 +316,8 @@ static hgv_status start_from(hgv_colloc *c, const hgv_colloc_result *r, hgv_erro
 /* c's phases on N intervals in all: a global mesh[N + 1] in r's tau (its
  * phase boundaries are nodes) cut at them, or (mesh NULL) uniform meshes
  * of N split in proportion to c's phases, each at least 1. */
-static hgv_status create_phases_like(const hgv_colloc *c, const hgv_colloc_result *r, int N, const double *mesh,
-                                     hgv_colloc **out, hgv_error *err)
+static hgv_status create_phases_like(const hgv_colloc *c, hgv_method method, const hgv_colloc_result *r, int N,
+                                     const double *mesh, hgv_colloc **out, hgv_error *err)
 {
     int nk[HGV_COLLOC_MAX_PHASES];
     const double *mk[HGV_COLLOC_MAX_PHASES] = {0};
@@ -341,16 +341,17 @@ static hgv_status create_phases_like(const hgv_colloc *c, const hgv_colloc_resul
         mk[k] = m;
         used += nk[k] + 1;
     }
-    hgv_status s = hgv_colloc_create_phases(c->K, c->pocp, c->method, nk, mk, out, err);
+    hgv_status s = hgv_colloc_create_phases(c->K, c->pocp, method, nk, mk, out, err);
     hgv_free(buf);
     return s;
 }
 
-static hgv_status next_transcription(const hgv_colloc *c, const hgv_colloc_result *r, int N,
+/* c's problem on N intervals of `method` (mesh NULL: uniform), started from r. */
+static hgv_status next_transcription(const hgv_colloc *c, hgv_method method, const hgv_colloc_result *r, int N,
                                      const double *mesh, hgv_colloc **out, hgv_error *err)
 {
-    hgv_status s = c->K > 1 ? create_phases_like(c, r, N, mesh, out, err)
-                            : hgv_colloc_create(&c->ocp, c->method, N, mesh, out, err);
+    hgv_status s = c->K > 1 ? create_phases_like(c, method, r, N, mesh, out, err)
+                            : hgv_colloc_create(&c->ocp, method, N, mesh, out, err);
     if (s) return s;
     hgv_colloc_set_progress(*out, c->progress, c->progress_ctx);
     s = start_from(*out, r, err);
@@ -426,10 +427,17 @@ static hgv_status not_met(const hgv_mesh_history *h, const hgv_colloc_result *r,
 
 /* ---- coarse start ----------------------------------------------------------------------- */
 
-/* Intervals of the coarse-start stages before a first mesh of N (mesh.h):
- * n0, 4 n0, 16 n0, ... each at most N / 2. Returns how many. */
-static int stage_sizes(int n0, int N, int size[HGV_MESH_MAX_STAGES])
+/* The stages' method: c's, or Hermite-Simpson before Radau (mesh.h). */
+static hgv_method stage_method(const hgv_colloc *c)
 {
+    return c->deg ? HGV_METHOD_HERMITE_SIMPSON : c->method;
+}
+
+/* Intervals of the coarse-start stages before c's first mesh (mesh.h):
+ * n0, 4 n0, 16 n0, ... each with at most half its points. Returns how many. */
+static int stage_sizes(int n0, const hgv_colloc *c, int size[HGV_MESH_MAX_STAGES])
+{
+    long N = (long)c->N * c->np / hgv_method_points(stage_method(c)); /* c's points in stage intervals */
     int n = 0;
     for (long k = n0; n0 >= 2 && 2 * k <= N && n < HGV_MESH_MAX_STAGES; k *= 4)
         size[n++] = (int)k;
@@ -468,7 +476,7 @@ static hgv_status first_phases_stage(const hgv_colloc *c, int n, hgv_colloc **ou
             u[p * o->nu + i] = c->ucol[p] >= 0 ? c->z0[c->ucol[p] + i] * o->u_scale[i]
                                                : 0.5 * (c->z0[c->ucol[p - 1] + i] + c->z0[c->ucol[p + 1] + i]) * o->u_scale[i];
     }
-    hgv_status s = create_phases_like(c, NULL, n, NULL, out, err);
+    hgv_status s = create_phases_like(c, stage_method(c), NULL, n, NULL, out, err);
     if (!s) {
         hgv_colloc_set_progress(*out, c->progress, c->progress_ctx);
         s = hgv_colloc_set_guess_times(*out, T + 1, P, t, x, u, err);
@@ -488,7 +496,7 @@ static hgv_status first_stage(const hgv_colloc *c, int n, hgv_colloc **out, hgv_
     if (!tau) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "no memory for the coarse guess");
     double *x = tau + K, *u = x + (size_t)K * o->nx;
     node_table(c, tau, x, u, &tf);
-    hgv_status s = hgv_colloc_create(o, c->method, n, NULL, out, err);
+    hgv_status s = hgv_colloc_create(o, stage_method(c), n, NULL, out, err);
     if (!s) {
         hgv_colloc_set_progress(*out, c->progress, c->progress_ctx);
         s = hgv_colloc_set_guess(*out, tf, K, tau, x, u, err);
@@ -505,7 +513,7 @@ static hgv_status first_stage(const hgv_colloc *c, int n, hgv_colloc **out, hgv_
 static hgv_status coarse_start(hgv_colloc *c, const hgv_mesh_options *o, const hgv_solver_option *opts,
                                int nopts, hgv_mesh_history *hist, hgv_error *err)
 {
-    int size[HGV_MESH_MAX_STAGES], n = c->warm ? 0 : stage_sizes(o->coarse_intervals, c->N, size);
+    int size[HGV_MESH_MAX_STAGES], n = c->warm ? 0 : stage_sizes(o->coarse_intervals, c, size);
     hgv_colloc *cur = NULL;
     hgv_colloc_result r, prev;
     memset(&prev, 0, sizeof prev);
@@ -519,7 +527,7 @@ static hgv_status coarse_start(hgv_colloc *c, const hgv_mesh_options *o, const h
         ps->max_error = NAN;
         ps->worst = -1;
         ps->status = j == 0 ? first_stage(c, size[j], &cur, &serr)
-                            : next_transcription(c, &prev, size[j], NULL, &cur, &serr);
+                            : next_transcription(c, stage_method(c), &prev, size[j], NULL, &cur, &serr);
         if (!ps->status) solve_one(cur, opts, nopts, j > 0, 1, &r, ps, hist, &serr);
         hgv_colloc_free(&cur);
         hgv_colloc_result_free(&prev);
@@ -576,7 +584,7 @@ hgv_status hgv_mesh_solve(hgv_colloc **c, const hgv_mesh_options *o, const hgv_s
         if (!mesh) return not_met(hist, res, "mesh_max_intervals reached", err);
         hgv_colloc *next = NULL;
         t0 = hgv_clock_s();
-        s = next_transcription(*c, res, N, mesh, &next, err);
+        s = next_transcription(*c, (*c)->method, res, N, mesh, &next, err);
         hgv_free(mesh);
         if (s) return s;
         hgv_colloc_free(c);
