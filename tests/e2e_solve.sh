@@ -148,6 +148,17 @@ expect_exit 0 "$BIN" solve "$SRC/problems/shuttle-max-crossrange-heat.ini" --qui
     --intervals 100 --json "$WORK/m.json"
 [ ! -s "$WORK/out" ] && [ ! -s "$WORK/err" ] || fail "--quiet printed something"
 grep -q '"method": "hermite-simpson-mean"' "$WORK/m.json" || fail "--method not applied"
+# Radau of degree 4 on 20 intervals (81 points) has the optimum to 7 digits (results/bench/radau.md),
+# so Betts' 34.1412 deg within 5e-5 deg, half his last digit; its CSV has a row a point
+expect_exit 0 "$BIN" solve "$SRC/problems/shuttle-max-crossrange.ini" --quiet --method radau-4 --intervals 20 \
+    --json "$WORK/r.json" --csv "$WORK/r.csv"
+python3 - "$WORK/r.json" "$WORK/r.csv" <<'EOF'
+import json, sys
+doc = json.load(open(sys.argv[1]))
+assert doc["method"] == "radau-4" and doc["intervals"] == 20 and doc["recheck"]["passed"], doc["method"]
+assert abs(doc["final"]["latitude_deg"] - 34.1412) < 5e-5, doc["final"]["latitude_deg"]
+assert sum(1 for _ in open(sys.argv[2])) == 4 * 20 + 2
+EOF
 
 # ---- bad input: exit 2, nothing written -------------------------------------------
 rm -f "$WORK"/*.json "$WORK"/*.csv
@@ -157,6 +168,8 @@ grep -q "bad.ini:4" "$WORK/err" || fail "bad file error does not name file and l
 expect_exit 2 "$BIN" solve "$SRC/problems/hgv-a1-heuristics.ini" --json "$WORK/b.json" --csv "$WORK/b.csv"
 grep -q "\[solve\]" "$WORK/err" || fail "missing [solve] not explained"
 expect_exit 2 "$BIN" solve "$SRC/problems/shuttle-max-crossrange.ini" --method simpson --json "$WORK/b.json"
+expect_exit 2 "$BIN" solve "$SRC/problems/shuttle-max-crossrange.ini" --method radau-13 --json "$WORK/b.json"
+grep -q "radau-1 .. radau-12" "$WORK/err" || fail "--method radau-13: the message does not give the degrees"
 expect_exit 2 "$BIN" solve "$SRC/problems/shuttle-max-crossrange.ini" --intervals 0 --json "$WORK/b.json"
 # --intervals is solve.intervals: the problem file's range 2 .. 100000 applies, and the message names the key
 for n in 1 1000000; do
