@@ -67,6 +67,15 @@ class Shuttle(unittest.TestCase):
         # the same double, printed to 12 significant digits in both
         self.assertAlmostEqual(tr["latitude_deg"][-1], s.summary["final"]["latitude_deg"], delta=1e-10)
 
+    def test_betts_optimum_radau(self):
+        # Radau of degree 4 on 20 intervals: the optimum (the final latitude) to 7 digits
+        # (results/bench/radau.md), so Betts' digits to half a unit (tf, not optimised, only to
+        # 0.01 s there); 4 points an interval and the end
+        s = hgvopt.solve(SHUTTLE, solve__method="radau-4", solve__intervals=20)
+        self.assertEqual((s.summary["status"], s.summary["method"]), ("ok", "radau-4"))
+        self.assertLessEqual(abs(s.summary["final"]["latitude_deg"] - 34.1412), 0.5e-4)
+        self.assertEqual(len(s.trajectory["time_s"]), 4 * 20 + 1)
+
     @unittest.skipUnless(CLI, "HGV_CLI not set")
     def test_same_as_command(self):
         doc, tables = cli("solve", SHUTTLE)
