@@ -144,22 +144,31 @@ void hgv_entry_guess_headings(int n, double *x, int nx)
     }
 }
 
+/* The straight line's ends x0[HGV_NX], xf[HGV_NX] and its final time:
+ * the final bounds' values, a free position the point 0.5 (V0 + Vf) tf
+ * along the initial great circle. */
+static double line_ends(const hgv_problem *p, double *x0, double *xf)
+{
+    for (int i = 0; i < HGV_NX; i++)
+        x0[i] = p->x0[i];
+    for (int i = 0; i < HGV_NX; i++)
+        xf[i] = final_value(p->xf[i], x0[i]);
+    double tf = clip(p->time_guess, p->final_time.lo, p->final_time.hi);
+    double delta = 0.5 * (x0[HGV_X_V] + xf[HGV_X_V]) * tf / p->model.planet.radius, th, ph;
+    hgv_zone_frame f0;
+    hgv_track_frame(x0[HGV_X_THETA], x0[HGV_X_PHI], x0[HGV_X_PSI], &f0);
+    hgv_zone_frame_point(&f0, delta, 0.0, x0[HGV_X_THETA], &th, &ph);
+    xf[HGV_X_THETA] = final_value(p->xf[HGV_X_THETA], th);
+    xf[HGV_X_PHI] = final_value(p->xf[HGV_X_PHI], ph);
+    return tf;
+}
+
 hgv_status hgv_entry_guess_track(const hgv_problem *p, const hgv_entry *e, int n, double *tau, double *x,
                                  double *u, double *tf, hgv_error *err)
 {
     double x0[HGV_NX], xf[HGV_NX];
     if (n < 2) return hgv_error_set(err, HGV_ERR_INPUT, __func__, "need 2 rows or more, got %d", n);
-    for (int i = 0; i < HGV_NX; i++)
-        x0[i] = p->x0[i];
-    for (int i = 0; i < HGV_NX; i++)
-        xf[i] = final_value(p->xf[i], x0[i]);
-    *tf = clip(p->time_guess, p->final_time.lo, p->final_time.hi);
-    double delta = 0.5 * (x0[HGV_X_V] + xf[HGV_X_V]) * *tf / p->model.planet.radius, th, ph;
-    hgv_zone_frame f0; /* delta along the initial great circle */
-    hgv_track_frame(x0[HGV_X_THETA], x0[HGV_X_PHI], x0[HGV_X_PSI], &f0);
-    hgv_zone_frame_point(&f0, delta, 0.0, x0[HGV_X_THETA], &th, &ph);
-    xf[HGV_X_THETA] = final_value(p->xf[HGV_X_THETA], th);
-    xf[HGV_X_PHI] = final_value(p->xf[HGV_X_PHI], ph);
+    *tf = line_ends(p, x0, xf);
     double lift = best_lift_control(p), bank = clip(0.0, p->bank_min, p->bank_max);
     for (int k = 0; k < n; k++) {
         double t = (double)k / (n - 1), *xk = x + (size_t)k * HGV_NX;
@@ -191,18 +200,7 @@ hgv_status hgv_entry_guess_straight_line(const hgv_problem *p, const hgv_entry *
         return st;
     }
     double x0[HGV_JET_MAX], xf[HGV_JET_MAX], u[HGV_NU];
-    for (int i = 0; i < HGV_NX; i++)
-        x0[i] = p->x0[i];
-    for (int i = 0; i < HGV_NX; i++)
-        xf[i] = final_value(p->xf[i], x0[i]);
-    double tf = clip(p->time_guess, p->final_time.lo, p->final_time.hi);
-    /* free position: the point 0.5 (V0 + Vf) tf along the initial great circle */
-    double delta = 0.5 * (x0[HGV_X_V] + xf[HGV_X_V]) * tf / p->model.planet.radius, th, ph;
-    hgv_zone_frame f0; /* delta along the initial great circle */
-    hgv_track_frame(x0[HGV_X_THETA], x0[HGV_X_PHI], x0[HGV_X_PSI], &f0);
-    hgv_zone_frame_point(&f0, delta, 0.0, x0[HGV_X_THETA], &th, &ph);
-    xf[HGV_X_THETA] = final_value(p->xf[HGV_X_THETA], th);
-    xf[HGV_X_PHI] = final_value(p->xf[HGV_X_PHI], ph);
+    double tf = line_ends(p, x0, xf);
     u[HGV_U_LIFT] = best_lift_control(p);
     u[HGV_U_BANK] = clip(0.0, p->bank_min, p->bank_max);
     for (int i = 0; i < HGV_NU; i++) /* a control state holds the control; its rate is 0 */
