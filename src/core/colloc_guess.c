@@ -229,9 +229,11 @@ int hgv_colloc_result_interval(const hgv_colloc_result *r, double t, double *sig
     return lo;
 }
 
-static int find_interval(const hgv_colloc_result *r, double t, double *sig)
+void hgv_colloc_segment_points(const hgv_colloc_result *r, int k, double *s)
 {
-    return hgv_colloc_result_interval(r, t, sig);
+    int np = hgv_method_points(r->method), pa = k * np;
+    double len = r->tau[pa + np] - r->tau[pa];
+    for (int q = 0; q <= np; q++) s[q] = 2.0 * (r->tau[pa + q] - r->tau[pa]) / len - 1.0;
 }
 
 /* Weights of interval k's node a, midpoint and node b in the control at
@@ -264,8 +266,8 @@ static void add_interval(const hgv_colloc_result *r, int k, const double w[3], d
 static void radau_control(const hgv_colloc_result *r, int k, double sig, int integral, double c, double *out)
 {
     int d = hgv_method_degree(r->method), pa = k * d;
-    double s[HGV_RADAU_MAX_DEGREE], l[HGV_RADAU_MAX_DEGREE], len = r->tau[pa + d] - r->tau[pa];
-    for (int q = 0; q < d; q++) s[q] = 2.0 * (r->tau[pa + q] - r->tau[pa]) / len - 1.0; /* on [-1, 1) */
+    double s[HGV_RADAU_MAX_DEGREE + 1], l[HGV_RADAU_MAX_DEGREE];
+    hgv_colloc_segment_points(r, k, s); /* the first d: the collocation points */
     if (integral)
         hgv_lagrange_integral(d, s, 2.0 * sig - 1.0, l);
     else
@@ -294,28 +296,31 @@ void hgv_colloc_control_at(const hgv_colloc_result *r, double t, double *u_out)
 {
     if (r->nu == 0 || r->npoints < 1) return;
     double sig, w[3];
-    int k = find_interval(r, t, &sig);
+    int k = hgv_colloc_result_interval(r, t, &sig);
+    for (int i = 0; i < r->nu; i++)
+        u_out[i] = 0.0;
     if (hgv_method_degree(r->method)) {
-        for (int i = 0; i < r->nu; i++) u_out[i] = 0.0;
         radau_control(r, k, sig, 0, 1.0, u_out);
         return;
     }
     interval_weights(r, sig, 0, w);
-    for (int i = 0; i < r->nu; i++)
-        u_out[i] = 0.0;
     add_interval(r, k, w, 1.0, u_out);
 }
 
 void hgv_colloc_control_integral(const hgv_colloc_result *r, double t, double *out)
 {
     if (r->nu == 0 || r->npoints < 1) return;
-    int stride = hgv_method_points(r->method);
-    double sig, w[3];
-    int k = find_interval(r, t, &sig);
+    int stride = hgv_method_points(r->method), d = hgv_method_degree(r->method);
+    double sig, w[HGV_RADAU_MAX_DEGREE + 1];
+    int k = hgv_colloc_result_interval(r, t, &sig);
     for (int i = 0; i < r->nu; i++)
         out[i] = 0.0;
-    if (hgv_method_degree(r->method)) {
-        for (int j = 0; j < k; j++) radau_control(r, j, 1.0, 1, r->t[(j + 1) * stride] - r->t[j * stride], out);
+    if (d) { /* whole segments by their Radau quadrature (exact for the control's degree d - 1) */
+        for (int j = 0; j < k; j++) {
+            hgv_colloc_interval_weights(r, j, w);
+            for (int q = 0; q < d; q++)
+                for (int i = 0; i < r->nu; i++) out[i] += w[q] * r->u[(j * d + q) * r->nu + i];
+        }
         radau_control(r, k, sig, 1, r->t[(k + 1) * stride] - r->t[k * stride], out);
         return;
     }

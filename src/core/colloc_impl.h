@@ -159,6 +159,9 @@ hgv_status hgv_blas_reserve(hgv_error *err);
  * node k <= t < node k + 1 (the last interval holds tf); *sig the fraction
  * of it (colloc_guess.c). */
 int hgv_colloc_result_interval(const hgv_colloc_result *r, double t, double *sig);
+/* Interval k's points (its end included) mapped onto [-1, 1]: s[np + 1]
+ * (colloc_guess.c). */
+void hgv_colloc_segment_points(const hgv_colloc_result *r, int k, double *s);
 
 /* Phase end times T[K + 1] (T[0] = 0) [s] of the durations in z. */
 void hgv_colloc_phase_times(const hgv_colloc *c, const double *z, double *T);

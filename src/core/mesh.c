@@ -68,7 +68,7 @@ static void radau_state(const hgv_colloc_result *r, int k, double h, double sg, 
 {
     int d = stride(r), pa = k * d, nx = r->nx;
     double s[HGV_RADAU_MAX_DEGREE + 1], l[HGV_RADAU_MAX_DEGREE + 1], dl[HGV_RADAU_MAX_DEGREE + 1];
-    for (int q = 0; q <= d; q++) s[q] = 2.0 * (r->tau[pa + q] - r->tau[pa]) / (r->tau[pa + d] - r->tau[pa]) - 1.0;
+    hgv_colloc_segment_points(r, k, s);
     hgv_lagrange_basis(d + 1, s, 2.0 * sg - 1.0, 0, l);
     hgv_lagrange_basis(d + 1, s, 2.0 * sg - 1.0, 1, dl);
     for (int i = 0; i < nx; i++) {
@@ -103,7 +103,7 @@ int hgv_mesh_interpolate(const hgv_ocp *o, const hgv_colloc_result *r, double t,
         return 1;
     double h = r->tf * (r->tau[pb] - r->tau[pa]);
     interval_state(r, k, h, sg, fa, fb, x, xd);
-    hgv_colloc_control_at(r, fmin(fmax(t, r->t[0]), r->t[r->npoints - 1]), u);
+    hgv_colloc_control_at(r, t, u); /* clamped there as here */
     return 0;
 }
 

@@ -1,9 +1,12 @@
 /* Legendre-Gauss-Radau points (Newton on P_{d-1} + P_d from the
- * Chebyshev-Gauss-Radau points) and Lagrange bases in product form. */
+ * Chebyshev-Gauss-Radau points, once per process) and Lagrange bases in
+ * product form. */
 #include "core/radau.h"
 #include "hgvopt/ocp.h"
 
 #include <math.h>
+#include <pthread.h>
+#include <string.h>
 
 /* P_n(x) into *p and P_{n-1}(x) into *q (n >= 1), by the three-term recurrence. */
 static void legendre(int n, double x, double *p, double *q)
@@ -16,7 +19,9 @@ static void legendre(int n, double x, double *p, double *q)
     *p = b, *q = a;
 }
 
-void hgv_radau_points(int d, double *s, double *w)
+/* The d points and weights of one degree, by Newton from the
+ * Chebyshev-Gauss-Radau points. */
+static void compute_points(int d, double *s, double *w)
 {
     s[0] = -1.0;
     w[0] = 2.0 / ((double)d * d);
@@ -37,6 +42,24 @@ void hgv_radau_points(int d, double *s, double *w)
         s[j] = x;
         w[j] = (1.0 - x) / ((double)d * d * pd1 * pd1);
     }
+}
+
+/* Every degree's points and weights, found once per process: the
+ * interpolants ask for them at every step of a recheck. */
+static double table_s[HGV_RADAU_MAX_DEGREE + 1][HGV_RADAU_MAX_DEGREE];
+static double table_w[HGV_RADAU_MAX_DEGREE + 1][HGV_RADAU_MAX_DEGREE];
+static pthread_once_t table_once = PTHREAD_ONCE_INIT;
+
+static void fill_table(void)
+{
+    for (int d = 1; d <= HGV_RADAU_MAX_DEGREE; d++) compute_points(d, table_s[d], table_w[d]);
+}
+
+void hgv_radau_points(int d, double *s, double *w)
+{
+    pthread_once(&table_once, fill_table);
+    memcpy(s, table_s[d], sizeof(double) * (size_t)d);
+    memcpy(w, table_w[d], sizeof(double) * (size_t)d);
 }
 
 void hgv_lagrange_basis(int n, const double *s, double x, int deriv, double *l)
