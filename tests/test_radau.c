@@ -214,7 +214,10 @@ static void test_bd_exact(void **state)
  * Truncation 1e-6 |J'''| / 6 and rounding 1e-10 / 1e-3 (J to ~1e-10) stay
  * below 1e-6; 1e-5 (measured 1.3e-8). The end's control is the last
  * collocation point's (0.057 there): the end point reports none, else the
- * sum would count it twice. */
+ * sum would count it twice. The control is scaled by 2 (no change to the
+ * optimum) so that the shared column's bound, were it scaled twice, would
+ * sit at -2.5: the last collocation point must be on -5 (1e-7: Ipopt's
+ * bound_relax_factor 1e-8 times 5, and tol). */
 static double bd_bounded(double u_lo, hgv_colloc_result *r)
 {
     hgv_ocp o;
@@ -222,6 +225,7 @@ static double bd_bounded(double u_lo, hgv_colloc_result *r)
     if (!r) r = &tmp;
     bd_setup(&o, BD_L);
     o.u_lo[0] = u_lo;
+    o.u_scale[0] = 2.0;
     hgv_colloc *c = make(&o, hgv_method_radau(4), 6, NULL);
     solve_ok(c, &o, r);
     double J = r->objective;
@@ -239,6 +243,7 @@ static void test_bd_control_bound(void **state)
     double fd = (bd_bounded(-5.0 + h, NULL) - bd_bounded(-5.0 - h, NULL)) / (2.0 * h);
     for (int p = 0; p < r.npoints; p++) sum += r.u_bound_mult[p];
     assert_true(r.u_bound_mult[r.npoints - 1] == 0.0 && r.u_bound_mult[r.npoints - 2] > 0.01);
+    hgv_test_close("last collocation control on its bound", r.u[r.npoints - 2], -5.0, 0.0, 1e-7);
     hgv_test_close("sum of control bound multipliers", sum, fd, 0.0, 1e-5);
     hgv_colloc_result_free(&r);
 }
@@ -431,6 +436,50 @@ static void test_control_interpolant(void **state)
     hgv_colloc_free(&c);
 }
 
+/* A walk along a result (hgv_colloc_walk_at) gives the control and its
+ * integral of hgv_colloc_control_at / _integral bit for bit (==: the same
+ * arithmetic in the same order), for every method, at times that move
+ * forward (every point's own time, between, before 0 and past tf), jump
+ * back and jump ahead. */
+static void test_walk(void **state)
+{
+    (void)state;
+    hgv_ocp o;
+    br_setup(&o);
+    const hgv_method methods[] = {HGV_METHOD_HERMITE_SIMPSON, HGV_METHOD_HERMITE_SIMPSON_MEAN, HGV_METHOD_TRAPEZOIDAL,
+                                  hgv_method_radau(3)};
+    for (size_t m = 0; m < sizeof methods / sizeof methods[0]; m++) {
+        hgv_colloc *c = make(&o, methods[m], 7, NULL);
+        hgv_colloc_result r;
+        solve_ok(c, &o, &r);
+        double times[400];
+        int n = 0;
+        times[n++] = -1.0;
+        for (int p = 0; p < r.npoints; p++) {
+            times[n++] = r.t[p];
+            if (p + 1 < r.npoints) times[n++] = r.t[p] + 0.37 * (r.t[p + 1] - r.t[p]);
+        }
+        times[n++] = r.tf + 1.0;
+        int fwd = n;
+        for (int j = 0; j < fwd; j++) times[n++] = times[(j * 17) % fwd]; /* back and ahead */
+        hgv_colloc_walk w = {0};
+        for (int j = 0; j < n; j++) {
+            double u, iu, wu, wi;
+            hgv_colloc_control_at(&r, times[j], &u);
+            hgv_colloc_control_integral(&r, times[j], &iu);
+            hgv_colloc_walk_at(&r, times[j], &w, &wu, &wi);
+            assert_true(wu == u);
+            assert_true(wi == iu);
+            hgv_colloc_walk_at(&r, times[j], &w, NULL, &wi); /* either output alone */
+            assert_true(wi == iu);
+            hgv_colloc_walk_at(&r, times[j], &w, &wu, NULL);
+            assert_true(wu == u);
+        }
+        hgv_colloc_result_free(&r);
+        hgv_colloc_free(&c);
+    }
+}
+
 /* Warm start of the same transcription from its own result, multipliers
  * included: the point already meets tol, so Ipopt needs at most 2
  * iterations (measured 1 at every degree 1 .. 8; the cold start takes 8 ..
@@ -475,6 +524,7 @@ int main(void)
         cmocka_unit_test(test_brachistochrone_costates),
         cmocka_unit_test(test_mesh_estimate),
         cmocka_unit_test(test_control_interpolant),
+        cmocka_unit_test(test_walk),
         cmocka_unit_test(test_warm_start),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -210,6 +210,22 @@ void hgv_colloc_control_at(const hgv_colloc_result *r, double t, double *u_out);
  * (dx/dt = u) is x(0) plus this. out[nu]. */
 void hgv_colloc_control_integral(const hgv_colloc_result *r, double t, double *out);
 
+/* A walk along one result in time: {0} before the first call of
+ * hgv_colloc_walk_at. It keeps the interval last found and the integral up
+ * to it, so that a flight moving forward in time (the recheck) finds each
+ * control in O(1) instead of a search, and its integral without summing
+ * the intervals again. */
+typedef struct {
+    int k;                    /* interval of the last call */
+    int summed;               /* whole intervals in sum */
+    double sum[HGV_JET_MAX];  /* their control integral */
+} hgv_colloc_walk;
+
+/* hgv_colloc_control_at (into u_out) and hgv_colloc_control_integral (into
+ * int_out) at t, either NULL: the same values, bit for bit, at any t. */
+void hgv_colloc_walk_at(const hgv_colloc_result *r, double t, hgv_colloc_walk *w, double *u_out,
+                        double *int_out);
+
 /* The transcription's quadrature weights [s] on interval k: w[q] of its
  * point k np + q, q = 0 .. np (np = hgv_method_points; the last is the
  * next interval's first). Summed over the intervals, sum w v(t_p)

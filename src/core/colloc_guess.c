@@ -215,18 +215,33 @@ static void quadratic_weights(double s, int integral, double w[3])
     w[2] = 2.0 * s * (s - 0.5);
 }
 
-int hgv_colloc_result_interval(const hgv_colloc_result *r, double t, double *sig)
+/* Interval of t (clamped to the result): the largest k with t_k <= t.
+ * With a cursor, its interval or the next is tried first (a flight moving
+ * forward in time), else the search starts from it; the same k either way. */
+static int find_interval(const hgv_colloc_result *r, double t, int *cursor, double *sig)
 {
-    int stride = hgv_method_points(r->method), lo = 0, hi = r->intervals;
+    int stride = hgv_method_points(r->method), n = r->intervals, lo = 0, hi = n;
     t = fmin(fmax(t, r->t[0]), r->t[r->npoints - 1]);
+    int g = cursor ? *cursor : -1;
+    if (g >= 0 && g < n && r->t[g * stride] <= t) {
+        lo = g;
+        if (g + 1 < n && r->t[(g + 1) * stride] <= t) lo = ++g;
+        if (g + 1 == n || t < r->t[(g + 1) * stride]) hi = g + 1;
+    }
     while (hi - lo > 1) { /* by time, not tau: t = r->t[p] finds p's own interval */
         int m = (lo + hi) / 2;
         if (r->t[m * stride] <= t) lo = m;
         else hi = m;
     }
+    if (cursor) *cursor = lo;
     int pa = lo * stride, pb = (lo + 1) * stride;
     *sig = (t - r->t[pa]) / (r->t[pb] - r->t[pa]);
     return lo;
+}
+
+int hgv_colloc_result_interval(const hgv_colloc_result *r, double t, double *sig)
+{
+    return find_interval(r, t, NULL, sig);
 }
 
 void hgv_colloc_segment_points(const hgv_colloc_result *r, int k, double *s)
@@ -292,11 +307,10 @@ void hgv_colloc_interval_weights(const hgv_colloc_result *r, int k, double *w)
     }
 }
 
-void hgv_colloc_control_at(const hgv_colloc_result *r, double t, double *u_out)
+/* The control on interval k at fraction sig of it into u_out[nu]. */
+static void control_in(const hgv_colloc_result *r, int k, double sig, double *u_out)
 {
-    if (r->nu == 0 || r->npoints < 1) return;
-    double sig, w[3];
-    int k = hgv_colloc_result_interval(r, t, &sig);
+    double w[3];
     for (int i = 0; i < r->nu; i++)
         u_out[i] = 0.0;
     if (hgv_method_degree(r->method)) {
@@ -307,26 +321,69 @@ void hgv_colloc_control_at(const hgv_colloc_result *r, double t, double *u_out)
     add_interval(r, k, w, 1.0, u_out);
 }
 
-void hgv_colloc_control_integral(const hgv_colloc_result *r, double t, double *out)
+/* Add the integral of the control over whole interval j into out[nu]. */
+static void add_whole_interval(const hgv_colloc_result *r, int j, double *out)
 {
-    if (r->nu == 0 || r->npoints < 1) return;
     int stride = hgv_method_points(r->method), d = hgv_method_degree(r->method);
-    double sig, w[HGV_RADAU_MAX_DEGREE + 1];
-    int k = hgv_colloc_result_interval(r, t, &sig);
-    for (int i = 0; i < r->nu; i++)
-        out[i] = 0.0;
-    if (d) { /* whole segments by their Radau quadrature (exact for the control's degree d - 1) */
-        for (int j = 0; j < k; j++) {
-            hgv_colloc_interval_weights(r, j, w);
-            for (int q = 0; q < d; q++)
-                for (int i = 0; i < r->nu; i++) out[i] += w[q] * r->u[(j * d + q) * r->nu + i];
-        }
-        radau_control(r, k, sig, 1, r->t[(k + 1) * stride] - r->t[k * stride], out);
+    double w[HGV_RADAU_MAX_DEGREE + 1];
+    if (d) { /* by its Radau quadrature (exact for the control's degree d - 1) */
+        hgv_colloc_interval_weights(r, j, w);
+        for (int q = 0; q < d; q++)
+            for (int i = 0; i < r->nu; i++) out[i] += w[q] * r->u[(j * d + q) * r->nu + i];
         return;
     }
     interval_weights(r, 1.0, 1, w);
-    for (int j = 0; j < k; j++)
-        add_interval(r, j, w, r->t[(j + 1) * stride] - r->t[j * stride], out);
+    add_interval(r, j, w, r->t[(j + 1) * stride] - r->t[j * stride], out);
+}
+
+/* Add the integral of the control over [start of k, fraction sig of it]. */
+static void add_part_interval(const hgv_colloc_result *r, int k, double sig, double *out)
+{
+    int stride = hgv_method_points(r->method);
+    double w[3], h = r->t[(k + 1) * stride] - r->t[k * stride];
+    if (hgv_method_degree(r->method)) {
+        radau_control(r, k, sig, 1, h, out);
+        return;
+    }
     interval_weights(r, sig, 1, w);
-    add_interval(r, k, w, r->t[(k + 1) * stride] - r->t[k * stride], out);
+    add_interval(r, k, w, h, out);
+}
+
+void hgv_colloc_control_at(const hgv_colloc_result *r, double t, double *u_out)
+{
+    if (r->nu == 0 || r->npoints < 1) return;
+    double sig;
+    int k = find_interval(r, t, NULL, &sig);
+    control_in(r, k, sig, u_out);
+}
+
+void hgv_colloc_control_integral(const hgv_colloc_result *r, double t, double *out)
+{
+    if (r->nu == 0 || r->npoints < 1) return;
+    double sig;
+    int k = find_interval(r, t, NULL, &sig);
+    for (int i = 0; i < r->nu; i++)
+        out[i] = 0.0;
+    for (int j = 0; j < k; j++)
+        add_whole_interval(r, j, out);
+    add_part_interval(r, k, sig, out);
+}
+
+void hgv_colloc_walk_at(const hgv_colloc_result *r, double t, hgv_colloc_walk *w, double *u_out,
+                        double *int_out)
+{
+    if (r->nu == 0 || r->npoints < 1) return;
+    double sig;
+    int k = find_interval(r, t, &w->k, &sig);
+    if (u_out) control_in(r, k, sig, u_out);
+    if (!int_out) return;
+    if (w->summed > k) w->summed = 0; /* went back: sum again from 0, in the same order */
+    if (w->summed == 0)
+        for (int i = 0; i < r->nu; i++)
+            w->sum[i] = 0.0;
+    for (; w->summed < k; w->summed++)
+        add_whole_interval(r, w->summed, w->sum);
+    for (int i = 0; i < r->nu; i++)
+        int_out[i] = w->sum[i];
+    add_part_interval(r, k, sig, int_out);
 }

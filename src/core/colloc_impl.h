@@ -128,6 +128,7 @@ struct hgv_colloc {
     hgv_chop *hop, *cop;
 
     double *z_lo, *z_hi, *g_lo, *g_hi;
+    double *z_scale, *g_scale;  /* physical = z_scale z; a physical row = g_scale x its NLP row */
     double *z0;                 /* current guess (scaled) */
     double *lam0, *zl0, *zu0;   /* warm-start multipliers */
     int warm;

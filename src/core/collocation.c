@@ -609,11 +609,14 @@ static void set_bounds(hgv_colloc *c)
             int col = c->xcol[p] + j;
             c->z_lo[col] = to_nlp(c->z_lo[col], o0->x_scale[j]);
             c->z_hi[col] = to_nlp(c->z_hi[col], o0->x_scale[j]);
+            c->z_scale[col] = o0->x_scale[j];
         }
         for (int j = 0; j < o0->nu && c->ucol[p] >= 0; j++) {
             int col = c->ucol[p] + j;
+            if (p == c->P - 1 && c->deg) continue; /* Radau: the last collocation point's, done */
             c->z_lo[col] = to_nlp(c->z_lo[col], o0->u_scale[j]);
             c->z_hi[col] = to_nlp(c->z_hi[col], o0->u_scale[j]);
+            c->z_scale[col] = o0->u_scale[j];
         }
     }
     for (int q = 0; q < c->K; q++) {
@@ -621,17 +624,23 @@ static void set_bounds(hgv_colloc *c)
         const hgv_ocp *o = &c->pocp[q];
         c->z_lo[ph->dcol] = to_nlp(c->z_lo[ph->dcol], o->t_scale);
         c->z_hi[ph->dcol] = to_nlp(c->z_hi[ph->dcol], o->t_scale);
-        for (int r = 0; r < ph->ndef; r++) c->g_lo[ph->row0 + r] = c->g_hi[ph->row0 + r] = 0.0;
+        c->z_scale[ph->dcol] = o->t_scale;
+        for (int r = 0; r < ph->ndef; r++) { /* in state units, divided by x_scale */
+            c->g_lo[ph->row0 + r] = c->g_hi[ph->row0 + r] = 0.0;
+            c->g_scale[ph->row0 + r] = o->x_scale[r % o->nx];
+        }
         for (int p = 0; p < ph->P; p++)
             for (int j = 0; j < o->npath; j++) {
                 int r = ph->row0 + ph->ndef + p * o->npath + j;
                 c->g_lo[r] = to_nlp(o->path_lo[j], o->path_scale[j]);
                 c->g_hi[r] = to_nlp(o->path_hi[j], o->path_scale[j]);
+                c->g_scale[r] = o->path_scale[j];
             }
         for (int j = 0; j < o->nend; j++) {
             int r = ph->row0 + ph->ndef + ph->P * o->npath + j;
             c->g_lo[r] = to_nlp(o->end_lo[j], o->end_scale[j]);
             c->g_hi[r] = to_nlp(o->end_hi[j], o->end_scale[j]);
+            c->g_scale[r] = o->end_scale[j];
         }
     }
 }
@@ -722,10 +731,13 @@ static hgv_status allocate(hgv_colloc *c)
     c->zu0 = hgv_calloc((size_t)maxvar, sizeof(double));
     c->g_lo = hgv_malloc(sizeof(double) * (size_t)(c->m + 1));
     c->g_hi = hgv_malloc(sizeof(double) * (size_t)(c->m + 1));
+    c->z_scale = hgv_malloc(sizeof(double) * (size_t)maxvar);
+    c->g_scale = hgv_malloc(sizeof(double) * (size_t)(c->m + 1));
     c->lam0 = hgv_calloc((size_t)(c->m + 1), sizeof(double));
     int ok = c->mesh && c->tau && c->is_node && c->interval && c->xcol && c->ucol && c->owner && c->group &&
              c->cvar && c->jet && c->jgroup && c->alpha && c->beta && c->lin && c->use && c->z_lo && c->z_hi &&
-             c->z0 && c->zcache && c->zl0 && c->zu0 && c->g_lo && c->g_hi && c->lam0 && c->jgm && c->ghm && c->gcm;
+             c->z0 && c->zcache && c->zl0 && c->zu0 && c->g_lo && c->g_hi && c->lam0 && c->jgm && c->ghm && c->gcm &&
+             c->z_scale && c->g_scale;
     return ok ? HGV_OK : HGV_ERR_NOMEM;
 }
 
@@ -856,7 +868,7 @@ void hgv_colloc_free(hgv_colloc **cp)
                       c->cvar, c->jet, c->alpha, c->beta, c->use, c->lin, c->jrow, c->jcol,
                       c->jop, c->ljop, c->gop, c->hrow, c->hcol, c->hop, c->cop, c->z_lo,
                       c->z_hi, c->g_lo, c->g_hi, c->z0, c->lam0, c->zl0, c->zu0, c->zcache,
-                      c->owner, c->jgroup, c->pocp, c->jgm, c->ghm, c->gcm};
+                      c->owner, c->jgroup, c->pocp, c->jgm, c->ghm, c->gcm, c->z_scale, c->g_scale};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) hgv_free(arrays[i]);
     hgv_free(c);
     *cp = NULL;

@@ -14,6 +14,7 @@
 typedef struct {
     const hgv_colloc_result *r;
     int state_of[HGV_NU];
+    hgv_colloc_walk walk; /* the flight moves forward in time */
 } flown;
 
 /* The control law of the re-flight: the transcription's interpolant; a
@@ -21,12 +22,11 @@ typedef struct {
  * rate's interpolant, so the re-flight flies the rate history. */
 static int solution_law(void *ctx, const hgv_model *m, double t, const double x[HGV_NX], double u[HGV_NU])
 {
-    const flown *fl = ctx;
+    flown *fl = ctx;
     double v[HGV_JET_MAX], w[HGV_JET_MAX];
     (void)m;
     (void)x;
-    hgv_colloc_control_at(fl->r, t, v);
-    if (fl->r->nx > HGV_NX) hgv_colloc_control_integral(fl->r, t, w);
+    hgv_colloc_walk_at(fl->r, t, &fl->walk, v, fl->r->nx > HGV_NX ? w : NULL);
     for (int i = 0; i < HGV_NU; i++)
         u[i] = fl->state_of[i] >= 0 ? fl->r->x[fl->state_of[i]] + w[i] : v[i];
     return !(isfinite(u[0]) && isfinite(u[1]));
@@ -70,11 +70,12 @@ static void compare_path(const hgv_problem *p, const hgv_sim_result *res, hgv_re
 /* Time of each path quantity's peak: a second flight that records every
  * step (the first keeps only the peaks), run when the recheck fails on a
  * path limit so that its message can say when. */
-static hgv_status locate_peaks(const hgv_problem *p, const flown *fl, const hgv_sim_options *o,
+static hgv_status locate_peaks(const hgv_problem *p, flown *fl, const hgv_sim_options *o,
                                hgv_recheck *rc, hgv_error *err)
 {
     hgv_trajectory tr = {0, 0, NULL};
-    hgv_status st = hgv_sim_run(&p->model, o, fl->r->x, solution_law, (void *)fl, &tr, NULL, err);
+    fl->walk = (hgv_colloc_walk){0};
+    hgv_status st = hgv_sim_run(&p->model, o, fl->r->x, solution_law, fl, &tr, NULL, err);
     for (int q = 0; q < HGV_NP && st == HGV_OK; q++) {
         double best = -INFINITY;
         for (int k = 0; k < tr.n; k++)
@@ -106,7 +107,7 @@ static void zone_clearances(const hgv_problem *p, const hgv_trajectory *tr, hgv_
 hgv_status hgv_recheck_run(const hgv_problem *p, const hgv_colloc_result *r, hgv_recheck *out,
                            hgv_trajectory *traj, hgv_error *err)
 {
-    flown fl = {r, {-1, -1}};
+    flown fl = {r, {-1, -1}, {0}};
     int nstates = p ? hgv_problem_control_states(p, fl.state_of) : 0;
     if (p && nstates == 0 && r && r->nx == HGV_NX + 2) { /* both controls flown as states: the recovery's
                                                              rate penalty (entry.h "Recovery") */
