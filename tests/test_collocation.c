@@ -254,6 +254,31 @@ static void test_warm_start(void **state)
     assert_int_equal(hgv_colloc_solve(c, NULL, 0, &w, &err), HGV_OK);
     assert_true(w.iterations < r.iterations);
     assert_true(fabs(w.objective - r.objective) < 1e-8);
+    { /* the same problem scaled otherwise: through physical units the warm
+       * point is its optimum, so at most 2 iterations (measured 1); the raw
+       * vectors read in the new scales are not (measured 13). Its objective
+       * is the exact 4 within 1e-6: bound_relax_factor 1e-8 relaxes x <= l
+       * in the scaled units, moving J by up to ~4e-7 (test_radau.c), and tol. */
+        hgv_ocp o2 = o;
+        o2.x_scale[0] = 0.25, o2.x_scale[1] = 3.0, o2.u_scale[0] = 5.0, o2.t_scale = 2.0;
+        o2.path_scale[0] = 0.1, o2.obj_scale = 4.0;
+        hgv_colloc *cs = make(&o2, HGV_METHOD_HERMITE_SIMPSON, 24, NULL);
+        hgv_colloc_result ws, wr;
+        assert_int_equal(hgv_colloc_set_guess_result(cs, &r, 1, &err), HGV_OK);
+        assert_int_equal(hgv_colloc_solve(cs, NULL, 0, &ws, &err), HGV_OK);
+        double *zs = r.z_scale;
+        r.z_scale = NULL; /* scales unknown: the vectors as they are */
+        assert_int_equal(hgv_colloc_set_guess_result(cs, &r, 1, &err), HGV_OK);
+        r.z_scale = zs;
+        assert_int_equal(hgv_colloc_solve(cs, NULL, 0, &wr, &err), HGV_OK);
+        print_message("warm start into other scales: %d iterations (same scales %d, raw vectors %d)\n",
+                      ws.iterations, w.iterations, wr.iterations);
+        assert_true(ws.iterations <= 2 && wr.iterations > ws.iterations);
+        assert_true(fabs(ws.objective - 4.0) < 1e-6);
+        hgv_colloc_result_free(&ws);
+        hgv_colloc_result_free(&wr);
+        hgv_colloc_free(&cs);
+    }
     hgv_colloc_result_free(&w);
     /* Onto another mesh: interpolated primal, no multipliers; converges. */
     hgv_colloc *c2 = make(&o, HGV_METHOD_TRAPEZOIDAL, 30, NULL);

@@ -191,9 +191,14 @@ typedef struct {
     double phase_end[HGV_COLLOC_MAX_PHASES][HGV_OCP_MAX_END];
     double phase_end_mult[HGV_COLLOC_MAX_PHASES][HGV_OCP_MAX_END];
 
-    /* Raw scaled NLP vectors, for a warm start of the same transcription. */
+    /* Raw scaled NLP vectors, for a warm start of the same transcription,
+     * and their scales: physical = z_scale[i] z[i], a physical constraint =
+     * g_scale[j] times row j, the objective obj_scale times the NLP's
+     * (NULL: not known). A warm start converts them to its own scales
+     * (hgv_colloc_set_guess_result). */
     int nvars, ncons;
     double *z, *lambda, *z_lo_mult, *z_hi_mult;
+    double *z_scale, *g_scale, obj_scale;
 } hgv_colloc_result;
 
 void hgv_colloc_result_free(hgv_colloc_result *r);
@@ -234,8 +239,9 @@ void hgv_colloc_walk_at(const hgv_colloc_result *r, double t, hgv_colloc_walk *w
 void hgv_colloc_interval_weights(const hgv_colloc_result *r, int k, double *w);
 
 /* Start from a previous solution. Same transcription (same sizes and tau):
- * its scaled primal vector is used as is and, when with_multipliers is 1,
- * its multipliers too, and the solve runs with Ipopt's warm_start_init_point
+ * its primal vector and, when with_multipliers is 1, its multipliers are
+ * taken, converted from its scales to c's through physical units (as they
+ * are when prev's scales are not known), and the solve runs with Ipopt's warm_start_init_point
  * = yes (plus warm-start push options of 1e-6 and mu_init 1e-6, overridable).
  * Otherwise its points are interpolated like a guess table (multipliers are
  * then ignored). */

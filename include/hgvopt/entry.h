@@ -256,10 +256,11 @@ typedef struct {
      * instead of `guess`. Its physical points are interpolated onto this
      * transcription (exact when the mesh is the same), so a change of
      * scales between the two problems is harmless. warm_multipliers = 1
-     * takes its raw scaled NLP vectors and multipliers as they are
-     * (hgv_colloc_set_guess_result, Ipopt warm_start_init_point): use it
-     * only between problems of the same transcription and scales (entry.h
-     * "Scaling": the varied key must not enter them). Not owned. */
+     * also takes its multipliers (Ipopt warm_start_init_point) when the
+     * transcription is the same (mesh, method, phases), converted through
+     * physical units to this problem's scales (hgv_colloc_set_guess_result),
+     * so any key may differ; on another transcription only the primal
+     * point is taken. Studies do (study.h). Not owned. */
     const hgv_colloc_result *warm;
     int warm_multipliers;
     /* Footprints: when has_direction is 1 and the objective is max-downrange

@@ -23,7 +23,7 @@ static void usage(FILE *out)
     fprintf(
         out,
         "usage: hgvopt footprint PROBLEM --out DIR [--directions N | --slices RANGE] [-j N] [--shard K/N]\n"
-        "                        [--chain L] [--intervals N] [--method M] [--guess G] [--warm-multipliers]\n"
+        "                        [--chain L] [--intervals N] [--method M] [--guess G] [--no-warm-multipliers]\n"
         "                        [--no-recheck] [--trajectories] [--no-plots] [--quiet]\n\n"
         "The reachable set of end points under PROBLEM's path limits and [final] conditions.\n"
         "Directions (the default): for N directions a, maximise cos(a) downrange + sin(a) crossrange\n"

@@ -21,7 +21,7 @@ static void usage(FILE *out)
         out,
         "usage: hgvopt sweep PROBLEM --vary KEY=FROM:TO:STEPS[ UNIT] [--vary ...] --out DIR\n"
         "                    [-j N] [--shard K/N] [--chain L] [--intervals N] [--method M] [--guess G]\n"
-        "                    [--warm-multipliers] [--no-recheck] [--trajectories] [--no-plots] [--quiet]\n\n"
+        "                    [--no-warm-multipliers] [--no-recheck] [--trajectories] [--no-plots] [--quiet]\n\n"
         "Solves PROBLEM's [solve] section at STEPS values of KEY from FROM to TO (inclusive), any\n"
         "numeric problem key as 'section.key' (limits.heat_flux, vehicle.mass, final.altitude, ...),\n"
         "values in UNIT (the problem file's units; SI when omitted). Several --vary make a grid, the\n"

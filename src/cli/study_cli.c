@@ -38,6 +38,7 @@ int hgv_study_cli_option(hgv_study_cli *a, hgv_args *g)
            hgv_args_flag(g, "--no-recheck", NULL, &a->no_recheck) ||
            hgv_args_flag(g, "--no-plots", NULL, &a->no_plots) ||
            hgv_args_flag(g, "--warm-multipliers", NULL, &a->warm_multipliers) ||
+           hgv_args_flag(g, "--no-warm-multipliers", NULL, &a->no_warm_multipliers) ||
            hgv_args_flag(g, "--trajectories", NULL, &a->trajectories) ||
            hgv_args_string(g, "--out", "-o", &a->out) || hgv_args_string(g, "--method", NULL, &a->method) ||
            hgv_args_string(g, "--guess", NULL, &a->guess) ||
@@ -68,8 +69,9 @@ void hgv_study_cli_help(FILE *out)
         "  --method M       trapezoidal | hermite-simpson | hermite-simpson-mean\n"
         "  --guess G        straight-line, a law, or an earlier result (a solve's CSV, or its JSON):\n"
         "                   the guess of each chain's first point\n"
-        "  --warm-multipliers  warm starts also take the multipliers (only when the varied key does\n"
-        "                   not enter the NLP scales)\n"
+        "  --no-warm-multipliers  warm starts take the neighbour's solution only, not its\n"
+        "                   multipliers (by default they take both, converted to the point's own\n"
+        "                   scales: a point whose optimum moves little takes a few iterations)\n"
         "  --no-recheck     do not re-fly the solutions\n"
         "  --trajectories   also write DIR/points/NNNN.csv, the trajectory of every point\n"
         "  --no-plots       write no figures\n"
@@ -94,7 +96,7 @@ int hgv_study_cli_apply(const hgv_study_cli *a, hgv_study *s, const hgv_problem 
     if (file && hgv_entry_guess_file_check(p, a->guess, &err)) return hgv_cli_fail(a->cmd, &err);
     if (a->guess && hgv_study_set_guess(s, a->guess, &err)) return hgv_cli_fail(a->cmd, &err);
     s->recheck = !a->no_recheck;
-    s->warm_multipliers = a->warm_multipliers;
+    s->warm_multipliers = !a->no_warm_multipliers; /* --warm-multipliers: the default, still accepted */
     if (!a->method || hgv_method_parse(a->method, &s->method)) return -1;
     fprintf(stderr, "hgvopt %s: " HGV_CLI_METHOD_HELP ", not '%s' (see hgvopt %s --help)\n", a->cmd,
             a->method, a->cmd);

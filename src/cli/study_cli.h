@@ -17,7 +17,7 @@ typedef struct {
     int chain;                   /* --chain L (-1: the command's default) */
     hgv_cli_overrides overrides; /* --intervals N: problem keys, set once it is read */
     const char *method, *guess;
-    int quiet, no_recheck, warm_multipliers, trajectories, no_plots;
+    int quiet, no_recheck, warm_multipliers, no_warm_multipliers, trajectories, no_plots;
 } hgv_study_cli;
 
 void hgv_study_cli_init(hgv_study_cli *a, const char *cmd);
@@ -49,7 +49,7 @@ typedef hgv_status (*hgv_study_cli_build)(hgv_study *s, const hgv_problem *p, co
  * common options and run it (hgv_study_cli_run). Returns the exit code. */
 int hgv_study_cli_main(const hgv_study_cli *a, const char *need_solve, hgv_study_cli_build build, void *ctx);
 
-/* Apply --method / --guess / --no-recheck / --warm-multipliers to s of
+/* Apply --method / --guess / --no-recheck / --no-warm-multipliers to s of
  * problem p (a guess file is read and checked against p here, before
  * anything is written). The exit code of a bad value (2; 3 for a guess
  * file that cannot be read), -1 ok. */

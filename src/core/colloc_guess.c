@@ -180,12 +180,20 @@ hgv_status hgv_colloc_set_guess_result(hgv_colloc *c, const hgv_colloc_result *p
         return hgv_colloc_set_guess_times(c, prev->phase_t + 1, prev->npoints, prev->t, prev->x, prev->u, err);
     if (!same_transcription(c, prev))
         return hgv_colloc_set_guess(c, prev->tf, prev->npoints, prev->tau, prev->x, prev->u, err);
-    memcpy(c->z0, prev->z, sizeof(double) * (size_t)c->n);
+    /* through physical units when prev's scales are known: the multipliers of
+     * the physical problem (lambda F / g_scale, z mult F / z_scale) are the
+     * same whatever the scales */
+    int conv = prev->z_scale && prev->g_scale && prev->obj_scale > 0.0;
+    double F = conv ? prev->obj_scale / c->ocp.obj_scale : 1.0;
+    for (int i = 0; i < c->n; i++) c->z0[i] = conv ? prev->z[i] * prev->z_scale[i] / c->z_scale[i] : prev->z[i];
     c->warm = with_multipliers && prev->lambda && prev->z_lo_mult && prev->z_hi_mult;
-    if (c->warm) {
-        memcpy(c->lam0, prev->lambda, sizeof(double) * (size_t)c->m);
-        memcpy(c->zl0, prev->z_lo_mult, sizeof(double) * (size_t)c->n);
-        memcpy(c->zu0, prev->z_hi_mult, sizeof(double) * (size_t)c->n);
+    if (!c->warm) return HGV_OK;
+    for (int j = 0; j < c->m; j++)
+        c->lam0[j] = conv ? prev->lambda[j] * F * c->g_scale[j] / prev->g_scale[j] : prev->lambda[j];
+    for (int i = 0; i < c->n; i++) {
+        double s = conv ? F * c->z_scale[i] / prev->z_scale[i] : 1.0;
+        c->zl0[i] = prev->z_lo_mult[i] * s;
+        c->zu0[i] = prev->z_hi_mult[i] * s;
     }
     return HGV_OK;
 }
@@ -195,7 +203,8 @@ void hgv_colloc_result_free(hgv_colloc_result *r)
     if (!r) return;
     void *arrays[] = {r->tau,          r->t,       r->is_node,  r->x,      r->u,
                       r->path,         r->path_mult, r->x_bound_mult, r->u_bound_mult,
-                      r->costate,      r->z,       r->lambda,   r->z_lo_mult, r->z_hi_mult};
+                      r->costate,      r->z,       r->lambda,   r->z_lo_mult, r->z_hi_mult,
+                      r->z_scale,      r->g_scale};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) hgv_free(arrays[i]);
     memset(r, 0, sizeof *r);
 }

@@ -313,9 +313,11 @@ static hgv_status alloc_result(hgv_colloc_result *r, const hgv_colloc *c)
     r->lambda = hgv_calloc((size_t)c->m + 1, sizeof(double));
     r->z_lo_mult = hgv_calloc((size_t)c->n, sizeof(double));
     r->z_hi_mult = hgv_calloc((size_t)c->n, sizeof(double));
+    r->z_scale = hgv_malloc(sizeof(double) * (size_t)c->n);
+    r->g_scale = hgv_malloc(sizeof(double) * ((size_t)c->m + 1));
     int ok = r->tau && r->t && r->is_node && r->x && r->u && r->path && r->path_mult &&
              r->x_bound_mult && r->u_bound_mult && r->costate && r->z && r->lambda &&
-             r->z_lo_mult && r->z_hi_mult;
+             r->z_lo_mult && r->z_hi_mult && r->z_scale && r->g_scale;
     return ok ? HGV_OK : HGV_ERR_NOMEM;
 }
 
@@ -479,6 +481,9 @@ static hgv_status fill_result(hgv_colloc_result *r, hgv_colloc *c, const double 
     r->method = c->method;
     r->nx = o->nx, r->nu = o->nu, r->npath = o->npath, r->nend = o->nend;
     r->intervals = c->N, r->npoints = c->P, r->nvars = c->n, r->ncons = c->m;
+    memcpy(r->z_scale, c->z_scale, sizeof(double) * (size_t)c->n);
+    memcpy(r->g_scale, c->g_scale, sizeof(double) * (size_t)c->m);
+    r->obj_scale = o->obj_scale;
     r->tf = r->z[c->tfcol] * o->t_scale;
     r->nphases = c->K;
     hgv_colloc_phase_times(c, r->z, r->phase_t);

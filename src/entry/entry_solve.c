@@ -518,6 +518,19 @@ static hgv_status solve_one(const hgv_problem *p, const hgv_entry_options *o, hg
                             hgv_error *err)
 {
     hgv_status st = solve_once(p, o, s, err);
+    if (o && o->warm && o->warm_multipliers &&
+        (st == HGV_ERR_SOLVER || st == HGV_ERR_NOT_CONVERGED || st == HGV_ERR_ITERATION_LIMIT)) {
+        /* the neighbour's multipliers can mislead Ipopt far from their optimum: its point alone */
+        char was[64];
+        snprintf(was, sizeof was, "%s", s->r.ipopt_status_name ? s->r.ipopt_status_name : hgv_status_str(st));
+        hgv_entry_options o2 = *o;
+        o2.warm_multipliers = 0;
+        hgv_entry_solution_free(s);
+        st = solve_once(p, &o2, s, err);
+        if (st != HGV_ERR_NOMEM)
+            snprintf(s->recovery, sizeof s->recovery,
+                     "the warm start with the multipliers failed (%s): solved again from the primal point only", was);
+    }
     if (st == HGV_ERR_RECHECK && o && o->recover && s->r.npoints > 0) st = recover(p, o, s, st, err);
     if (s) s->status = st;
     return st;

@@ -161,6 +161,7 @@ hgv_status hgv_study_init(hgv_study *s, const char *kind, const hgv_problem *p, 
     s->intervals = p->intervals;
     snprintf(s->guess, sizeof s->guess, "%s", p->guess);
     s->recheck = 1;
+    s->warm_multipliers = 1;
     return hash_file(p->file, s->problem_hash, err);
 }
 

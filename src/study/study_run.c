@@ -17,7 +17,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#define WARM_MAGIC "hgvopt-warm-1\n"
+#define WARM_MAGIC "hgvopt-warm-2\n"    /* with the scales */
+#define WARM_MAGIC_1 "hgvopt-warm-1\n"  /* without: a warm start takes the vectors as they are */
 
 void hgv_study_run_options_default(hgv_study_run_options *o)
 {
@@ -104,6 +105,13 @@ static hgv_status warm_write(const char *path, const hgv_colloc_result *r, hgv_e
     fwrite(r->lambda, sizeof(double), (size_t)r->ncons, t.f);
     fwrite(r->z_lo_mult, sizeof(double), (size_t)r->nvars, t.f);
     fwrite(r->z_hi_mult, sizeof(double), (size_t)r->nvars, t.f);
+    int scaled = r->z_scale && r->g_scale;
+    fwrite(&scaled, sizeof scaled, 1, t.f);
+    if (scaled) {
+        fwrite(r->z_scale, sizeof(double), (size_t)r->nvars, t.f);
+        fwrite(r->g_scale, sizeof(double), (size_t)r->ncons, t.f);
+        fwrite(&r->obj_scale, sizeof r->obj_scale, 1, t.f);
+    }
     return hgv_study_text_commit(&t, path, err);
 }
 
@@ -121,7 +129,7 @@ static hgv_status warm_read(const char *path, hgv_colloc_result *r, hgv_error *e
     char magic[sizeof WARM_MAGIC] = "";
     int hdr[9];
     int ok = f && fread(magic, 1, strlen(WARM_MAGIC), f) == strlen(WARM_MAGIC) &&
-             !strcmp(magic, WARM_MAGIC) && fread(hdr, sizeof hdr, 1, f) == 1 &&
+             (!strcmp(magic, WARM_MAGIC) || !strcmp(magic, WARM_MAGIC_1)) && fread(hdr, sizeof hdr, 1, f) == 1 &&
              fread(&r->tf, sizeof r->tf, 1, f) == 1 && hdr[1] > 0 && hdr[1] <= HGV_JET_MAX && hdr[2] >= 0 &&
              hdr[2] <= HGV_JET_MAX && hdr[6] > 0 && hdr[7] > 0 && hdr[8] >= 0;
     if (ok) {
@@ -133,6 +141,12 @@ static hgv_status warm_read(const char *path, hgv_colloc_result *r, hgv_error *e
              read_doubles(f, &r->lambda, (size_t)r->ncons) &&
              read_doubles(f, &r->z_lo_mult, (size_t)r->nvars) &&
              read_doubles(f, &r->z_hi_mult, (size_t)r->nvars);
+        int scaled = 0;
+        if (ok && !strcmp(magic, WARM_MAGIC))
+            ok = fread(&scaled, sizeof scaled, 1, f) == 1 && (scaled == 0 || scaled == 1);
+        if (ok && scaled)
+            ok = read_doubles(f, &r->z_scale, (size_t)r->nvars) && read_doubles(f, &r->g_scale, (size_t)r->ncons) &&
+                 fread(&r->obj_scale, sizeof r->obj_scale, 1, f) == 1;
     }
     if (f) fclose(f);
     if (ok) return HGV_OK;
