@@ -13,5 +13,9 @@ typedef int (*hgv_rk4_rhs)(const void *ctx, double t, const double *y, double *d
  * states; y is untouched (yn may be y). Non-zero when a stage fails. Stack
  * memory only. */
 int hgv_rk4_step(int n, hgv_rk4_rhs f, const void *ctx, double t, double dt, const double *y, double *yn);
+/* The same step with k1 = f(t, y) already known (the same value bit for
+ * bit, e.g. from the sample taken at (t, y)). */
+int hgv_rk4_step_from(int n, hgv_rk4_rhs f, const void *ctx, double t, double dt, const double *y,
+                      const double *k1, double *yn);
 
 #endif

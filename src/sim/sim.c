@@ -108,17 +108,21 @@ static int rk4_rhs(const void *ctx, double t, const double *x, double *xdot)
     return rhs(ctx, t, x, xdot);
 }
 
-/* One RK4 step of length dt from (t, x) into xn (x untouched); non-zero
- * when a stage fails or xn is not finite. */
-static int rk4_step(const sim_sys *s, double t, const double x[HGV_NX], double dt, double xn[HGV_NX])
+/* One RK4 step of length dt from (t, x) into xn (x untouched), k1 =
+ * f(t, x) from the sample there; non-zero when a stage fails or xn is not
+ * finite. */
+static int rk4_step(const sim_sys *s, double t, const double x[HGV_NX], const double k1[HGV_NX], double dt,
+                    double xn[HGV_NX])
 {
-    return hgv_rk4_step(HGV_NX, rk4_rhs, s, t, dt, x, xn) || !all_finite(xn, HGV_NX);
+    return !all_finite(k1, HGV_NX) || hgv_rk4_step_from(HGV_NX, rk4_rhs, s, t, dt, x, k1, xn) ||
+           !all_finite(xn, HGV_NX);
 }
 
-/* Sample at (t, x): control from the law, path quantities from the model. */
-static int make_sample(const sim_sys *s, double t, const double x[HGV_NX], hgv_sample *smp)
+/* Sample at (t, x): control from the law, path quantities from the model;
+ * xdot = f(t, x), the first stage of the step from there (a rate limiter's
+ * new ramp starts at the control it had at t: the same value). */
+static int make_sample(const sim_sys *s, double t, const double x[HGV_NX], hgv_sample *smp, double xdot[HGV_NX])
 {
-    double xdot[HGV_NX];
     smp->t = t;
     for (int i = 0; i < HGV_NX; i++)
         smp->x[i] = x[i];
@@ -148,12 +152,12 @@ static hgv_stop_reason event_reason(const hgv_sim_options *o, const double x[HGV
  * final state then lies on the event to |d event/dt| * 4 eps dt, i.e.
  * ~1e-13 m for a 1 km/s sink rate and a 0.5 s step. */
 static int land_on_event(const sim_sys *s, const hgv_sim_options *o, double t, const double x[HGV_NX],
-                         double *dt, double xn[HGV_NX])
+                         const double k1[HGV_NX], double *dt, double xn[HGV_NX])
 {
     double lo = 0.0, hi = *dt, xm[HGV_NX];
     for (int it = 0; it < BISECT_MAX && hi - lo > 4.0 * DBL_EPSILON * hi; it++) {
         double mid = 0.5 * (lo + hi);
-        if (rk4_step(s, t, x, mid, xm)) return 1;
+        if (rk4_step(s, t, x, k1, mid, xm)) return 1;
         if (event_value(o, xm) <= 0.0) {
             hi = mid;
             for (int i = 0; i < HGV_NX; i++)
@@ -183,30 +187,31 @@ static hgv_status eval_error(hgv_error *err, double t)
                          "the control law failed or the 3-DOF state became non-finite near t = %g s", t);
 }
 
-/* Record sample k at (t, x): into res always, into traj when due. */
+/* Record sample k at (t, x): into res always, into traj when due; xdot =
+ * f(t, x) (make_sample). */
 static hgv_status record(const sim_sys *s, const hgv_sim_options *o, long k, double t, const double x[HGV_NX],
-                         int last, hgv_trajectory *traj, hgv_sim_result *res, hgv_error *err)
+                         int last, hgv_trajectory *traj, hgv_sim_result *res, double xdot[HGV_NX], hgv_error *err)
 {
     hgv_sample smp;
-    if (make_sample(s, t, x, &smp)) return eval_error(err, t);
+    if (make_sample(s, t, x, &smp, xdot)) return eval_error(err, t);
     return hgv_sim_record_sample(traj, res, &smp, last || k % o->record_every == 0, err);
 }
 
 static hgv_status run_3dof(sim_sys *s, const hgv_sim_options *o, const double x0[HGV_NX],
                            hgv_trajectory *traj, hgv_sim_result *res, hgv_error *err)
 {
-    double x[HGV_NX], xn[HGV_NX], t = 0.0;
+    double x[HGV_NX], xn[HGV_NX], k1[HGV_NX], t = 0.0;
     for (int i = 0; i < HGV_NX; i++)
         x[i] = x0[i];
     hgv_stop_reason why = event_reason(o, x);
     if (why == HGV_STOP_NONE && o->max_time <= 0.0) why = HGV_STOP_TIME;
-    hgv_status st = record(s, o, 0, t, x, why != HGV_STOP_NONE, traj, res, err);
+    hgv_status st = record(s, o, 0, t, x, why != HGV_STOP_NONE, traj, res, k1, err);
     for (long k = 0; st == HGV_OK && why == HGV_STOP_NONE; k++) {
         int last;
         double dt = step_length(o, k, t, &last);
-        if (limiter_step(s, t, x, o->step) || rk4_step(s, t, x, dt, xn)) return eval_error(err, t);
+        if (limiter_step(s, t, x, o->step) || rk4_step(s, t, x, k1, dt, xn)) return eval_error(err, t);
         if (event_value(o, xn) <= 0.0) {
-            if (land_on_event(s, o, t, x, &dt, xn)) return eval_error(err, t);
+            if (land_on_event(s, o, t, x, k1, &dt, xn)) return eval_error(err, t);
             why = event_reason(o, xn);
             if (why == HGV_STOP_NONE) why = HGV_STOP_ALTITUDE; /* unreachable: hi satisfies the event */
             t += dt;
@@ -217,7 +222,7 @@ static hgv_status run_3dof(sim_sys *s, const hgv_sim_options *o, const double x0
         for (int i = 0; i < HGV_NX; i++)
             x[i] = xn[i];
         res->steps = (int)(k + 1);
-        st = record(s, o, k + 1, t, x, why != HGV_STOP_NONE, traj, res, err);
+        st = record(s, o, k + 1, t, x, why != HGV_STOP_NONE, traj, res, k1, err);
     }
     res->reason = why;
     return st;
