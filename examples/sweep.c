@@ -36,6 +36,7 @@ int main(int argc, char **argv)
         hgv_entry_options_default(p, &o);
         o.recheck = 0;                        /* the sweep compares optima only */
         if (have_prev) o.warm = &prev.r;      /* start from the last optimum */
+        o.warm_multipliers = 1;               /* and its multipliers (in this problem's scales) */
         hgv_status st = hgv_entry_solve(p, &o, &s, &err);
         if (st == HGV_OK)
             printf("%21.2f  %12.3f  %20.4f  %10d\n", limit / 1e6, s.downrange / 1e3, s.peak[HGV_P_HEAT] / 1e6,
