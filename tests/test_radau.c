@@ -461,7 +461,8 @@ static void test_walk(void **state)
         }
         times[n++] = r.tf + 1.0;
         int fwd = n;
-        for (int j = 0; j < fwd; j++) times[n++] = times[(j * 17) % fwd]; /* back and ahead */
+        assert_true(fwd % 7 != 0);
+        for (int j = 0; j < fwd; j++) times[n++] = times[(j * 7) % fwd]; /* back and ahead */
         hgv_colloc_walk w = {0};
         for (int j = 0; j < n; j++) {
             double u, iu, wu, wi;

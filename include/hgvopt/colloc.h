@@ -245,6 +245,10 @@ void hgv_colloc_interval_weights(const hgv_colloc_result *r, int k, double *w);
  * = yes (plus warm-start push options of 1e-6 and mu_init 1e-6, overridable).
  * Otherwise its points are interpolated like a guess table (multipliers are
  * then ignored). */
+/* 1 when the next solve starts from multipliers set by
+ * hgv_colloc_set_guess_result, else 0. */
+int hgv_colloc_warm_multipliers(const hgv_colloc *c);
+
 hgv_status hgv_colloc_set_guess_result(hgv_colloc *c, const hgv_colloc_result *prev,
                                        int with_multipliers, hgv_error *err);
 

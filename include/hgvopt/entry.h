@@ -465,6 +465,7 @@ typedef struct {
                              totals are the solution's iterations and times */
     hgv_entry_diagnosis diagnosis; /* stage HGV_DIAG_NONE when status is HGV_OK */
     char recovery[512]; /* what recovery did (above), "" when nothing */
+    int warm_multipliers_taken; /* 1: the solve started from the warm start's multipliers */
     /* Keep-out zones: the pass each was solved with (auto resolved), the
      * side the solution took (the side of the initial great circle's
      * cross-track coordinate at the collocation point nearest the centre,

@@ -11,7 +11,9 @@ extern "C" {
 
 /* A control law: u[HGV_NU] from time t [s] and state x[HGV_NX] (3-DOF layout;
  * in paper mode x[HGV_X_PHI] holds the paper's phi and x[HGV_X_PSI] is 0).
- * Returns 0, or non-zero to stop the flight with HGV_ERR_EVAL. */
+ * Returns 0, or non-zero to stop the flight with HGV_ERR_EVAL. It must be a
+ * function of (t, x) alone: the simulator calls it as often as it needs
+ * (a step's first stage reuses the sample taken at its start). */
 typedef int (*hgv_control_fn)(void *ctx, const hgv_model *m, double t, const double x[HGV_NX],
                               double u[HGV_NU]);
 

@@ -90,7 +90,8 @@ typedef struct {
     char guess[HGV_STUDY_GUESS_LEN];     /* each chain's first start: a name, or a trajectory CSV */
     char guess_hash[HGV_STUDY_HASH_LEN]; /* of that CSV's bytes; "" for a name */
     int recheck;          /* 1: re-fly every solution (entry.h) */
-    int warm_multipliers; /* 1 (default): warm starts also take the multipliers (entry.h) */
+    int warm_multipliers; /* 1: warm starts also take the multipliers (entry.h); sweeps' and
+                             footprints' default */
     int npoints, cap;
     hgv_study_point *points;
     char *meta; /* JSON object text or NULL (hgv_malloc'ed) */

@@ -96,7 +96,7 @@ int hgv_study_cli_apply(const hgv_study_cli *a, hgv_study *s, const hgv_problem 
     if (file && hgv_entry_guess_file_check(p, a->guess, &err)) return hgv_cli_fail(a->cmd, &err);
     if (a->guess && hgv_study_set_guess(s, a->guess, &err)) return hgv_cli_fail(a->cmd, &err);
     s->recheck = !a->no_recheck;
-    s->warm_multipliers = !a->no_warm_multipliers; /* --warm-multipliers: the default, still accepted */
+    if (a->no_warm_multipliers) s->warm_multipliers = 0; /* --warm-multipliers: the default, still accepted */
     if (!a->method || hgv_method_parse(a->method, &s->method)) return -1;
     fprintf(stderr, "hgvopt %s: " HGV_CLI_METHOD_HELP ", not '%s' (see hgvopt %s --help)\n", a->cmd,
             a->method, a->cmd);

@@ -170,6 +170,11 @@ static int same_transcription(const hgv_colloc *c, const hgv_colloc_result *r)
     return 1;
 }
 
+int hgv_colloc_warm_multipliers(const hgv_colloc *c)
+{
+    return c ? c->warm : 0;
+}
+
 hgv_status hgv_colloc_set_guess_result(hgv_colloc *c, const hgv_colloc_result *prev,
                                        int with_multipliers, hgv_error *err)
 {
@@ -185,13 +190,14 @@ hgv_status hgv_colloc_set_guess_result(hgv_colloc *c, const hgv_colloc_result *p
      * same whatever the scales */
     int conv = prev->z_scale && prev->g_scale && prev->obj_scale > 0.0;
     double F = conv ? prev->obj_scale / c->ocp.obj_scale : 1.0;
-    for (int i = 0; i < c->n; i++) c->z0[i] = conv ? prev->z[i] * prev->z_scale[i] / c->z_scale[i] : prev->z[i];
+    /* each ratio first: exactly 1 where the scales agree, so that the copy is exact there */
+    for (int i = 0; i < c->n; i++) c->z0[i] = conv ? prev->z[i] * (prev->z_scale[i] / c->z_scale[i]) : prev->z[i];
     c->warm = with_multipliers && prev->lambda && prev->z_lo_mult && prev->z_hi_mult;
     if (!c->warm) return HGV_OK;
     for (int j = 0; j < c->m; j++)
-        c->lam0[j] = conv ? prev->lambda[j] * F * c->g_scale[j] / prev->g_scale[j] : prev->lambda[j];
+        c->lam0[j] = conv ? prev->lambda[j] * (F * (c->g_scale[j] / prev->g_scale[j])) : prev->lambda[j];
     for (int i = 0; i < c->n; i++) {
-        double s = conv ? F * c->z_scale[i] / prev->z_scale[i] : 1.0;
+        double s = conv ? F * (c->z_scale[i] / prev->z_scale[i]) : 1.0;
         c->zl0[i] = prev->z_lo_mult[i] * s;
         c->zu0[i] = prev->z_hi_mult[i] * s;
     }

@@ -236,7 +236,7 @@ static hgv_status start_point(const hgv_problem *p, const hgv_entry_options *o, 
     if (!w && e->nlegs >= 1 && (!o->guess || !o->guess[0] || !strcmp(o->guess, "straight-line")))
         return hgv_entry_guess_legs(p, e, c, err); /* through the waypoints (entry_phases.c) */
     if (!w) return hgv_entry_guess(p, e, o->guess, c, err);
-    if (o->warm_multipliers) return hgv_colloc_set_guess_result(c, w, 1, err);
+    if (o->warm_multipliers && w->nx == e->nx && w->nu == HGV_NU) return hgv_colloc_set_guess_result(c, w, 1, err);
     if (!w->tau || (w->nx != e->nx && w->nx != HGV_NX) || w->nu != HGV_NU)
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_entry_solve",
                              "the warm start is not an entry solution");
@@ -392,7 +392,8 @@ static hgv_status recover(const hgv_problem *p, const hgv_entry_options *o, hgv_
                           hgv_status st, hgv_error *err)
 {
     char note[sizeof s->recovery];
-    size_t n = (size_t)snprintf(note, sizeof note, "recheck failed on N = %d", s->r.intervals);
+    size_t n = (size_t)snprintf(note, sizeof note, "%s%srecheck failed on N = %d", s->recovery,
+                                s->recovery[0] ? "; " : "", s->r.intervals); /* after a note of the warm start's */
     st = recover_steps(p, o, 1, 0, s, st, note, sizeof note, &n, err);
     int state_of[HGV_NU];
     if (st == HGV_ERR_RECHECK && hgv_problem_control_states(p, state_of) == 0) {
@@ -518,8 +519,9 @@ static hgv_status solve_one(const hgv_problem *p, const hgv_entry_options *o, hg
                             hgv_error *err)
 {
     hgv_status st = solve_once(p, o, s, err);
-    if (o && o->warm && o->warm_multipliers &&
-        (st == HGV_ERR_SOLVER || st == HGV_ERR_NOT_CONVERGED || st == HGV_ERR_ITERATION_LIMIT)) {
+    int failed = st == HGV_ERR_SOLVER || st == HGV_ERR_NOT_CONVERGED || st == HGV_ERR_ITERATION_LIMIT;
+    if (p && o && s && failed && s->warm_multipliers_taken &&
+        !(s->r.ipopt_status_name && !strcmp(s->r.ipopt_status_name, "User_Requested_Stop"))) {
         /* the neighbour's multipliers can mislead Ipopt far from their optimum: its point alone */
         char was[64];
         snprintf(was, sizeof was, "%s", s->r.ipopt_status_name ? s->r.ipopt_status_name : hgv_status_str(st));
@@ -549,6 +551,7 @@ static hgv_status solve_once(const hgv_problem *p, const hgv_entry_options *o, h
     hgv_status st = hgv_entry_precheck(p, &s->diagnosis, err);
     if (st == HGV_OK) st = prepare(p, o, e, &c, err);
     if (st == HGV_OK) st = hgv_entry_check_guess(p, e, c, &s->diagnosis, err);
+    s->warm_multipliers_taken = hgv_colloc_warm_multipliers(c);
     s->setup_time_s = hgv_clock_s() - t0;
     if (st == HGV_OK) {
         st = solve_nlp(p, o, e, &c, s, err);

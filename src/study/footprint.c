@@ -105,6 +105,7 @@ hgv_status hgv_footprint_build(hgv_study *s, const hgv_problem *p, int ndirectio
         return hgv_error_set(err, HGV_ERR_INPUT, __func__,
                              "a footprint needs %d .. 100000 directions, got %d", sym ? 3 : 4, ndirections);
     hgv_status st = hgv_study_init(s, "footprint", p, err);
+    s->warm_multipliers = 1; /* chains: the neighbour's multipliers too (study.h) */
     for (int k = 0; k < ndirections && st == HGV_OK; k++) {
         /* symmetric: 0 .. pi inclusive; else 0 .. 2 pi exclusive */
         double a =
@@ -140,6 +141,7 @@ hgv_status hgv_footprint_build_slices(hgv_study *s, const hgv_problem *p, const 
                                "slice downranges must be distinct and > 0 m, got %.17g m", v[k]);
     int sym = hgv_footprint_symmetric(p);
     if (st == HGV_OK) st = hgv_study_init(s, "footprint", p, err);
+    s->warm_multipliers = 1;
     /* upper chain: direction 0, the maximising slices, direction pi; then the minimising ones */
     int k = 0;
 #define START(k) (chain > 0 ? (k) % chain == 0 : (k) == 0)

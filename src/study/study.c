@@ -87,7 +87,8 @@ static uint64_t point_settings_hash(const hgv_study *s, int i)
     if (s->guess_hash[0])
         h = fnv_str(h, s->guess_hash); /* a guess file's content (absent before there were any) */
     h = fnv_num(h, s->recheck);
-    h = fnv_num(h, s->warm_multipliers);
+    h = fnv_num(h, s->warm_multipliers ? 2 : 0); /* 2: converted through the scales (1: raw vectors) */
+    if (hgv_method_degree(s->method)) h = fnv_str(h, "radau-2"); /* the end control's bounds scaled once */
     h = fnv_str(h, hgv_study_action_name(pt->action));
     h = fnv_num(h, pt->direction);
     h = fnv_str(h, pt->law);
@@ -161,7 +162,6 @@ hgv_status hgv_study_init(hgv_study *s, const char *kind, const hgv_problem *p, 
     s->intervals = p->intervals;
     snprintf(s->guess, sizeof s->guess, "%s", p->guess);
     s->recheck = 1;
-    s->warm_multipliers = 1;
     return hash_file(p->file, s->problem_hash, err);
 }
 
@@ -464,7 +464,20 @@ hgv_status hgv_study_check_dir(const hgv_study *s, const char *out, hgv_error *e
                              out, why);
     }
     hgv_study_hash(&old, h1);
-    if (strcmp(h0, h1))
+    int only_warm = 0; /* the same study but for the warm starts' multipliers */
+    if (strcmp(h0, h1) && old.warm_multipliers != s->warm_multipliers) {
+        char h2[HGV_STUDY_HASH_LEN];
+        old.warm_multipliers = s->warm_multipliers;
+        hgv_study_hash(&old, h2);
+        only_warm = !strcmp(h0, h2);
+        old.warm_multipliers = !s->warm_multipliers;
+    }
+    if (only_warm)
+        st = hgv_error_set(err, HGV_ERR_INPUT, "hgv_study",
+                           "%s holds this study made %s the multipliers in its warm starts: rerun %s "
+                           "--no-warm-multipliers, or use another --out",
+                           out, old.warm_multipliers ? "with" : "without", old.warm_multipliers ? "without" : "with");
+    else if (strcmp(h0, h1))
         st = hgv_error_set(err, HGV_ERR_INPUT, "hgv_study",
                            "%s holds another study (%s %s, hash %s; this one %s): use another --out or remove it",
                            out, old.kind, old.problem_file, h1, h0);

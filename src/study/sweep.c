@@ -107,6 +107,7 @@ hgv_status hgv_sweep_build(hgv_study *s, const hgv_problem *p, const hgv_sweep_a
     memset(s, 0, sizeof *s);
     hgv_status st = check_axes(p, axes, naxes, err);
     if (st == HGV_OK) st = hgv_study_init(s, "sweep", p, err);
+    s->warm_multipliers = 1; /* chains: the neighbour's multipliers too (study.h) */
     long total = 1;
     for (int a = 0; st == HGV_OK && a < naxes; a++)
         total *= axes[a].steps;
