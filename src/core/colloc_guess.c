@@ -366,22 +366,14 @@ static void add_part_interval(const hgv_colloc_result *r, int k, double sig, dou
 
 void hgv_colloc_control_at(const hgv_colloc_result *r, double t, double *u_out)
 {
-    if (r->nu == 0 || r->npoints < 1) return;
-    double sig;
-    int k = find_interval(r, t, NULL, &sig);
-    control_in(r, k, sig, u_out);
+    hgv_colloc_walk w = {0};
+    hgv_colloc_walk_at(r, t, &w, u_out, NULL);
 }
 
 void hgv_colloc_control_integral(const hgv_colloc_result *r, double t, double *out)
 {
-    if (r->nu == 0 || r->npoints < 1) return;
-    double sig;
-    int k = find_interval(r, t, NULL, &sig);
-    for (int i = 0; i < r->nu; i++)
-        out[i] = 0.0;
-    for (int j = 0; j < k; j++)
-        add_whole_interval(r, j, out);
-    add_part_interval(r, k, sig, out);
+    hgv_colloc_walk w = {0}; /* a fresh walk sums every interval before t's */
+    hgv_colloc_walk_at(r, t, &w, NULL, out);
 }
 
 void hgv_colloc_walk_at(const hgv_colloc_result *r, double t, hgv_colloc_walk *w, double *u_out,
