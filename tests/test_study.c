@@ -199,6 +199,89 @@ static void test_run_resume_and_jobs(void **state)
     free(d1), free(d2), free(p);
 }
 
+/* ---- infeasible points implied by a looser one ------------------------------------------ */
+
+/* Nesting of the feasible sets: a point is tighter than another when its
+ * path limits are no looser and every other override is equal. A 3 x 3
+ * grid of vehicle.mass x limits.heat_flux (a chain per mass row), the
+ * directions of a footprint (another action each). */
+static void test_point_tighter(void **state)
+{
+    (void)state;
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
+    hgv_sweep_axis ax[2] = {axis("vehicle.mass", 1400, 1600, 3), axis("limits.heat_flux", 3e6, 1e6, 3)};
+    hgv_study s, f;
+    hgv_error err;
+    assert_int_equal(hgv_sweep_build(&s, p, ax, 2, 0, &err), HGV_OK);
+    for (int i = 0; i < 9; i++)
+        for (int k = 0; k < 9; k++) /* point 3 m + q: mass m, heat-flux limit 3, 2, 1 MW/m2 at q = 0, 1, 2 */
+            assert_int_equal(hgv_study_point_tighter(&s, i, k), i / 3 == k / 3 && i % 3 >= k % 3);
+    hgv_sweep_axis dq = axis("limits.dynamic_pressure", 5e4, 4e4, 2), mass = axis("vehicle.mass", 1600, 1400, 2);
+    hgv_study q, m;
+    assert_int_equal(hgv_sweep_build(&q, p, &dq, 1, 0, &err), HGV_OK);
+    assert_int_equal(hgv_sweep_build(&m, p, &mass, 1, 0, &err), HGV_OK);
+    assert_true(hgv_study_point_tighter(&q, 1, 0) && !hgv_study_point_tighter(&q, 0, 1));
+    assert_true(!hgv_study_point_tighter(&m, 1, 0) && !hgv_study_point_tighter(&m, 0, 1)); /* not a limit */
+    assert_int_equal(hgv_footprint_build(&f, p, 4, 0, &err), HGV_OK);
+    assert_true(!hgv_study_point_tighter(&f, 1, 0) && hgv_study_point_tighter(&f, 1, 1));
+    hgv_study_free(&s), hgv_study_free(&q), hgv_study_free(&m), hgv_study_free(&f);
+    free(p);
+}
+
+/* HGV-A1 on 20 intervals, heat-flux limit swept down from 1.6 to 1.0
+ * MW/m2 in one chain: from 1.2 MW/m2 on no trajectory meets the limit.
+ * The run records the first infeasible point solved and the tighter two
+ * implied (not solved, 0 iterations); solving every point, Ipopt finds
+ * those two infeasible itself, and the other points are the same to the
+ * bit (the implied points do not move the chain's warm start). A resume
+ * that solves every point redoes the implied records only. */
+static void test_sweep_implies_infeasible(void **state)
+{
+    (void)state;
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
+    hgv_sweep_axis ax = axis("limits.heat_flux", 1.6e6, 1.0e6, 7);
+    hgv_study s, t1, t2;
+    hgv_error err;
+    assert_int_equal(hgv_sweep_build(&s, p, &ax, 1, 0, &err), HGV_OK);
+    s.intervals = 20, s.recheck = 0;
+    char *d1 = temp_dir(), *d2 = temp_dir();
+    hgv_study_run_options o;
+    hgv_study_stats st;
+    hgv_study_run_options_default(&o);
+    assert_int_equal(hgv_study_run(&s, p, d1, &o, &st, &err), HGV_OK);
+    o.solve_every_point = 1;
+    assert_int_equal(hgv_study_run(&s, p, d2, &o, &st, &err), HGV_OK);
+    hgv_study_record *r1, *r2;
+    int m1, m2;
+    read_all(d1, &t1, &r1, &m1);
+    read_all(d2, &t2, &r2, &m2);
+    assert_int_equal(m1 + m2, 0);
+    for (int i = 0; i < 4; i++) {
+        assert_int_equal(r1[i].status, HGV_OK);
+        assert_true(r1[i].objective_value == r2[i].objective_value && r1[i].iterations == r2[i].iterations);
+    }
+    assert_int_equal(r1[4].status, HGV_ERR_INFEASIBLE);
+    assert_int_equal(r1[4].implied_by, -1);
+    assert_true(r1[4].iterations > 0 && r1[4].iterations == r2[4].iterations);
+    for (int i = 5; i < 7; i++) {
+        assert_int_equal(r1[i].status, HGV_ERR_INFEASIBLE);
+        assert_int_equal(r1[i].implied_by, 4);
+        assert_int_equal(r1[i].iterations, 0);
+        assert_true(fabs(r1[i].c[HGV_P_HEAT].limit - (1.6e6 - 1e5 * i)) < 1e-3);
+        assert_non_null(strstr(r1[i].message, "point 4"));
+        assert_int_equal(r2[i].status, HGV_ERR_INFEASIBLE); /* Ipopt's own verdict agrees */
+        assert_int_equal(r2[i].implied_by, -1);
+        assert_true(r2[i].iterations > 0);
+    }
+    assert_int_equal(hgv_study_run(&s, p, d1, &o, &st, &err), HGV_OK); /* resumed, every point solved */
+    assert_int_equal(st.kept, 5);
+    assert_int_equal(st.evaluated, 2);
+    hgv_study_records_free(&r1), hgv_study_records_free(&r2);
+    hgv_study_free(&t1), hgv_study_free(&t2), hgv_study_free(&s);
+    remove_tree(d1), remove_tree(d2);
+    free(d1), free(d2), free(p);
+}
+
 /* ---- footprints ------------------------------------------------------------------------ */
 
 static void test_footprint_symmetry(void **state)
@@ -380,6 +463,8 @@ int main(void)
         cmocka_unit_test(test_hash_follows_the_chain),
         cmocka_unit_test(test_manifest_round_trip),
         cmocka_unit_test(test_run_resume_and_jobs),
+        cmocka_unit_test(test_point_tighter),
+        cmocka_unit_test(test_sweep_implies_infeasible),
         cmocka_unit_test(test_footprint_symmetry),
         cmocka_unit_test(test_footprint_polygon_of_a_disc),
         cmocka_unit_test(test_sweep_slopes_against_a_quadratic),

@@ -131,6 +131,12 @@ void hgv_study_chain_range(const hgv_study *s, int c, int *first, int *end);
  * shard has no chain). Deterministic: depends on the study only. */
 void hgv_study_shard_range(const hgv_study *s, int k, int n, int *first, int *end);
 
+/* 1 when point i asks what point k asks with its path limits
+ * (limits.heat_flux, limits.dynamic_pressure, limits.load_factor) as
+ * tight or tighter and every other override equal: its feasible
+ * trajectories are among k's, so when k is infeasible so is i. */
+int hgv_study_point_tighter(const hgv_study *s, int i, int k);
+
 /* The problem of point i: base with the point's overrides applied, in
  * order (HGV_ERR_INPUT, naming the key, when one is rejected). */
 hgv_status hgv_study_point_problem(const hgv_study *s, const hgv_problem *base, int i, hgv_problem *out,
@@ -158,6 +164,8 @@ typedef struct {
     char ipopt_status[48];
     int iterations;         /* Ipopt iterations of every solve of the point (coarse start included) */
     int warm_from;          /* index of the warm start's point, -1 = the problem's guess */
+    int implied_by;         /* not solved: an infeasible earlier point of its chain whose path
+                               limits are as loose or looser (hgv_study_point_tighter); -1 */
     int minimise;           /* 1: the objective is minimised (min-heat-load, min-time) */
     double objective_value; /* in its natural sign (entry.h); for HGV_STUDY_FLY the downrange */
     double downrange, crossrange, final_time;
@@ -234,6 +242,10 @@ typedef struct {
     void *progress_ctx;
     hgv_study_eval_fn eval; /* NULL: hgv_study_eval */
     void *eval_ctx;
+    /* 0 (default): a point that an infeasible earlier point of its chain
+     * makes infeasible (hgv_study_point_tighter) is recorded infeasible,
+     * not solved (implied_by); 1: solve it. Plain solves only (eval NULL). */
+    int solve_every_point;
 } hgv_study_run_options;
 
 typedef struct {

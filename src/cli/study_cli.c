@@ -40,6 +40,7 @@ int hgv_study_cli_option(hgv_study_cli *a, hgv_args *g)
            hgv_args_flag(g, "--warm-multipliers", NULL, &a->warm_multipliers) ||
            hgv_args_flag(g, "--no-warm-multipliers", NULL, &a->no_warm_multipliers) ||
            hgv_args_flag(g, "--trajectories", NULL, &a->trajectories) ||
+           hgv_args_flag(g, "--solve-every-point", NULL, &a->solve_every_point) ||
            hgv_args_string(g, "--out", "-o", &a->out) || hgv_args_string(g, "--method", NULL, &a->method) ||
            hgv_args_string(g, "--guess", NULL, &a->guess) ||
            hgv_args_int(g, "-j", "--jobs", 1, 64, &a->jobs) ||
@@ -72,6 +73,10 @@ void hgv_study_cli_help(FILE *out)
         "  --no-warm-multipliers  warm starts take the neighbour's solution only, not its\n"
         "                   multipliers (by default they take both, converted to the point's own\n"
         "                   scales: a point whose optimum moves little takes a few iterations)\n"
+        "  --solve-every-point  also solve the points that an infeasible point before them in\n"
+        "                   their chain makes infeasible (by default they are recorded infeasible,\n"
+        "                   not solved: same keys, path limits as tight or tighter; sweep a limit\n"
+        "                   from its loose end, e.g. 10:1:10, and the tight infeasible end is cheap)\n"
         "  --no-recheck     do not re-fly the solutions\n"
         "  --trajectories   also write DIR/points/NNNN.csv, the trajectory of every point\n"
         "  --no-plots       write no figures\n"
@@ -191,6 +196,7 @@ int hgv_study_cli_run(const hgv_study_cli *a, const hgv_study *s, const hgv_prob
     o.jobs = a->jobs;
     o.shard = a->shard, o.nshards = a->nshards;
     o.stop_after = hgv_study_cli_stop_after();
+    o.solve_every_point = a->solve_every_point;
     o.write_trajectories = a->trajectories;
     progress pr = {a->cmd, isatty(fileno(stderr)), 0, hgv_clock_s(), 0};
     if (!a->quiet) o.progress = on_event, o.progress_ctx = &pr;

@@ -260,6 +260,29 @@ hgv_status hgv_study_point_problem(const hgv_study *s, const hgv_problem *base, 
     return HGV_OK;
 }
 
+/* An upper path limit of [limits]: a smaller value is a tighter problem. */
+static int is_path_limit(const char *key)
+{
+    if (strncmp(key, "limits.", 7)) return 0;
+    for (int q = 0; q < HGV_NP; q++)
+        if (!strcmp(key + 7, hgv_study_path_key[q])) return 1;
+    return 0;
+}
+
+int hgv_study_point_tighter(const hgv_study *s, int i, int k)
+{
+    const hgv_study_point *a = &s->points[i], *b = &s->points[k];
+    if (a->action != b->action || a->direction != b->direction || a->downrange != b->downrange ||
+        strcmp(a->law, b->law) || a->noverrides != b->noverrides || a->action == HGV_STUDY_FLY)
+        return 0;
+    for (int j = 0; j < a->noverrides; j++) { /* the same keys in the same order (as a sweep makes them) */
+        const hgv_study_override *x = &a->ov[j], *y = &b->ov[j];
+        if (strcmp(x->key, y->key)) return 0;
+        if (!(x->value == y->value || (is_path_limit(x->key) && x->value <= y->value))) return 0;
+    }
+    return 1;
+}
+
 /* ---- chains and shards --------------------------------------------------------------- */
 
 int hgv_study_nchains(const hgv_study *s)

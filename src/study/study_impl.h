@@ -32,6 +32,10 @@ hgv_status hgv_study_record_valid(const char *path, const hgv_study *s, int i, h
                                   hgv_error *err);
 /* An empty record for point i (present = 0, numbers NAN). */
 void hgv_study_record_missing(const hgv_study *s, int i, hgv_study_record *rec);
+/* The record of point i, infeasible as implied by the infeasible point k
+ * (hgv_study_point_tighter): not solved, its limits filled in. 0 (rec
+ * untouched) when point i's problem cannot be built: solve it to say why. */
+int hgv_study_record_implied(const hgv_study *s, const hgv_problem *base, int i, int k, hgv_study_record *rec);
 
 /* ---- tables ---------------------------------------------------------------------- */
 

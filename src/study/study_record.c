@@ -61,7 +61,7 @@ void hgv_study_record_missing(const hgv_study *s, int i, hgv_study_record *rec)
     rec->index = i;
     hgv_study_point_hash(s, i, rec->hash);
     rec->status = HGV_ERR_INTERNAL;
-    rec->warm_from = -1;
+    rec->warm_from = rec->implied_by = -1;
     rec->objective_value = rec->downrange = rec->crossrange = rec->final_time = rec->heat_load = NAN;
     rec->zone_clearance = NAN;
     rec->recheck_error = rec->recheck_path_excess = NAN;
@@ -279,6 +279,40 @@ hgv_status hgv_study_eval(const hgv_study *s, const hgv_problem *base, int i, co
     return st;
 }
 
+int hgv_study_record_implied(const hgv_study *s, const hgv_problem *base, int i, int k, hgv_study_record *rec)
+{
+    double t0 = hgv_clock_s();
+    hgv_problem *q = hgv_malloc(sizeof *q);
+    hgv_error err;
+    if (!q || hgv_study_point_problem(s, base, i, q, &err)) { /* a bad point: solved, to say so */
+        hgv_free(q);
+        return 0;
+    }
+    hgv_study_record_missing(s, i, rec);
+    rec->present = 1;
+    rec->status = HGV_ERR_INFEASIBLE;
+    rec->implied_by = k;
+    rec->iterations = 0;
+    rec->minimise = q->objective == HGV_OBJ_MIN_HEAT_LOAD || q->objective == HGV_OBJ_MIN_TIME;
+    for (int c = 0; c < HGV_NP; c++)
+        rec->c[c].limit = q->limit[c];
+    hgv_free(q);
+    char diff[300] = "";
+    size_t n = 0;
+    const hgv_study_point *a = &s->points[i], *b = &s->points[k];
+    for (int j = 0; j < a->noverrides && n < sizeof diff; j++)
+        if (a->ov[j].value != b->ov[j].value)
+            n += (size_t)snprintf(diff + n, sizeof diff - n, "%s%s %.6g here, %.6g there", n ? "; " : "",
+                                  a->ov[j].key, a->ov[j].value, b->ov[j].value);
+    snprintf(rec->message, sizeof rec->message,
+             "infeasible, not solved: point %d of this chain is infeasible and this point's path limits "
+             "are as tight or tighter (%s), so no trajectory meets them (--solve-every-point solves it)",
+             k, n ? diff : "the same problem");
+    rec->solve_time_s = 0.0;
+    rec->total_time_s = hgv_clock_s() - t0;
+    return 1;
+}
+
 /* ---- JSON ------------------------------------------------------------------------------------ */
 
 json_t *hgv_study_json_num(double v)
@@ -325,6 +359,7 @@ static json_t *record_json(const hgv_study *s, const hgv_study_record *r)
                   "label", pt->label, "overrides", ov, "status", hgv_study_status_token(r->status), "message",
                   r->message, "ipopt_status", r->ipopt_status, "iterations", r->iterations, "warm_from",
                   r->warm_from, "minimise", r->minimise);
+    if (r->implied_by >= 0) json_object_set_new(o, "implied_by", json_integer(r->implied_by));
     json_object_set_new(o, "objective_value", NUM(r->objective_value));
     json_object_set_new(o, "downrange_m", NUM(r->downrange));
     json_object_set_new(o, "crossrange_m", NUM(r->crossrange));
@@ -435,6 +470,8 @@ static void record_from_json(json_t *o, hgv_study_record *r)
     get_str(o, "stop_reason", r->stop_reason, sizeof r->stop_reason);
     r->iterations = (int)json_integer_value(json_object_get(o, "iterations"));
     r->warm_from = (int)json_integer_value(json_object_get(o, "warm_from"));
+    json_t *ib = json_object_get(o, "implied_by"); /* only in the records of implied points */
+    r->implied_by = json_is_integer(ib) ? (int)json_integer_value(ib) : -1;
     r->minimise = json_is_true(json_object_get(o, "minimise"));
     r->objective_value = get_num(o, "objective_value");
     r->downrange = get_num(o, "downrange_m");

@@ -162,6 +162,7 @@ typedef struct {
     int pending;         /* a kept point whose warm file is the start, not loaded yet; -1 */
     int lost;            /* a kept converged point that starts the next one but has no warm file
                             (the chain had finished): replayed before the next solve; -1 */
+    int infeasible;      /* the chain's last solved infeasible point, -1 */
 } chain_state;
 
 static void warm_drop(worker *w, int i)
@@ -276,6 +277,7 @@ static hgv_status solve_one(worker *w, chain_state *c, int first, int i, hgv_err
     if (st == HGV_OK) st = eval_point(w, i, warm, &rec, &sol, err);
     if (st) return st;
     rec.warm_from = c->index;
+    if (rec.status == HGV_ERR_INFEASIBLE) c->infeasible = i;
     int converged = sol.r.npoints > 0 && (rec.status == HGV_OK || rec.status == HGV_ERR_RECHECK);
     st = save_point(w, i, &rec, &sol, converged, err);
     if (st == HGV_OK && converged) { /* this solution starts the next point */
@@ -292,9 +294,28 @@ static hgv_status solve_one(worker *w, chain_state *c, int first, int i, hgv_err
     return st;
 }
 
+/* Point i recorded infeasible without a solve when the chain's last
+ * solved infeasible point implies it (study.h, solve_every_point). */
+static int imply_one(worker *w, chain_state *c, int i, hgv_status *st, hgv_error *err)
+{
+    hgv_study_record rec;
+    if (w->o->solve_every_point || w->o->eval || c->infeasible < 0 ||
+        !hgv_study_point_tighter(w->s, i, c->infeasible) ||
+        !hgv_study_record_implied(w->s, w->base, i, c->infeasible, &rec))
+        return 0;
+    char path[1100];
+    point_file(path, sizeof path, w->out, i, "json");
+    clear_special(path);
+    *st = hgv_study_record_write(path, w->s, &rec, err);
+    w->evaluated++;
+    w->failed++;
+    if (*st == HGV_OK) emit(w, &rec, 0);
+    return 1;
+}
+
 static hgv_status run_chain(worker *w, int first, int end, hgv_error *err)
 {
-    chain_state c = {{0}, -1, -1, -1};
+    chain_state c = {{0}, -1, -1, -1, -1};
     hgv_status st = HGV_OK;
     int i;
     for (i = first; i < end && st == HGV_OK; i++) {
@@ -303,13 +324,18 @@ static hgv_status run_chain(worker *w, int first, int end, hgv_error *err)
         rec.present = 0;
         point_file(path, sizeof path, w->out, i, "json");
         if (exists(path)) st = hgv_study_record_valid(path, w->s, i, &rec, err);
+        if (st == HGV_OK && rec.present && rec.implied_by >= 0 && w->o->solve_every_point)
+            rec.present = 0; /* implied, and this run solves every point */
         if (st == HGV_OK && rec.present) {
             w->kept++;
             keep_point(w, &c, i, &rec);
+            if (rec.status == HGV_ERR_INFEASIBLE) c.infeasible = rec.implied_by >= 0 ? rec.implied_by : i;
             emit(w, &rec, 1);
         } else if (st == HGV_OK && w->o->stop_after > 0 && w->evaluated >= w->o->stop_after) {
             w->stopped = 1;
             break;
+        } else if (st == HGV_OK && imply_one(w, &c, i, &st, err)) {
+            continue; /* c.infeasible stays the solved point that implies it */
         } else if (st == HGV_OK) {
             st = solve_one(w, &c, first, i, err);
         }

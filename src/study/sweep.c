@@ -417,6 +417,7 @@ static json_t *point_summary(const hgv_study *s, const sweep_meta *m, const hgv_
                           hgv_study_json_num(r->objective_value), "iterations", r->iterations, "warm_from",
                           r->warm_from);
     json_object_set_new(o, "heat_load_J_m2", hgv_study_json_num(r->heat_load));
+    if (r->implied_by >= 0) json_object_set_new(o, "implied_by", json_integer(r->implied_by));
     if (r->message[0]) json_object_set_new(o, "message", json_string(r->message));
     json_object_set_new(o, "recheck",
                         json_pack("{s:b, s:o, s:o}", "passed", r->recheck_passed, "relative_error",
