@@ -16,7 +16,10 @@
 #     noise 1e-8 x 8600 km / 2e4 W/m2 ~ 1e-5 relative of the 0.3 m/(W/m2)
 #     slope; 1 % leaves room for the touch point of the active limit moving
 #     between collocation points, which makes O piecewise smooth);
-#  4. bad input exits 2 and writes nothing.
+#  4. swept down into the infeasible end, the points past the first
+#     infeasible one are recorded infeasible without a solve, and
+#     --solve-every-point solves them (Ipopt: infeasible too);
+#  5. bad input exits 2 and writes nothing.
 set -euo pipefail
 
 BIN=$1
@@ -117,7 +120,26 @@ for p, r in zip(json.load(open(sys.argv[1]))["points"], rows):
 print(f"e2e_sweep: slope from multipliers {mult:.6g} m per W/m2, re-solve {resolve:.6g}")
 EOF
 
-# ---- 4. bad input --------------------------------------------------------------------------
+# ---- 4. the infeasible end, swept down into it ----------------------------------------------
+# 1.2, 1.1, 1.0 MW/m2 on 20 intervals: no trajectory meets 1.2 MW/m2 (Ipopt: infeasible), so none
+# meets the tighter two, recorded without a solve; --solve-every-point solves them, and Ipopt
+# finds each infeasible too
+IMP=(--vary 'limits.heat_flux=1.2:1.0:3 MW/m2' --intervals 20 --no-recheck --chain 0 --no-plots)
+"$BIN" sweep "$P" "${IMP[@]}" --out "$WORK/implied" > "$WORK/implied.txt" || fail "sweep into the infeasible end"
+grep -q 'not solved: point 0 infeasible' "$WORK/implied.txt" || fail "the implied points are not marked in the table"
+"$BIN" sweep "$P" "${IMP[@]}" --solve-every-point --out "$WORK/implied" --quiet || fail "--solve-every-point"
+python3 - "$WORK/implied" <<'EOF'
+import json, sys
+d = sys.argv[1]
+first = json.load(open(f"{d}/points/0000.json"))
+assert first["status"] == "infeasible" and first["iterations"] > 0 and "implied_by" not in first, first["status"]
+for i in (1, 2):
+    r = json.load(open(f"{d}/points/{i:04d}.json"))
+    assert r["status"] == "infeasible" and r["iterations"] > 0 and "implied_by" not in r, (i, r["status"])
+EOF
+if grep -q '"implied_by"' "$WORK/implied/summary.json"; then fail "summary still lists implied points"; fi
+
+# ---- 5. bad input --------------------------------------------------------------------------
 # a bare value for a dimensional key is bad input, as in a problem file
 for bad in 'limits.nonsense=1:2:3' 'limits.heat_flux=1:2' 'limits.heat_flux=0:2:3 MW/m2' 'limits.heat_flux=1:2:3 km' \
     'limits.heat_flux=1e6:2e6:3'; do
