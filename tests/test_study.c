@@ -282,6 +282,59 @@ static void test_sweep_implies_infeasible(void **state)
     free(d1), free(d2), free(p);
 }
 
+/* The heat-flux limit swept down 3.0, 2.6, 2.2, 1.8 MW/m2 (HGV-A1 as
+ * shipped, 100 intervals, re-flown): the optimum at 3.0 MW/m2 peaks near
+ * 2.06 MW/m2,
+ * so the limit is inactive there and at 2.6 and 2.2 does not cut it:
+ * those two are recorded as point 0's optimum, not solved. Solving every
+ * point, each reaches that optimum again (1e-6 relative: Ipopt's tol 1e-8
+ * on the scaled problem), and the 1.8 MW/m2 point, where the limit binds,
+ * is the same optimum whichever start it had. */
+static void test_sweep_implies_the_same_optimum(void **state)
+{
+    (void)state;
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
+    hgv_sweep_axis ax = axis("limits.heat_flux", 3.0e6, 1.8e6, 4);
+    hgv_study s, t1, t2;
+    hgv_error err;
+    assert_int_equal(hgv_sweep_build(&s, p, &ax, 1, 0, &err), HGV_OK);
+    char *d1 = temp_dir(), *d2 = temp_dir();
+    hgv_study_run_options o;
+    hgv_study_stats st;
+    hgv_study_run_options_default(&o);
+    assert_int_equal(hgv_study_run(&s, p, d1, &o, &st, &err), HGV_OK);
+    o.solve_every_point = 1;
+    assert_int_equal(hgv_study_run(&s, p, d2, &o, &st, &err), HGV_OK);
+    hgv_study_record *r1, *r2;
+    int m1, m2;
+    read_all(d1, &t1, &r1, &m1);
+    read_all(d2, &t2, &r2, &m2);
+    assert_int_equal(m1 + m2, 0);
+    double J = r1[0].objective_value, peak = r1[0].c[HGV_P_HEAT].peak;
+    assert_true(peak > 1.8e6 && peak < 2.2e6 && r1[0].c[HGV_P_HEAT].active_points == 0);
+    for (int i = 0; i < 4; i++) {
+        assert_int_equal(r1[i].status, HGV_OK);
+        assert_int_equal(r2[i].status, HGV_OK);
+        assert_int_equal(r2[i].implied_by, -1);
+        assert_true(fabs(r1[i].objective_value - r2[i].objective_value) < 1e-6 * fabs(J));
+    }
+    for (int i = 1; i <= 2; i++) {
+        assert_int_equal(r1[i].implied_by, 0);
+        assert_int_equal(r1[i].iterations, 0);
+        assert_true(r1[i].objective_value == J && r1[i].c[HGV_P_HEAT].peak == peak);
+        assert_true(fabs(r1[i].c[HGV_P_HEAT].limit - (3.0e6 - 0.4e6 * i)) < 1e-3);
+        assert_true(r1[i].has_recheck && r1[i].recheck_passed && r1[i].recheck_path_excess == 0.0);
+        assert_true(r2[i].iterations > 0);
+    }
+    assert_int_equal(r1[3].implied_by, -1); /* 1.8 MW/m2 cuts it: solved, from point 0 */
+    assert_int_equal(r1[3].warm_from, 0);
+    assert_true(r1[3].c[HGV_P_HEAT].active_points > 0 && r1[3].objective_value < J);
+    hgv_study_records_free(&r1), hgv_study_records_free(&r2);
+    hgv_study_free(&t1), hgv_study_free(&t2), hgv_study_free(&s);
+    remove_tree(d1), remove_tree(d2);
+    free(d1), free(d2), free(p);
+}
+
 /* ---- footprints ------------------------------------------------------------------------ */
 
 static void test_footprint_symmetry(void **state)
@@ -465,6 +518,7 @@ int main(void)
         cmocka_unit_test(test_run_resume_and_jobs),
         cmocka_unit_test(test_point_tighter),
         cmocka_unit_test(test_sweep_implies_infeasible),
+        cmocka_unit_test(test_sweep_implies_the_same_optimum),
         cmocka_unit_test(test_footprint_symmetry),
         cmocka_unit_test(test_footprint_polygon_of_a_disc),
         cmocka_unit_test(test_sweep_slopes_against_a_quadratic),

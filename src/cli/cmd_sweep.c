@@ -200,7 +200,11 @@ void hgv_cli_sweep_print(const hgv_study *s, const hgv_study_record *recs)
                 snprintf(act + n, sizeof act - n, "%s%s %.0f-%.0f", n ? ", " : "", name[q],
                          r->c[q].active_start, r->c[q].active_end);
             }
-        if (r->implied_by >= 0) snprintf(act, sizeof act, "not solved: point %d infeasible", r->implied_by);
+        size_t na = strlen(act);
+        if (r->implied_by >= 0 && r->status == HGV_ERR_INFEASIBLE)
+            snprintf(act, sizeof act, "not solved: point %d infeasible", r->implied_by);
+        else if (r->implied_by >= 0) /* not solved: the optimum of that point */
+            snprintf(act + na, sizeof act - na, "%s= point %d", na ? " " : "none ", r->implied_by);
         printf("  %-15s %16.6f %5d  %-44s", r->present ? hgv_study_status_token(r->status) : "missing",
                r->objective_value / odiv, r->iterations, act[0] ? act : "none");
         const hgv_sweep_slope *k = &sl[(size_t)i * m.naxes + ka];

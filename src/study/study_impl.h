@@ -36,6 +36,11 @@ void hgv_study_record_missing(const hgv_study *s, int i, hgv_study_record *rec);
  * (hgv_study_point_tighter): not solved, its limits filled in. 0 (rec
  * untouched) when point i's problem cannot be built: solve it to say why. */
 int hgv_study_record_implied(const hgv_study *s, const hgv_problem *base, int i, int k, hgv_study_record *rec);
+/* The record of point i as the optimum of k (its record, status ok):
+ * when the points differ only in path limits, each inactive at k's
+ * optimum and above its peak (collocation and re-flown) at point i too,
+ * k's optimum is i's (the problems coincide near it). 0 otherwise. */
+int hgv_study_record_same(const hgv_study *s, int i, const hgv_study_record *k, hgv_study_record *rec);
 
 /* ---- tables ---------------------------------------------------------------------- */
 

@@ -313,6 +313,57 @@ int hgv_study_record_implied(const hgv_study *s, const hgv_problem *base, int i,
     return 1;
 }
 
+/* Index of path quantity of a [limits] key ("limits.heat_flux"), else -1. */
+static int limit_quantity(const char *key)
+{
+    for (int q = 0; q < HGV_NP && !strncmp(key, "limits.", 7); q++)
+        if (!strcmp(key + 7, hgv_study_path_key[q])) return q;
+    return -1;
+}
+
+int hgv_study_record_same(const hgv_study *s, int i, const hgv_study_record *k, hgv_study_record *rec)
+{
+    const hgv_study_point *a = &s->points[i], *b = &s->points[k->index];
+    if (!k->present || k->status != HGV_OK || k->implied_by >= 0 || a->action != b->action ||
+        a->action == HGV_STUDY_FLY || a->direction != b->direction || a->downrange != b->downrange ||
+        a->noverrides != b->noverrides)
+        return 0;
+    double limit[HGV_NP];
+    for (int q = 0; q < HGV_NP; q++)
+        limit[q] = k->c[q].limit;
+    for (int j = 0; j < a->noverrides; j++) {
+        const hgv_study_override *x = &a->ov[j], *y = &b->ov[j];
+        int q = limit_quantity(x->key);
+        if (strcmp(x->key, y->key) || (x->value != y->value && q < 0)) return 0;
+        if (x->value == y->value) continue;
+        const hgv_study_constraint *c = &k->c[q]; /* inactive there, and below this point's limit too */
+        if (c->active_points || !(c->peak < x->value * (1.0 - ACTIVE_REL)) ||
+            (k->has_recheck && !(k->recheck_peak[q] <= x->value)))
+            return 0;
+        limit[q] = x->value;
+    }
+    double t0 = hgv_clock_s();
+    *rec = *k;
+    rec->index = i;
+    hgv_study_point_hash(s, i, rec->hash);
+    rec->implied_by = k->index;
+    rec->warm_from = -1;
+    rec->iterations = 0;
+    if (k->has_recheck) rec->recheck_path_excess = 0.0;
+    for (int q = 0; q < HGV_NP; q++) {
+        rec->c[q].limit = limit[q];
+        if (k->has_recheck && isfinite(limit[q]) && limit[q] > 0.0) /* as the recheck measures it */
+            rec->recheck_path_excess = fmax(rec->recheck_path_excess, rec->recheck_peak[q] / limit[q] - 1.0);
+    }
+    snprintf(rec->message, sizeof rec->message,
+             "not solved: the optimum of point %d, where the path limits that differ are inactive and "
+             "this point's do not cut it either (--solve-every-point solves it)",
+             k->index);
+    rec->solve_time_s = 0.0;
+    rec->total_time_s = hgv_clock_s() - t0;
+    return 1;
+}
+
 /* ---- JSON ------------------------------------------------------------------------------------ */
 
 json_t *hgv_study_json_num(double v)

@@ -163,6 +163,7 @@ typedef struct {
     int lost;            /* a kept converged point that starts the next one but has no warm file
                             (the chain had finished): replayed before the next solve; -1 */
     int infeasible;      /* the chain's last solved infeasible point, -1 */
+    hgv_study_record start; /* the record of the start's point (present 0: none) */
 } chain_state;
 
 static void warm_drop(worker *w, int i)
@@ -173,9 +174,10 @@ static void warm_drop(worker *w, int i)
     remove(path);
 }
 
+/* A solved point whose solution starts the next one (an implied record was not solved). */
 static int record_converged(const hgv_study_record *rec)
 {
-    return rec->present && (rec->status == HGV_OK || rec->status == HGV_ERR_RECHECK);
+    return rec->present && rec->implied_by < 0 && (rec->status == HGV_OK || rec->status == HGV_ERR_RECHECK);
 }
 
 /* A kept point: its warm file, if any, supersedes the chain's start; a
@@ -281,6 +283,7 @@ static hgv_status solve_one(worker *w, chain_state *c, int first, int i, hgv_err
     int converged = sol.r.npoints > 0 && (rec.status == HGV_OK || rec.status == HGV_ERR_RECHECK);
     st = save_point(w, i, &rec, &sol, converged, err);
     if (st == HGV_OK && converged) { /* this solution starts the next point */
+        c->start = rec;
         warm_drop(w, c->index);
         hgv_colloc_result_free(&c->r);
         c->r = sol.r;
@@ -294,28 +297,31 @@ static hgv_status solve_one(worker *w, chain_state *c, int first, int i, hgv_err
     return st;
 }
 
-/* Point i recorded infeasible without a solve when the chain's last
- * solved infeasible point implies it (study.h, solve_every_point). */
+/* Point i recorded without a solve when the chain implies it (study.h,
+ * solve_every_point): infeasible as its last solved infeasible point, or
+ * the optimum of its start's point, which i's limits do not cut. */
 static int imply_one(worker *w, chain_state *c, int i, hgv_status *st, hgv_error *err)
 {
     hgv_study_record rec;
-    if (w->o->solve_every_point || w->o->eval || c->infeasible < 0 ||
-        !hgv_study_point_tighter(w->s, i, c->infeasible) ||
-        !hgv_study_record_implied(w->s, w->base, i, c->infeasible, &rec))
-        return 0;
+    if (w->o->solve_every_point || w->o->eval || w->o->write_trajectories) return 0;
+    int infeasible = c->infeasible >= 0 && hgv_study_point_tighter(w->s, i, c->infeasible) &&
+                     hgv_study_record_implied(w->s, w->base, i, c->infeasible, &rec);
+    if (!infeasible && !(c->start.present && hgv_study_record_same(w->s, i, &c->start, &rec))) return 0;
     char path[1100];
     point_file(path, sizeof path, w->out, i, "json");
     clear_special(path);
     *st = hgv_study_record_write(path, w->s, &rec, err);
     w->evaluated++;
-    w->failed++;
+    w->failed += rec.status != HGV_OK;
     if (*st == HGV_OK) emit(w, &rec, 0);
     return 1;
 }
 
 static hgv_status run_chain(worker *w, int first, int end, hgv_error *err)
 {
-    chain_state c = {{0}, -1, -1, -1, -1};
+    chain_state c;
+    memset(&c, 0, sizeof c);
+    c.index = c.pending = c.lost = c.infeasible = -1;
     hgv_status st = HGV_OK;
     int i;
     for (i = first; i < end && st == HGV_OK; i++) {
@@ -330,6 +336,7 @@ static hgv_status run_chain(worker *w, int first, int end, hgv_error *err)
             w->kept++;
             keep_point(w, &c, i, &rec);
             if (rec.status == HGV_ERR_INFEASIBLE) c.infeasible = rec.implied_by >= 0 ? rec.implied_by : i;
+            if (record_converged(&rec)) c.start = rec;
             emit(w, &rec, 1);
         } else if (st == HGV_OK && w->o->stop_after > 0 && w->evaluated >= w->o->stop_after) {
             w->stopped = 1;
