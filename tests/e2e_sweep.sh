@@ -62,7 +62,10 @@ m0=$(stat -c %Y.%y "$WORK/r/points/0000.json")
 m1=$(stat -c %Y.%y "$WORK/r/points/0001.json")
 sleep 1
 "$BIN" sweep "$P" --vary "$VARY" "${COMMON[@]}" --out "$WORK/r" 2>"$WORK/r2.err" >/dev/null || fail "resumed sweep"
-grep -q "solved 4, kept 2 (already done)" "$WORK/r2.err" || fail "resume did not keep the 2 finished points: $(tail -1 "$WORK/r2.err")"
+# the 4 others solved or implied (a limit that does not cut the optimum its chain starts from)
+line=$(grep "points: solved" "$WORK/r2.err")
+[[ $line =~ solved\ ([0-9]+),\ kept\ 2\ \(already\ done\)(,\ implied\ ([0-9]+))? ]] &&
+    [ $((BASH_REMATCH[1] + ${BASH_REMATCH[3]:-0})) = 4 ] || fail "resume did not keep the 2 finished points: $line"
 [ "$(stat -c %Y.%y "$WORK/r/points/0000.json")" = "$m0" ] || fail "point 0 was rewritten"
 [ "$(stat -c %Y.%y "$WORK/r/points/0001.json")" = "$m1" ] || fail "point 1 was rewritten"
 ls "$WORK/r/points" | grep -q '\.warm$' && fail "warm-start files left after the study finished"

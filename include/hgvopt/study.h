@@ -252,7 +252,8 @@ typedef struct {
     int total;     /* points in the study */
     int assigned;  /* points of this shard */
     int kept;      /* already done (valid record found) */
-    int evaluated; /* solved or flown by this run */
+    int evaluated; /* solved or flown by this run, or recorded as implied */
+    int implied;   /* of those, recorded without a solve (implied_by) */
     int failed;    /* of those, status != HGV_OK */
     int stopped;   /* 1: stop_after cut the run short */
     double wall_s;

@@ -207,12 +207,14 @@ int hgv_study_cli_run(const hgv_study_cli *a, const hgv_study *s, const hgv_prob
     hgv_status rs = hgv_study_run(s, p, a->out, &o, &st, &err);
     if (pr.shown) fputc('\n', stderr);
     if (rs) return hgv_cli_fail(a->cmd, &err);
+    char implied[96] = "";
+    if (st.implied) snprintf(implied, sizeof implied, ", implied %d (not solved: see --solve-every-point)", st.implied);
     if (!a->quiet)
         fprintf(stderr,
-                "hgvopt %s: shard %d/%d: %d of %d points: solved %d, kept %d (already done), %d not ok (see "
-                "the status "
-                "column), %.1f s%s\n",
-                a->cmd, a->shard, a->nshards, st.assigned, st.total, st.evaluated, st.kept, st.failed,
+                "hgvopt %s: shard %d/%d: %d of %d points: solved %d, kept %d (already done)%s, %d not ok (see "
+                "the status column), %.1f s%s\n",
+                a->cmd, a->shard, a->nshards, st.assigned, st.total, st.evaluated - st.implied, st.kept, implied,
+                st.failed,
                 st.wall_s, st.stopped ? " (stopped early: HGVOPT_STOP_AFTER)" : "");
     hgv_study loaded;
     hgv_study_record *recs;

@@ -34,7 +34,7 @@ void hgv_study_run_options_default(hgv_study_run_options *o)
 typedef struct {
     int summary; /* 0: ev is a point event; 1: the counters below are final */
     hgv_study_event ev;
-    int kept, evaluated, failed, stopped;
+    int kept, evaluated, implied, failed, stopped;
     hgv_status status; /* summary: how the worker ended */
     char message[512];
 } wire;
@@ -46,7 +46,7 @@ typedef struct {
     const hgv_study_run_options *o;
     int worker, fd;      /* fd: pipe to the parent, -1: report through o->progress */
     int finished, total; /* direct mode: the event counters */
-    int kept, evaluated, failed, stopped;
+    int kept, evaluated, implied, failed, stopped;
 } worker;
 
 static void emit(worker *w, const hgv_study_record *rec, int kept)
@@ -312,6 +312,7 @@ static int imply_one(worker *w, chain_state *c, int i, hgv_status *st, hgv_error
     clear_special(path);
     *st = hgv_study_record_write(path, w->s, &rec, err);
     w->evaluated++;
+    w->implied++;
     w->failed += rec.status != HGV_OK;
     if (*st == HGV_OK) emit(w, &rec, 0);
     return 1;
@@ -374,6 +375,7 @@ static int send_summary(worker *w, const worker *base, hgv_status st, const hgv_
     memset(&m, 0, sizeof m);
     m.summary = 1;
     m.kept = w->kept - base->kept, m.evaluated = w->evaluated - base->evaluated;
+    m.implied = w->implied - base->implied;
     m.failed = w->failed - base->failed, m.stopped = w->stopped;
     m.status = st;
     hgv_error_format(err, m.message, sizeof m.message);
@@ -461,7 +463,8 @@ static int receive(worker *w, job *j, hgv_status *st, hgv_error *err)
         }
         return 1;
     }
-    w->kept += m.kept, w->evaluated += m.evaluated, w->failed += m.failed, w->stopped |= m.stopped;
+    w->kept += m.kept, w->evaluated += m.evaluated, w->implied += m.implied, w->failed += m.failed;
+    w->stopped |= m.stopped;
     if (m.status != HGV_OK && *st == HGV_OK)
         *st = hgv_error_set(err, m.status, "hgv_study_run", "%s", m.message);
     j->done = 1;
@@ -603,7 +606,7 @@ hgv_status hgv_study_run(const hgv_study *s, const hgv_problem *base, const char
     if (st) return st;
     int first, end, lock = -1;
     hgv_study_shard_range(s, o->shard, o->nshards, &first, &end);
-    worker w = {s, base, out, o, 0, -1, 0, end - first, 0, 0, 0, 0};
+    worker w = {s, base, out, o, 0, -1, 0, end - first, 0, 0, 0, 0, 0};
     int c0 = chain_index(s, first), c1 = first < end ? chain_index(s, end - 1) + 1 : c0;
     int n = o->jobs < c1 - c0 ? o->jobs : c1 - c0;
     st = lock_chains(out, c0, c1, &lock, err);
@@ -620,7 +623,7 @@ hgv_status hgv_study_run(const hgv_study *s, const hgv_problem *base, const char
     if (lock >= 0) close(lock);
     stats->total = s->npoints;
     stats->assigned = end - first;
-    stats->kept = w.kept, stats->evaluated = w.evaluated, stats->failed = w.failed,
+    stats->kept = w.kept, stats->evaluated = w.evaluated, stats->implied = w.implied, stats->failed = w.failed,
     stats->stopped = w.stopped;
     stats->wall_s = hgv_clock_s() - t0;
     return st;
