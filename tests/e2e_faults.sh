@@ -213,26 +213,26 @@ fi
 
 # ---- item 8: two runs of the same points in one directory: the second refuses --------
 if want 8; then
-    V8="limits.heat_flux=2:6:8 MW/m2"
-    "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --out "$WORK/lk" 2>"$WORK/lk1.err" >/dev/null &
+    V8="limits.heat_flux=2:6:8 MW/m2" # every point solved: a run long enough to meet it
+    "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --solve-every-point --out "$WORK/lk" 2>"$WORK/lk1.err" >/dev/null &
     pid=$!
     for _ in $(seq 600); do grep -q "\[1/8\]" "$WORK/lk1.err" && break; sleep 0.1; done
     kill -0 $pid 2>/dev/null || fail "the first run ended before the second started (make it longer)"
-    run 2 "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --out "$WORK/lk" --quiet
+    run 2 "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --solve-every-point --out "$WORK/lk" --quiet
     said "$WORK/lk is in use: another hgvopt run (pid $pid) is working on these points"
     code=0
     wait $pid || code=$?
     [ $code -eq 0 ] || { cat "$WORK/lk1.err" >&2; fail "the first run: exit $code"; }
     # a run killed with -9 leaves no lock behind
     rm -rf "$WORK/lk"
-    "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --out "$WORK/lk" 2>"$WORK/lk1.err" >/dev/null &
+    "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --solve-every-point --out "$WORK/lk" 2>"$WORK/lk1.err" >/dev/null &
     pid=$!
     for _ in $(seq 600); do grep -q "\[1/8\]" "$WORK/lk1.err" && break; sleep 0.1; done
     kill -9 $pid
     wait $pid 2>/dev/null || true
-    run 0 "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --out "$WORK/lk" --quiet
+    run 0 "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --solve-every-point --out "$WORK/lk" --quiet
     # disjoint shards may still share the directory
-    run 0 "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --shard 1/2 --out "$WORK/lk" --quiet
+    run 0 "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --solve-every-point --shard 1/2 --out "$WORK/lk" --quiet
 fi
 
 # ---- item 11: leftovers are cleaned, a record must prove it is whole ----------------
@@ -264,7 +264,7 @@ fi
 # ---- item 1: a repaired chain point starts from its chain predecessor ----------------
 if want 1; then
     V1='limits.heat_flux=2:5:6 MW/m2'
-    C1=(--intervals 30 --no-recheck --chain 3 --no-plots)
+    C1=(--intervals 30 --no-recheck --chain 3 --no-plots --solve-every-point) # each point solved, from its predecessor
     run 0 "$BIN" sweep "$P" --vary "$V1" "${C1[@]}" --out "$WORK/ch" --quiet
     untimed "$WORK/ch/table.csv" >"$WORK/ch.ref"
     ! ls "$WORK/ch/points/"*.warm >/dev/null 2>&1 || fail "a finished chain kept its warm files"
