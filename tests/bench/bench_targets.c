@@ -152,7 +152,8 @@ static void sweep_vs_cold(const char *tmp, int runs, char *vary, const char *lab
         bench_run_result r = bench_run(cold);
         bad |= r.exit_code != 0;
         tc[i] = r.wall_s;
-        snprintf(out, sizeof out, "%s/sweep%d", tmp, i); /* a fresh study: no point is kept */
+        static int fresh = 0; /* a fresh study directory each run: no point is kept */
+        snprintf(out, sizeof out, "%s/sweep%d", tmp, fresh++);
         r = bench_run(sweep);
         bad |= r.exit_code != 0;
         ts[i] = r.wall_s;
