@@ -335,6 +335,79 @@ static void test_sweep_implies_the_same_optimum(void **state)
     free(d1), free(d2), free(p);
 }
 
+static void add_option(hgv_problem *p, const char *name, const char *value)
+{
+    hgv_solver_option *o = &p->solver_options[p->nsolver_options++];
+    memset(o, 0, sizeof *o);
+    snprintf(o->name, sizeof o->name, "%s", name);
+    o->type = HGV_OPT_STR;
+    snprintf(o->sval, sizeof o->sval, "%s", value);
+}
+
+/* Iterations and objective of point `limit` solved on its own, cold, as a
+ * 20-interval study point without recheck is. */
+static void solve_alone(const hgv_problem *base, double limit, int *iterations, double *J)
+{
+    hgv_problem *q = malloc(sizeof *q);
+    hgv_error err;
+    hgv_entry_options o;
+    hgv_entry_solution sol;
+    *q = *base;
+    assert_int_equal(hgv_problem_set_number(q, "limits.heat_flux", limit, &err), HGV_OK);
+    hgv_entry_options_default(q, &o);
+    o.intervals = 20, o.recheck = 0;
+    assert_int_equal(hgv_entry_solve(q, &o, &sol, &err), HGV_ERR_INFEASIBLE);
+    *iterations = sol.mesh.iterations_total, *J = sol.objective_value;
+    hgv_entry_solution_free(&sol);
+    free(q);
+}
+
+/* Up the heat-flux limit from 1.0 to 1.2 MW/m2 (infeasible both, 20
+ * intervals): the second point, after an infeasible one, is solved as the
+ * problem with Ipopt's expect_infeasible_problem = yes is, to the bit;
+ * when the problem file sets that option itself, the file's value holds. */
+static void test_after_an_infeasible_point(void **state)
+{
+    (void)state;
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
+    hgv_sweep_axis ax = axis("limits.heat_flux", 1.0e6, 1.2e6, 2);
+    int it_plain, it_expect, it;
+    double J_plain, J_expect;
+    solve_alone(p, 1.2e6, &it_plain, &J_plain);
+    hgv_problem *pe = malloc(sizeof *pe), *pn = malloc(sizeof *pn);
+    *pe = *p, *pn = *p;
+    add_option(pe, "expect_infeasible_problem", "yes");
+    add_option(pn, "expect_infeasible_problem", "no");
+    solve_alone(pe, 1.2e6, &it_expect, &J_expect);
+    assert_true(it_expect != it_plain); /* the option changes Ipopt's path here */
+    for (int file_sets_no = 0; file_sets_no <= 1; file_sets_no++) {
+        hgv_problem *base = file_sets_no ? pn : p;
+        hgv_study s, t;
+        hgv_error err;
+        assert_int_equal(hgv_sweep_build(&s, base, &ax, 1, 0, &err), HGV_OK);
+        s.intervals = 20, s.recheck = 0;
+        char *d = temp_dir();
+        hgv_study_run_options o;
+        hgv_study_stats st;
+        hgv_study_run_options_default(&o);
+        assert_int_equal(hgv_study_run(&s, base, d, &o, &st, &err), HGV_OK);
+        hgv_study_record *r;
+        int m;
+        read_all(d, &t, &r, &m);
+        assert_int_equal(r[0].status, HGV_ERR_INFEASIBLE);
+        assert_int_equal(r[1].status, HGV_ERR_INFEASIBLE);
+        assert_int_equal(r[1].implied_by, -1); /* looser than point 0: solved */
+        it = r[1].iterations;
+        assert_int_equal(it, file_sets_no ? it_plain : it_expect);
+        assert_true(r[1].objective_value == (file_sets_no ? J_plain : J_expect));
+        hgv_study_records_free(&r);
+        hgv_study_free(&t), hgv_study_free(&s);
+        remove_tree(d);
+        free(d);
+    }
+    free(pe), free(pn), free(p);
+}
+
 /* ---- footprints ------------------------------------------------------------------------ */
 
 static void test_footprint_symmetry(void **state)
@@ -519,6 +592,7 @@ int main(void)
         cmocka_unit_test(test_point_tighter),
         cmocka_unit_test(test_sweep_implies_infeasible),
         cmocka_unit_test(test_sweep_implies_the_same_optimum),
+        cmocka_unit_test(test_after_an_infeasible_point),
         cmocka_unit_test(test_footprint_symmetry),
         cmocka_unit_test(test_footprint_polygon_of_a_disc),
         cmocka_unit_test(test_sweep_slopes_against_a_quadratic),

@@ -30,6 +30,12 @@ void hgv_study_chains_points(const hgv_study *s, int c0, int c1, int *first, int
  * memory runs out; a malformed record counts as absent. */
 hgv_status hgv_study_record_valid(const char *path, const hgv_study *s, int i, hgv_study_record *rec,
                                   hgv_error *err);
+/* hgv_study_eval; after_infeasible: the point before it in its chain is
+ * infeasible, so Ipopt expects this one to be (expect_infeasible_problem,
+ * unless the problem file sets it). */
+hgv_status hgv_study_eval_after(const hgv_study *s, const hgv_problem *base, int i, const hgv_colloc_result *warm,
+                                int after_infeasible, hgv_study_record *rec, hgv_entry_solution *sol,
+                                hgv_error *err);
 /* An empty record for point i (present = 0, numbers NAN). */
 void hgv_study_record_missing(const hgv_study *s, int i, hgv_study_record *rec);
 /* The record of point i, infeasible as implied by the infeasible point k

@@ -139,6 +139,21 @@ static void set_message(hgv_study_record *rec, const hgv_error *err)
 
 /* ---- evaluation --------------------------------------------------------------------------- */
 
+/* After an infeasible point of its chain a point is likely infeasible too:
+ * Ipopt then turns to its restoration phase sooner (expect_infeasible_problem;
+ * results/bench/solver-options.md), unless the problem file sets it. */
+static void expect_infeasible(hgv_problem *q)
+{
+    for (int k = 0; k < q->nsolver_options; k++)
+        if (!strcmp(q->solver_options[k].name, "expect_infeasible_problem")) return;
+    if (q->nsolver_options >= HGV_MAX_SOLVER_OPTIONS) return;
+    hgv_solver_option *o = &q->solver_options[q->nsolver_options++];
+    memset(o, 0, sizeof *o);
+    snprintf(o->name, sizeof o->name, "expect_infeasible_problem");
+    o->type = HGV_OPT_STR;
+    snprintf(o->sval, sizeof o->sval, "yes");
+}
+
 static hgv_status solve_point(const hgv_study *s, const hgv_study_point *pt, hgv_problem *q,
                               const hgv_colloc_result *warm, hgv_study_record *rec, hgv_entry_solution *sol)
 {
@@ -255,6 +270,13 @@ static hgv_status fly_point(const hgv_study_point *pt, hgv_problem *q, hgv_study
 hgv_status hgv_study_eval(const hgv_study *s, const hgv_problem *base, int i, const hgv_colloc_result *warm,
                           hgv_study_record *rec, hgv_entry_solution *sol, hgv_error *err)
 {
+    return hgv_study_eval_after(s, base, i, warm, 0, rec, sol, err);
+}
+
+hgv_status hgv_study_eval_after(const hgv_study *s, const hgv_problem *base, int i, const hgv_colloc_result *warm,
+                                int after_infeasible, hgv_study_record *rec, hgv_entry_solution *sol,
+                                hgv_error *err)
+{
     double t0 = hgv_clock_s();
     hgv_entry_solution local;
     if (!sol) sol = &local;
@@ -270,8 +292,10 @@ hgv_status hgv_study_eval(const hgv_study *s, const hgv_problem *base, int i, co
         set_message(rec, &perr);
     else if (s->points[i].action == HGV_STUDY_FLY)
         st = fly_point(&s->points[i], q, rec);
-    else
+    else {
+        if (after_infeasible) expect_infeasible(q);
         st = solve_point(s, &s->points[i], q, warm, rec, sol);
+    }
     hgv_free(q);
     if (sol == &local) hgv_entry_solution_free(&local);
     rec->total_time_s = hgv_clock_s() - t0;

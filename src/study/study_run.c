@@ -235,11 +235,25 @@ static hgv_status save_point(worker *w, int i, const hgv_study_record *rec, cons
     return st;
 }
 
-static hgv_status eval_point(worker *w, int i, const hgv_colloc_result *warm, hgv_study_record *rec,
+/* 1 when the point before i in its chain (first: the chain's first point)
+ * has a record that says infeasible. */
+static int after_infeasible(worker *w, int first, int i)
+{
+    char path[1100];
+    hgv_study_record prev;
+    hgv_error err;
+    prev.present = 0;
+    if (i <= first) return 0;
+    point_file(path, sizeof path, w->out, i - 1, "json");
+    return hgv_study_record_valid(path, w->s, i - 1, &prev, &err) == HGV_OK && prev.present &&
+           prev.status == HGV_ERR_INFEASIBLE;
+}
+
+static hgv_status eval_point(worker *w, int first, int i, const hgv_colloc_result *warm, hgv_study_record *rec,
                              hgv_entry_solution *sol, hgv_error *err)
 {
     return w->o->eval ? w->o->eval(w->o->eval_ctx, w->s, w->base, i, warm, rec, sol, err)
-                      : hgv_study_eval(w->s, w->base, i, warm, rec, sol, err);
+                      : hgv_study_eval_after(w->s, w->base, i, warm, after_infeasible(w, first, i), rec, sol, err);
 }
 
 /* Rebuild the start c->lost: solve again, in memory, the chain's points from
@@ -257,7 +271,7 @@ static hgv_status replay(worker *w, chain_state *c, int first, hgv_error *err)
         st = hgv_study_record_valid(path, w->s, k, &rec, err);
         if (st || (rec.present && !record_converged(&rec))) continue;
         hgv_entry_solution sol;
-        st = eval_point(w, k, c->index >= 0 ? &c->r : NULL, &rec, &sol, err);
+        st = eval_point(w, first, k, c->index >= 0 ? &c->r : NULL, &rec, &sol, err);
         if (st == HGV_OK && sol.r.npoints > 0 && (rec.status == HGV_OK || rec.status == HGV_ERR_RECHECK)) {
             hgv_colloc_result_free(&c->r);
             c->r = sol.r;
@@ -276,7 +290,7 @@ static hgv_status solve_one(worker *w, chain_state *c, int first, int i, hgv_err
     hgv_study_record rec;
     hgv_entry_solution sol;
     const hgv_colloc_result *warm = c->index >= 0 ? &c->r : NULL; /* after the replay */
-    if (st == HGV_OK) st = eval_point(w, i, warm, &rec, &sol, err);
+    if (st == HGV_OK) st = eval_point(w, first, i, warm, &rec, &sol, err);
     if (st) return st;
     rec.warm_from = c->index;
     if (rec.status == HGV_ERR_INFEASIBLE) c->infeasible = i;
