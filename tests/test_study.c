@@ -228,6 +228,35 @@ static void test_point_tighter(void **state)
     free(p);
 }
 
+/* Study s run twice: into d[0] as by default, into d[1] solving every
+ * point; t[k] and r[k] read back from d[k] (no point missing). */
+static void run_twice(const hgv_study *s, const hgv_problem *p, char *d[2], hgv_study t[2],
+                      hgv_study_record *r[2])
+{
+    hgv_study_run_options o;
+    hgv_study_stats st;
+    hgv_error err;
+    hgv_study_run_options_default(&o);
+    for (int k = 0; k < 2; k++) {
+        d[k] = temp_dir();
+        o.solve_every_point = k;
+        assert_int_equal(hgv_study_run(s, p, d[k], &o, &st, &err), HGV_OK);
+        int missing;
+        read_all(d[k], &t[k], &r[k], &missing);
+        assert_int_equal(missing, 0);
+    }
+}
+
+static void free_twice(char *d[2], hgv_study t[2], hgv_study_record *r[2])
+{
+    for (int k = 0; k < 2; k++) {
+        hgv_study_records_free(&r[k]);
+        hgv_study_free(&t[k]);
+        remove_tree(d[k]);
+        free(d[k]);
+    }
+}
+
 /* HGV-A1 on 20 intervals, heat-flux limit swept down from 1.6 to 1.0
  * MW/m2 in one chain: from 1.2 MW/m2 on no trajectory meets the limit.
  * The run records the first infeasible point solved and the tighter two
@@ -240,22 +269,14 @@ static void test_sweep_implies_infeasible(void **state)
     (void)state;
     hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_sweep_axis ax = axis("limits.heat_flux", 1.6e6, 1.0e6, 7);
-    hgv_study s, t1, t2;
+    hgv_study s, t[2];
     hgv_error err;
     assert_int_equal(hgv_sweep_build(&s, p, &ax, 1, 0, &err), HGV_OK);
     s.intervals = 20, s.recheck = 0;
-    char *d1 = temp_dir(), *d2 = temp_dir();
-    hgv_study_run_options o;
-    hgv_study_stats st;
-    hgv_study_run_options_default(&o);
-    assert_int_equal(hgv_study_run(&s, p, d1, &o, &st, &err), HGV_OK);
-    o.solve_every_point = 1;
-    assert_int_equal(hgv_study_run(&s, p, d2, &o, &st, &err), HGV_OK);
-    hgv_study_record *r1, *r2;
-    int m1, m2;
-    read_all(d1, &t1, &r1, &m1);
-    read_all(d2, &t2, &r2, &m2);
-    assert_int_equal(m1 + m2, 0);
+    char *d[2];
+    hgv_study_record *r[2], *r1, *r2;
+    run_twice(&s, p, d, t, r);
+    r1 = r[0], r2 = r[1];
     for (int i = 0; i < 4; i++) {
         assert_int_equal(r1[i].status, HGV_OK);
         assert_true(r1[i].objective_value == r2[i].objective_value && r1[i].iterations == r2[i].iterations);
@@ -273,19 +294,21 @@ static void test_sweep_implies_infeasible(void **state)
         assert_int_equal(r2[i].implied_by, -1);
         assert_true(r2[i].iterations > 0);
     }
-    assert_int_equal(hgv_study_run(&s, p, d1, &o, &st, &err), HGV_OK); /* resumed, every point solved */
+    hgv_study_run_options o;
+    hgv_study_stats st;
+    hgv_study_run_options_default(&o);
+    o.solve_every_point = 1;
+    assert_int_equal(hgv_study_run(&s, p, d[0], &o, &st, &err), HGV_OK); /* resumed, every point solved */
     assert_int_equal(st.kept, 5);
     assert_int_equal(st.evaluated, 2);
-    hgv_study_records_free(&r1), hgv_study_records_free(&r2);
-    hgv_study_free(&t1), hgv_study_free(&t2), hgv_study_free(&s);
-    remove_tree(d1), remove_tree(d2);
-    free(d1), free(d2), free(p);
+    free_twice(d, t, r);
+    hgv_study_free(&s);
+    free(p);
 }
 
 /* The heat-flux limit swept down 3.0, 2.6, 2.2, 1.8 MW/m2 (HGV-A1 as
  * shipped, 100 intervals, re-flown): the optimum at 3.0 MW/m2 peaks near
- * 2.06 MW/m2,
- * so the limit is inactive there and at 2.6 and 2.2 does not cut it:
+ * 2.06 MW/m2, so the limit is inactive there and at 2.6 and 2.2 does not cut it:
  * those two are recorded as point 0's optimum, not solved. Solving every
  * point, each reaches that optimum again (1e-6 relative: Ipopt's tol 1e-8
  * on the scaled problem), and the 1.8 MW/m2 point, where the limit binds,
@@ -295,21 +318,13 @@ static void test_sweep_implies_the_same_optimum(void **state)
     (void)state;
     hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
     hgv_sweep_axis ax = axis("limits.heat_flux", 3.0e6, 1.8e6, 4);
-    hgv_study s, t1, t2;
+    hgv_study s, t[2];
     hgv_error err;
     assert_int_equal(hgv_sweep_build(&s, p, &ax, 1, 0, &err), HGV_OK);
-    char *d1 = temp_dir(), *d2 = temp_dir();
-    hgv_study_run_options o;
-    hgv_study_stats st;
-    hgv_study_run_options_default(&o);
-    assert_int_equal(hgv_study_run(&s, p, d1, &o, &st, &err), HGV_OK);
-    o.solve_every_point = 1;
-    assert_int_equal(hgv_study_run(&s, p, d2, &o, &st, &err), HGV_OK);
-    hgv_study_record *r1, *r2;
-    int m1, m2;
-    read_all(d1, &t1, &r1, &m1);
-    read_all(d2, &t2, &r2, &m2);
-    assert_int_equal(m1 + m2, 0);
+    char *d[2];
+    hgv_study_record *r[2], *r1, *r2;
+    run_twice(&s, p, d, t, r);
+    r1 = r[0], r2 = r[1];
     double J = r1[0].objective_value, peak = r1[0].c[HGV_P_HEAT].peak;
     assert_true(peak > 1.8e6 && peak < 2.2e6 && r1[0].c[HGV_P_HEAT].active_points == 0);
     for (int i = 0; i < 4; i++) {
@@ -329,10 +344,9 @@ static void test_sweep_implies_the_same_optimum(void **state)
     assert_int_equal(r1[3].implied_by, -1); /* 1.8 MW/m2 cuts it: solved, from point 0 */
     assert_int_equal(r1[3].warm_from, 0);
     assert_true(r1[3].c[HGV_P_HEAT].active_points > 0 && r1[3].objective_value < J);
-    hgv_study_records_free(&r1), hgv_study_records_free(&r2);
-    hgv_study_free(&t1), hgv_study_free(&t2), hgv_study_free(&s);
-    remove_tree(d1), remove_tree(d2);
-    free(d1), free(d2), free(p);
+    free_twice(d, t, r);
+    hgv_study_free(&s);
+    free(p);
 }
 
 static void add_option(hgv_problem *p, const char *name, const char *value)
