@@ -16,9 +16,9 @@
 #     noise 1e-8 x 8600 km / 2e4 W/m2 ~ 1e-5 relative of the 0.3 m/(W/m2)
 #     slope; 1 % leaves room for the touch point of the active limit moving
 #     between collocation points, which makes O piecewise smooth);
-#  4. swept down into the infeasible end, the points past the first
-#     infeasible one are recorded infeasible without a solve, and
-#     --solve-every-point solves them (Ipopt: infeasible too);
+#  4. swept down into the infeasible end with --imply-infeasible, the
+#     points past the first infeasible one are recorded infeasible without
+#     a solve, and --solve-every-point solves them (Ipopt: infeasible too);
 #  5. bad input exits 2 and writes nothing.
 set -euo pipefail
 
@@ -124,23 +124,30 @@ print(f"e2e_sweep: slope from multipliers {mult:.6g} m per W/m2, re-solve {resol
 EOF
 
 # ---- 4. the infeasible end, swept down into it ----------------------------------------------
-# 1.2, 1.1, 1.0 MW/m2 on 20 intervals: no trajectory meets 1.2 MW/m2 (Ipopt: infeasible), so none
-# meets the tighter two, recorded without a solve; --solve-every-point solves them, and Ipopt
-# finds each infeasible too
+# 1.2, 1.1, 1.0 MW/m2 on 20 intervals: Ipopt finds no trajectory that meets 1.2 MW/m2; with
+# --imply-infeasible the tighter two are recorded infeasible without a solve; solving every
+# point, Ipopt finds each infeasible too; the directory of one way refuses the other
 IMP=(--vary 'limits.heat_flux=1.2:1.0:3 MW/m2' --intervals 20 --no-recheck --chain 0 --no-plots)
-"$BIN" sweep "$P" "${IMP[@]}" --out "$WORK/implied" > "$WORK/implied.txt" || fail "sweep into the infeasible end"
+"$BIN" sweep "$P" "${IMP[@]}" --imply-infeasible --out "$WORK/implied" > "$WORK/implied.txt" ||
+    fail "sweep into the infeasible end"
 grep -q 'not solved: point 0 infeasible' "$WORK/implied.txt" || fail "the implied points are not marked in the table"
-"$BIN" sweep "$P" "${IMP[@]}" --solve-every-point --out "$WORK/implied" --quiet || fail "--solve-every-point"
-python3 - "$WORK/implied" <<'EOF'
+grep -q '"implied_by": 0' "$WORK/implied/summary.json" || fail "summary.json does not name the implying point"
+"$BIN" sweep "$P" "${IMP[@]}" --solve-every-point --out "$WORK/every" --quiet || fail "--solve-every-point"
+python3 - "$WORK/implied" "$WORK/every" <<'EOF'
 import json, sys
-d = sys.argv[1]
-first = json.load(open(f"{d}/points/0000.json"))
+imp, every = sys.argv[1:]
+first = json.load(open(f"{imp}/points/0000.json"))
 assert first["status"] == "infeasible" and first["iterations"] > 0 and "implied_by" not in first, first["status"]
 for i in (1, 2):
-    r = json.load(open(f"{d}/points/{i:04d}.json"))
+    r = json.load(open(f"{imp}/points/{i:04d}.json"))
+    assert r["status"] == "infeasible" and r["iterations"] == 0 and r["implied_by"] == 0, (i, r["status"])
+    r = json.load(open(f"{every}/points/{i:04d}.json"))
     assert r["status"] == "infeasible" and r["iterations"] > 0 and "implied_by" not in r, (i, r["status"])
 EOF
-if grep -q '"implied_by"' "$WORK/implied/summary.json"; then fail "summary still lists implied points"; fi
+rc=0
+"$BIN" sweep "$P" "${IMP[@]}" --solve-every-point --out "$WORK/implied" --quiet 2>"$WORK/other.err" || rc=$?
+[ "$rc" = 2 ] || fail "a directory made with --imply-infeasible was resumed without it (exit $rc)"
+grep -q -- '--imply-infeasible' "$WORK/other.err" || fail "the refusal does not name the flag: $(cat "$WORK/other.err")"
 
 # ---- 5. bad input --------------------------------------------------------------------------
 # a bare value for a dimensional key is bad input, as in a problem file

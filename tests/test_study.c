@@ -228,8 +228,8 @@ static void test_point_tighter(void **state)
     free(p);
 }
 
-/* Study s run twice: into d[0] as by default, into d[1] solving every
- * point; t[k] and r[k] read back from d[k] (no point missing). */
+/* Study s run twice: into d[0] as it is, into d[1] solving every point
+ * (infer SOLVE_ALL); t[k] and r[k] read back from d[k] (no point missing). */
 static void run_twice(const hgv_study *s, const hgv_problem *p, char *d[2], hgv_study t[2],
                       hgv_study_record *r[2])
 {
@@ -238,9 +238,10 @@ static void run_twice(const hgv_study *s, const hgv_problem *p, char *d[2], hgv_
     hgv_error err;
     hgv_study_run_options_default(&o);
     for (int k = 0; k < 2; k++) {
+        hgv_study every = *s; /* shares the points: not freed */
+        if (k) every.infer = HGV_STUDY_INFER_SOLVE_ALL;
         d[k] = temp_dir();
-        o.solve_every_point = k;
-        assert_int_equal(hgv_study_run(s, p, d[k], &o, &st, &err), HGV_OK);
+        assert_int_equal(hgv_study_run(&every, p, d[k], &o, &st, &err), HGV_OK);
         int missing;
         read_all(d[k], &t[k], &r[k], &missing);
         assert_int_equal(missing, 0);
@@ -258,12 +259,13 @@ static void free_twice(char *d[2], hgv_study t[2], hgv_study_record *r[2])
 }
 
 /* HGV-A1 on 20 intervals, heat-flux limit swept down from 1.6 to 1.0
- * MW/m2 in one chain: from 1.2 MW/m2 on no trajectory meets the limit.
- * The run records the first infeasible point solved and the tighter two
- * implied (not solved, 0 iterations); solving every point, Ipopt finds
- * those two infeasible itself, and the other points are the same to the
- * bit (the implied points do not move the chain's warm start). A resume
- * that solves every point redoes the implied records only. */
+ * MW/m2 in one chain, infeasible points implied (not a default): from 1.2
+ * MW/m2 on Ipopt finds no trajectory that meets the limit. The run records
+ * the first infeasible point solved and the tighter two implied (not
+ * solved, 0 iterations); solving every point, Ipopt finds those two
+ * infeasible itself, and the other points are the same to the bit (the
+ * implied points do not move the chain's warm start). Resuming the
+ * directory the other way is refused. */
 static void test_sweep_implies_infeasible(void **state)
 {
     (void)state;
@@ -272,7 +274,8 @@ static void test_sweep_implies_infeasible(void **state)
     hgv_study s, t[2];
     hgv_error err;
     assert_int_equal(hgv_sweep_build(&s, p, &ax, 1, 0, &err), HGV_OK);
-    s.intervals = 20, s.recheck = 0;
+    assert_int_equal(s.infer, HGV_STUDY_INFER_OPTIMUM); /* a sweep's default: infeasible points not implied */
+    s.intervals = 20, s.recheck = 0, s.infer = HGV_STUDY_INFER_INFEASIBLE;
     char *d[2];
     hgv_study_record *r[2], *r1, *r2;
     run_twice(&s, p, d, t, r);
@@ -297,10 +300,9 @@ static void test_sweep_implies_infeasible(void **state)
     hgv_study_run_options o;
     hgv_study_stats st;
     hgv_study_run_options_default(&o);
-    o.solve_every_point = 1;
-    assert_int_equal(hgv_study_run(&s, p, d[0], &o, &st, &err), HGV_OK); /* resumed, every point solved */
-    assert_int_equal(st.kept, 5);
-    assert_int_equal(st.evaluated, 2);
+    s.infer = HGV_STUDY_INFER_SOLVE_ALL; /* the directory of the other way is refused, naming the flag */
+    assert_int_equal(hgv_study_run(&s, p, d[0], &o, &st, &err), HGV_ERR_INPUT);
+    assert_non_null(strstr(err.message, "--imply-infeasible"));
     free_twice(d, t, r);
     hgv_study_free(&s);
     free(p);

@@ -92,14 +92,36 @@ typedef struct {
     int recheck;          /* 1: re-fly every solution (entry.h) */
     int warm_multipliers; /* 1: warm starts also take the multipliers (entry.h); sweeps' and
                              footprints' default */
+    int infer;            /* what a point takes from its chain besides its warm start (plain
+                             solves; study_run.c): HGV_STUDY_INFER_* */
     int npoints, cap;
     hgv_study_point *points;
     char *meta; /* JSON object text or NULL (hgv_malloc'ed) */
 } hgv_study;
 
+/* Study.infer. SOLVE_ALL: every point solved as its own problem.
+ * OPTIMUM (sweeps' and footprints' default): a point whose overrides
+ * differ from those of the point it starts from only in path limits
+ * (limits.heat_flux, limits.dynamic_pressure, limits.load_factor), each
+ * inactive at that optimum and above its peaks (collocated and re-flown)
+ * at the new value, is recorded as that optimum without a solve (near it
+ * the two problems are the same; one-leg problems only); and a point after
+ * an infeasible point of its chain is solved with Ipopt's
+ * expect_infeasible_problem (unless the problem file sets it).
+ * INFEASIBLE: also a point whose path limits are as tight as or tighter
+ * than those of an infeasible earlier point of its chain (every other
+ * override equal) is recorded infeasible without a solve: an inference
+ * from Ipopt's verdict there, which is local (another start may find a
+ * trajectory), so not a default. Implied records name the point
+ * (implied_by) and never start a later point. */
+enum { HGV_STUDY_INFER_SOLVE_ALL = 0, HGV_STUDY_INFER_OPTIMUM = 1, HGV_STUDY_INFER_INFEASIBLE = 2 };
+
+/* 1 for a path limit of [limits] (a smaller value is a tighter problem). */
+int hgv_study_is_path_limit(const char *key);
+
 /* Start an empty study of `kind` on problem p (read from p->file, whose
  * bytes are hashed): solve settings from p's [solve] section (method,
- * intervals, guess), recheck on, warm multipliers off. HGV_ERR_IO when
+ * intervals, guess), recheck on, warm multipliers off, infer SOLVE_ALL. HGV_ERR_IO when
  * the file cannot be read again. */
 hgv_status hgv_study_init(hgv_study *s, const char *kind, const hgv_problem *p, hgv_error *err);
 void hgv_study_free(hgv_study *s);
@@ -163,9 +185,9 @@ typedef struct {
     char message[512]; /* why, when status != HGV_OK */
     char ipopt_status[48];
     int iterations;         /* Ipopt iterations of every solve of the point (coarse start included) */
-    int warm_from;          /* index of the warm start's point, -1 = the problem's guess */
-    int implied_by;         /* not solved: an infeasible earlier point of its chain whose path
-                               limits are as loose or looser (hgv_study_point_tighter); -1 */
+    int warm_from;          /* index of the warm start's point, -1 = the problem's guess (or
+                               not solved: implied_by) */
+    int implied_by;         /* not solved: the point its record follows from (study.infer), -1 */
     int minimise;           /* 1: the objective is minimised (min-heat-load, min-time) */
     double objective_value; /* in its natural sign (entry.h); for HGV_STUDY_FLY the downrange */
     double downrange, crossrange, final_time;
@@ -240,12 +262,8 @@ typedef struct {
     int write_trajectories;         /* 1: also OUT/points/NNNN.csv per solved point */
     hgv_study_progress_fn progress; /* NULL: none */
     void *progress_ctx;
-    hgv_study_eval_fn eval; /* NULL: hgv_study_eval */
+    hgv_study_eval_fn eval; /* NULL: hgv_study_eval (and study.infer applies) */
     void *eval_ctx;
-    /* 0 (default): a point that an infeasible earlier point of its chain
-     * makes infeasible (hgv_study_point_tighter) is recorded infeasible,
-     * not solved (implied_by); 1: solve it. Plain solves only (eval NULL). */
-    int solve_every_point;
 } hgv_study_run_options;
 
 typedef struct {

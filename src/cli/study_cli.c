@@ -41,6 +41,7 @@ int hgv_study_cli_option(hgv_study_cli *a, hgv_args *g)
            hgv_args_flag(g, "--no-warm-multipliers", NULL, &a->no_warm_multipliers) ||
            hgv_args_flag(g, "--trajectories", NULL, &a->trajectories) ||
            hgv_args_flag(g, "--solve-every-point", NULL, &a->solve_every_point) ||
+           hgv_args_flag(g, "--imply-infeasible", NULL, &a->imply_infeasible) ||
            hgv_args_string(g, "--out", "-o", &a->out) || hgv_args_string(g, "--method", NULL, &a->method) ||
            hgv_args_string(g, "--guess", NULL, &a->guess) ||
            hgv_args_int(g, "-j", "--jobs", 1, 64, &a->jobs) ||
@@ -73,12 +74,14 @@ void hgv_study_cli_help(FILE *out)
         "  --no-warm-multipliers  warm starts take the neighbour's solution only, not its\n"
         "                   multipliers (by default they take both, converted to the point's own\n"
         "                   scales: a point whose optimum moves little takes a few iterations)\n"
-        "  --solve-every-point  also solve the points their chain implies (by default recorded\n"
-        "                   without a solve, naming the point that implies them): infeasible, when\n"
-        "                   an earlier point with the same keys and path limits as loose or looser\n"
-        "                   was; the optimum of the point they start from, when their limits differ\n"
-        "                   from its only where its path limits are inactive and above its peaks.\n"
-        "                   Sweep a limit from its loose end (e.g. 10:1:10 MW/m2): cheap at both ends\n"
+        "  --solve-every-point  solve every point as its own problem. By default a point whose\n"
+        "                   limits differ from those of the optimum it starts from only where that\n"
+        "                   optimum's path limits are inactive and above its peaks is recorded as\n"
+        "                   that optimum, not solved (implied_by names it); and a point after an\n"
+        "                   infeasible one is solved expecting infeasibility (Ipopt's option)\n"
+        "  --imply-infeasible  also record infeasible, not solved, a point whose path limits are as\n"
+        "                   tight or tighter than an infeasible earlier point's of its chain: an\n"
+        "                   inference from Ipopt's local verdict there (another start may succeed)\n"
         "  --no-recheck     do not re-fly the solutions\n"
         "  --trajectories   also write DIR/points/NNNN.csv, the trajectory of every point\n"
         "  --no-plots       write no figures\n"
@@ -104,6 +107,12 @@ int hgv_study_cli_apply(const hgv_study_cli *a, hgv_study *s, const hgv_problem 
     if (a->guess && hgv_study_set_guess(s, a->guess, &err)) return hgv_cli_fail(a->cmd, &err);
     s->recheck = !a->no_recheck;
     if (a->no_warm_multipliers) s->warm_multipliers = 0; /* --warm-multipliers: the default, still accepted */
+    if (a->solve_every_point && a->imply_infeasible)
+        return fprintf(stderr, "hgvopt %s: --solve-every-point and --imply-infeasible exclude each other\n",
+                       a->cmd),
+               2;
+    if (a->solve_every_point) s->infer = HGV_STUDY_INFER_SOLVE_ALL;
+    if (a->imply_infeasible) s->infer = HGV_STUDY_INFER_INFEASIBLE;
     if (!a->method || hgv_method_parse(a->method, &s->method)) return -1;
     fprintf(stderr, "hgvopt %s: " HGV_CLI_METHOD_HELP ", not '%s' (see hgvopt %s --help)\n", a->cmd,
             a->method, a->cmd);
@@ -198,7 +207,6 @@ int hgv_study_cli_run(const hgv_study_cli *a, const hgv_study *s, const hgv_prob
     o.jobs = a->jobs;
     o.shard = a->shard, o.nshards = a->nshards;
     o.stop_after = hgv_study_cli_stop_after();
-    o.solve_every_point = a->solve_every_point;
     o.write_trajectories = a->trajectories;
     progress pr = {a->cmd, isatty(fileno(stderr)), 0, hgv_clock_s(), 0};
     if (!a->quiet) o.progress = on_event, o.progress_ctx = &pr;

@@ -17,7 +17,8 @@ typedef struct {
     int chain;                   /* --chain L (-1: the command's default) */
     hgv_cli_overrides overrides; /* --intervals N: problem keys, set once it is read */
     const char *method, *guess;
-    int quiet, no_recheck, warm_multipliers, no_warm_multipliers, trajectories, no_plots, solve_every_point;
+    int quiet, no_recheck, warm_multipliers, no_warm_multipliers, trajectories, no_plots;
+    int solve_every_point, imply_infeasible; /* study.infer: SOLVE_ALL / INFEASIBLE */
 } hgv_study_cli;
 
 void hgv_study_cli_init(hgv_study_cli *a, const char *cmd);

@@ -106,6 +106,7 @@ hgv_status hgv_footprint_build(hgv_study *s, const hgv_problem *p, int ndirectio
                              "a footprint needs %d .. 100000 directions, got %d", sym ? 3 : 4, ndirections);
     hgv_status st = hgv_study_init(s, "footprint", p, err);
     s->warm_multipliers = 1; /* chains: the neighbour's multipliers too (study.h) */
+    s->infer = HGV_STUDY_INFER_OPTIMUM;
     for (int k = 0; k < ndirections && st == HGV_OK; k++) {
         /* symmetric: 0 .. pi inclusive; else 0 .. 2 pi exclusive */
         double a =
@@ -142,6 +143,7 @@ hgv_status hgv_footprint_build_slices(hgv_study *s, const hgv_problem *p, const 
     int sym = hgv_footprint_symmetric(p);
     if (st == HGV_OK) st = hgv_study_init(s, "footprint", p, err);
     s->warm_multipliers = 1;
+    s->infer = HGV_STUDY_INFER_OPTIMUM;
     /* upper chain: direction 0, the maximising slices, direction pi; then the minimising ones */
     int k = 0;
 #define START(k) (chain > 0 ? (k) % chain == 0 : (k) == 0)

@@ -89,6 +89,7 @@ static uint64_t point_settings_hash(const hgv_study *s, int i)
     h = fnv_num(h, s->recheck);
     h = fnv_num(h, s->warm_multipliers ? 2 : 0); /* 2: converted through the scales (1: raw vectors) */
     if (hgv_method_degree(s->method)) h = fnv_str(h, "radau-2"); /* the end control's bounds scaled once */
+    if (s->infer) h = fnv_num(fnv_str(h, "infer"), s->infer); /* only then: older hashes stand */
     h = fnv_str(h, hgv_study_action_name(pt->action));
     h = fnv_num(h, pt->direction);
     h = fnv_str(h, pt->law);
@@ -260,8 +261,7 @@ hgv_status hgv_study_point_problem(const hgv_study *s, const hgv_problem *base, 
     return HGV_OK;
 }
 
-/* An upper path limit of [limits]: a smaller value is a tighter problem. */
-static int is_path_limit(const char *key)
+int hgv_study_is_path_limit(const char *key)
 {
     if (strncmp(key, "limits.", 7)) return 0;
     for (int q = 0; q < HGV_NP; q++)
@@ -278,7 +278,7 @@ int hgv_study_point_tighter(const hgv_study *s, int i, int k)
     for (int j = 0; j < a->noverrides; j++) { /* the same keys in the same order (as a sweep makes them) */
         const hgv_study_override *x = &a->ov[j], *y = &b->ov[j];
         if (strcmp(x->key, y->key)) return 0;
-        if (!(x->value == y->value || (is_path_limit(x->key) && x->value <= y->value))) return 0;
+        if (!(x->value == y->value || (hgv_study_is_path_limit(x->key) && x->value <= y->value))) return 0;
     }
     return 1;
 }
@@ -361,6 +361,8 @@ static json_t *manifest_json(const hgv_study *s)
                              hgv_method_name(s->method), "intervals", s->intervals, "guess", s->guess,
                              "recheck", s->recheck, "warm_multipliers", s->warm_multipliers, "npoints",
                              s->npoints, "nchains", hgv_study_nchains(s), "meta", meta, "points", pts);
+    if (root && s->infer) /* absent: every point solved (older manifests) */
+        json_object_set_new(json_object_get(root, "solve"), "infer", json_integer(s->infer));
     if (root && s->guess_hash[0]) /* only with a guess file: older manifests stay as they were */
         json_object_set_new(json_object_get(root, "solve"), "guess_hash", json_string(s->guess_hash));
     return root;
@@ -421,6 +423,8 @@ static hgv_status study_fields_from_json(json_t *root, hgv_study *s, const char 
     snprintf(s->guess_hash, sizeof s->guess_hash, "%s", gh ? gh : "");
     s->recheck = recheck;
     s->warm_multipliers = warm;
+    json_t *inf = json_object_get(json_object_get(root, "solve"), "infer");
+    s->infer = json_is_integer(inf) ? (int)json_integer_value(inf) : HGV_STUDY_INFER_SOLVE_ALL;
     json_t *meta = json_object_get(root, "meta");
     char *text = json_is_object(meta)
                      ? json_dumps(meta, JSON_COMPACT | JSON_SORT_KEYS | JSON_REAL_PRECISION(17))
@@ -487,20 +491,32 @@ hgv_status hgv_study_check_dir(const hgv_study *s, const char *out, hgv_error *e
                              out, why);
     }
     hgv_study_hash(&old, h1);
-    int only_warm = 0; /* the same study but for the warm starts' multipliers */
-    if (strcmp(h0, h1) && old.warm_multipliers != s->warm_multipliers) {
+    /* the same study but for how its warm starts or chains were used: say which flag makes it */
+    int warm = old.warm_multipliers, infer = old.infer, same = 0;
+    if (strcmp(h0, h1)) {
         char h2[HGV_STUDY_HASH_LEN];
-        old.warm_multipliers = s->warm_multipliers;
+        old.warm_multipliers = s->warm_multipliers, old.infer = s->infer;
         hgv_study_hash(&old, h2);
-        only_warm = !strcmp(h0, h2);
-        old.warm_multipliers = !s->warm_multipliers;
+        same = !strcmp(h0, h2);
+        old.warm_multipliers = warm, old.infer = infer;
     }
-    if (only_warm)
+    if (same) {
+        char how[300] = "";
+        size_t n = 0;
+        if (warm != s->warm_multipliers)
+            n += (size_t)snprintf(how + n, sizeof how - n, "%s the multipliers in its warm starts (%s "
+                                  "--no-warm-multipliers)", warm ? "with" : "without", warm ? "without" : "with");
+        if (infer != s->infer && n < sizeof how)
+            snprintf(how + n, sizeof how - n, "%s%s (%s)", n ? " and " : "",
+                     infer == HGV_STUDY_INFER_SOLVE_ALL    ? "solving every point"
+                     : infer == HGV_STUDY_INFER_INFEASIBLE ? "implied infeasible points"
+                                                           : "implied optima only",
+                     infer == HGV_STUDY_INFER_SOLVE_ALL    ? "--solve-every-point"
+                     : infer == HGV_STUDY_INFER_INFEASIBLE ? "--imply-infeasible"
+                                                           : "neither --solve-every-point nor --imply-infeasible");
         st = hgv_error_set(err, HGV_ERR_INPUT, "hgv_study",
-                           "%s holds this study made %s the multipliers in its warm starts: rerun %s "
-                           "--no-warm-multipliers, or use another --out",
-                           out, old.warm_multipliers ? "with" : "without", old.warm_multipliers ? "without" : "with");
-    else if (strcmp(h0, h1))
+                           "%s holds this study made %s: rerun so, or use another --out", out, how);
+    } else if (strcmp(h0, h1))
         st = hgv_error_set(err, HGV_ERR_INPUT, "hgv_study",
                            "%s holds another study (%s %s, hash %s; this one %s): use another --out or remove it",
                            out, old.kind, old.problem_file, h1, h0);

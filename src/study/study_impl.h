@@ -45,8 +45,10 @@ int hgv_study_record_implied(const hgv_study *s, const hgv_problem *base, int i,
 /* The record of point i as the optimum of k (its record, status ok):
  * when the points differ only in path limits, each inactive at k's
  * optimum and above its peak (collocation and re-flown) at point i too,
- * k's optimum is i's (the problems coincide near it). 0 otherwise. */
-int hgv_study_record_same(const hgv_study *s, int i, const hgv_study_record *k, hgv_study_record *rec);
+ * k's optimum is i's (the problems coincide near it). One-leg problems
+ * only (a leg's own limits are not the record's). 0 otherwise. */
+int hgv_study_record_same(const hgv_study *s, const hgv_problem *base, int i, const hgv_study_record *k,
+                          hgv_study_record *rec);
 
 /* ---- tables ---------------------------------------------------------------------- */
 

@@ -345,28 +345,39 @@ static int limit_quantity(const char *key)
     return -1;
 }
 
-int hgv_study_record_same(const hgv_study *s, int i, const hgv_study_record *k, hgv_study_record *rec)
+int hgv_study_record_same(const hgv_study *s, const hgv_problem *base, int i, const hgv_study_record *k,
+                          hgv_study_record *rec)
 {
     const hgv_study_point *a = &s->points[i], *b = &s->points[k->index];
     if (!k->present || k->status != HGV_OK || k->implied_by >= 0 || a->action != b->action ||
         a->action == HGV_STUDY_FLY || a->direction != b->direction || a->downrange != b->downrange ||
-        a->noverrides != b->noverrides)
+        a->noverrides != b->noverrides || hgv_problem_nlegs(base) > 1) /* legs: limits of their own */
         return 0;
-    double limit[HGV_NP];
-    for (int q = 0; q < HGV_NP; q++)
-        limit[q] = k->c[q].limit;
+    int differs[HGV_NP] = {0};
     for (int j = 0; j < a->noverrides; j++) {
         const hgv_study_override *x = &a->ov[j], *y = &b->ov[j];
         int q = limit_quantity(x->key);
         if (strcmp(x->key, y->key) || (x->value != y->value && q < 0)) return 0;
-        if (x->value == y->value) continue;
-        const hgv_study_constraint *c = &k->c[q]; /* inactive there, and below this point's limit too */
-        if (c->active_points || !(c->peak < x->value * (1.0 - ACTIVE_REL)) ||
-            (k->has_recheck && !(k->recheck_peak[q] <= x->value)))
-            return 0;
-        limit[q] = x->value;
+        if (x->value != y->value) differs[q] = 1;
     }
     double t0 = hgv_clock_s();
+    hgv_problem *p = hgv_malloc(sizeof *p);
+    hgv_error err;
+    if (!p || hgv_study_point_problem(s, base, i, p, &err)) {
+        hgv_free(p);
+        return 0;
+    }
+    double limit[HGV_NP];
+    int ok = 1;
+    for (int q = 0; q < HGV_NP; q++) {
+        limit[q] = p->limit[q];
+        const hgv_study_constraint *c = &k->c[q]; /* inactive there, and below this point's limit too */
+        if (differs[q] && (c->active_points || !(c->peak < limit[q] * (1.0 - ACTIVE_REL)) ||
+                           (k->has_recheck && !(k->recheck_peak[q] <= limit[q]))))
+            ok = 0;
+    }
+    hgv_free(p);
+    if (!ok) return 0;
     *rec = *k;
     rec->index = i;
     hgv_study_point_hash(s, i, rec->hash);

@@ -187,7 +187,7 @@ static void keep_point(worker *w, chain_state *c, int i, const hgv_study_record 
 {
     char path[1100];
     point_file(path, sizeof path, w->out, i, "warm");
-    if (!exists(path)) {
+    if (!exists(path) || !record_converged(rec)) { /* a warm file beside another record is stale */
         if (record_converged(rec)) c->lost = i;
         return;
     }
@@ -235,15 +235,17 @@ static hgv_status save_point(worker *w, int i, const hgv_study_record *rec, cons
     return st;
 }
 
-/* 1 when the point before i in its chain (first: the chain's first point)
- * has a record that says infeasible. */
+/* 1 when study.infer lets a plain solve point expect infeasibility and
+ * the point before i in its chain (first: the chain's first point) has a
+ * record that says infeasible. */
 static int after_infeasible(worker *w, int first, int i)
 {
     char path[1100];
     hgv_study_record prev;
     hgv_error err;
     prev.present = 0;
-    if (i <= first) return 0;
+    if (i <= first || w->s->infer == HGV_STUDY_INFER_SOLVE_ALL || w->s->points[i].action != HGV_STUDY_SOLVE)
+        return 0; /* footprint slices walk inward: there the next one is likelier reachable */
     point_file(path, sizeof path, w->out, i - 1, "json");
     return hgv_study_record_valid(path, w->s, i - 1, &prev, &err) == HGV_OK && prev.present &&
            prev.status == HGV_ERR_INFEASIBLE;
@@ -293,6 +295,7 @@ static hgv_status solve_one(worker *w, chain_state *c, int first, int i, hgv_err
     if (st == HGV_OK) st = eval_point(w, first, i, warm, &rec, &sol, err);
     if (st) return st;
     rec.warm_from = c->index;
+    rec.implied_by = -1; /* solved (a custom eval's record may not say) */
     if (rec.status == HGV_ERR_INFEASIBLE) c->infeasible = i;
     int converged = sol.r.npoints > 0 && (rec.status == HGV_OK || rec.status == HGV_ERR_RECHECK);
     st = save_point(w, i, &rec, &sol, converged, err);
@@ -317,11 +320,14 @@ static hgv_status solve_one(worker *w, chain_state *c, int first, int i, hgv_err
 static int imply_one(worker *w, chain_state *c, int i, hgv_status *st, hgv_error *err)
 {
     hgv_study_record rec;
-    if (w->o->solve_every_point || w->o->eval || w->o->write_trajectories) return 0;
-    int infeasible = c->infeasible >= 0 && hgv_study_point_tighter(w->s, i, c->infeasible) &&
+    if (w->s->infer == HGV_STUDY_INFER_SOLVE_ALL || w->o->eval || w->o->write_trajectories) return 0;
+    int infeasible = w->s->infer >= HGV_STUDY_INFER_INFEASIBLE && c->infeasible >= 0 &&
+                     hgv_study_point_tighter(w->s, i, c->infeasible) &&
                      hgv_study_record_implied(w->s, w->base, i, c->infeasible, &rec);
-    if (!infeasible && !(c->start.present && hgv_study_record_same(w->s, i, &c->start, &rec))) return 0;
+    if (!infeasible && !(c->start.present && hgv_study_record_same(w->s, w->base, i, &c->start, &rec)))
+        return 0;
     char path[1100];
+    warm_drop(w, i); /* a stale one (a killed run) must not make this record a start */
     point_file(path, sizeof path, w->out, i, "json");
     clear_special(path);
     *st = hgv_study_record_write(path, w->s, &rec, err);
@@ -345,15 +351,16 @@ static hgv_status run_chain(worker *w, int first, int end, hgv_error *err)
         rec.present = 0;
         point_file(path, sizeof path, w->out, i, "json");
         if (exists(path)) st = hgv_study_record_valid(path, w->s, i, &rec, err);
-        if (st == HGV_OK && rec.present && rec.implied_by >= 0 && w->o->solve_every_point)
-            rec.present = 0; /* implied, and this run solves every point */
+        if (st == HGV_OK && rec.present && rec.implied_by >= 0 &&
+            (rec.implied_by < first || rec.implied_by >= i || w->o->write_trajectories))
+            rec.present = 0; /* not a point before it in its chain; or a trajectory is wanted: solve it */
         if (st == HGV_OK && rec.present) {
             w->kept++;
             keep_point(w, &c, i, &rec);
             if (rec.status == HGV_ERR_INFEASIBLE) c.infeasible = rec.implied_by >= 0 ? rec.implied_by : i;
             if (record_converged(&rec)) c.start = rec;
             emit(w, &rec, 1);
-        } else if (st == HGV_OK && w->o->stop_after > 0 && w->evaluated >= w->o->stop_after) {
+        } else if (st == HGV_OK && w->o->stop_after > 0 && w->evaluated - w->implied >= w->o->stop_after) {
             w->stopped = 1;
             break;
         } else if (st == HGV_OK && imply_one(w, &c, i, &st, err)) {

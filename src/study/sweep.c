@@ -108,6 +108,7 @@ hgv_status hgv_sweep_build(hgv_study *s, const hgv_problem *p, const hgv_sweep_a
     hgv_status st = check_axes(p, axes, naxes, err);
     if (st == HGV_OK) st = hgv_study_init(s, "sweep", p, err);
     s->warm_multipliers = 1; /* chains: the neighbour's multipliers too (study.h) */
+    s->infer = HGV_STUDY_INFER_OPTIMUM;
     long total = 1;
     for (int a = 0; st == HGV_OK && a < naxes; a++)
         total *= axes[a].steps;
@@ -309,7 +310,7 @@ static void header(FILE *f, const sweep_meta *m)
         fprintf(f, ",%s%s", m->axes[a].key, u);
     }
     fprintf(f,
-            ",status,objective_%s,iterations,warm_from,downrange_m,crossrange_m,final_time_s,recheck_error,"
+            ",status,objective_%s,iterations,warm_from,implied_by,downrange_m,crossrange_m,final_time_s,recheck_error,"
             "recheck_path_excess",
             m->objective_unit);
     for (int q = 0; q < HGV_NP; q++) {
@@ -338,7 +339,7 @@ static void row(FILE *f, const hgv_study *s, const sweep_meta *m, const hgv_stud
         fprintf(f, ",%.10g", value_of(s, r->index, a));
     fprintf(f, ",%s,", r->present ? hgv_study_status_token(r->status) : "missing");
     hgv_study_csv_num(f, r->objective_value);
-    fprintf(f, ",%d,%d", r->iterations, r->warm_from);
+    fprintf(f, ",%d,%d,%d", r->iterations, r->warm_from, r->implied_by);
     const double v[] = {r->downrange, r->crossrange, r->final_time, r->recheck_error, r->recheck_path_excess};
     for (size_t k = 0; k < sizeof v / sizeof v[0]; k++)
         fputc(',', f), hgv_study_csv_num(f, v[k]);
