@@ -219,13 +219,12 @@ void hgv_cli_sweep_print(const hgv_study *s, const hgv_study_record *recs)
     int solved_infeasible = 0;
     for (int i = 0; i < s->npoints; i++)
         solved_infeasible += recs[i].present && recs[i].status == HGV_ERR_INFEASIBLE && recs[i].implied_by < 0;
-    if (solved_infeasible > 1 && hgv_study_is_path_limit(last->key) && last->from < last->to)
-        printf("hint: %d infeasible points were solved, %s swept up from its tight end, where no "
-               "feasible neighbour starts them; swept down from the loose end ('%s=%.6g:%.6g:%d%s%s', "
-               "--chain 0) each starts from the last optimum%s\n",
+    if (solved_infeasible > 1 && s->infer == HGV_STUDY_INFER_INFEASIBLE && hgv_study_is_path_limit(last->key) &&
+        last->from < last->to)
+        printf("hint: %d infeasible points were solved, %s swept up from its tight end; swept down from the "
+               "loose end ('%s=%.6g:%.6g:%d%s%s', --chain 0) the first infeasible one implies the rest\n",
                solved_infeasible, last->key, last->key, last->to / last->unit_scale,
-               last->from / last->unit_scale, last->steps, last->unit[0] ? " " : "", last->unit,
-               s->infer == HGV_STUDY_INFER_INFEASIBLE ? ", and the first infeasible one implies the rest" : "");
+               last->from / last->unit_scale, last->steps, last->unit[0] ? " " : "", last->unit);
 }
 
 static hgv_status build(hgv_study *s, const hgv_problem *p, const hgv_study_cli *c, void *ctx, hgv_error *err)

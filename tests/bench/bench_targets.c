@@ -8,7 +8,8 @@
  *   3. the Shuttle at N = 1600 (--intervals 1600), whole process <= 0.5 s;
  *   4. a warm-started 100-point heat-flux sweep of HGV-A1 max-range (one
  *      chain, -j 1, no figures) <= 5x one cold solve of the same problem,
- *      swept up from 1 MW/m2 and again down from 10 MW/m2;
+ *      swept up from 1 MW/m2, down from 10 MW/m2, and down with
+ *      --imply-infeasible (not a default);
  *   5. time per iteration and peak RSS of the Shuttle from the straight
  *      line (--coarse 0, Ipopt stopped at SCAN_ITERATIONS iterations) at
  *      N = 100 .. 1600: linear in N (the least-squares exponent of
@@ -139,13 +140,13 @@ static void shuttle_n1600(const char *tmp, int runs)
 
 /* vary: the sweep's axis, up from the tight end or down from the loose
  * one (then the infeasible tight end is one solve: study.h). */
-static void sweep_vs_cold(const char *tmp, int runs, char *vary, const char *label)
+static void sweep_vs_cold(const char *tmp, int runs, char *vary, char *flag, const char *label)
 {
     char json[512], out[512];
     snprintf(json, sizeof json, "%s/hgv.json", tmp);
     char *cold[] = {cli, "solve", PROBLEMS "hgv-a1-max-range.ini", "--json", json, "--quiet", NULL};
-    char *sweep[] = {cli, "sweep", PROBLEMS "hgv-a1-max-range.ini", "--vary", vary, "--chain", "0", "-j", "1",
-                     "--no-plots", "--quiet", "--out", out, NULL};
+    char *sweep[] = {cli,  "sweep",      PROBLEMS "hgv-a1-max-range.ini", "--vary", vary, "--chain", "0", "-j",
+                     "1",  "--no-plots", "--quiet", "--out", out, flag, NULL};
     double tc[100], ts[100];
     int bad = 0;
     for (int i = 0; i < runs; i++) {
@@ -252,10 +253,11 @@ int main(int argc, char **argv)
     printf("| target | measured | target | verdict |\n|---|---|---|---|\n");
     shuttle_n100(tmp, runs);
     shuttle_n1600(tmp, few);
-    sweep_vs_cold(tmp, few, "limits.heat_flux=1:10:100 MW/m2",
+    sweep_vs_cold(tmp, few, "limits.heat_flux=1:10:100 MW/m2", NULL,
                   "HGV-A1 100-point warm heat-flux sweep / one cold solve (1 -> 10 MW/m2)");
-    sweep_vs_cold(tmp, few, "limits.heat_flux=10:1:100 MW/m2",
-                  "the same sweep from the loose end (10 -> 1 MW/m2)");
+    sweep_vs_cold(tmp, few, "limits.heat_flux=10:1:100 MW/m2", NULL, "the same sweep down (10 -> 1 MW/m2)");
+    sweep_vs_cold(tmp, few, "limits.heat_flux=10:1:100 MW/m2", "--imply-infeasible",
+                  "the same sweep down, --imply-infeasible");
     scan(tmp, few);
     char *rm[] = {"/bin/rm", "-rf", tmp, NULL};
     bench_run(rm);
