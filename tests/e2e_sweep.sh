@@ -143,6 +143,8 @@ for i in (1, 2):
     assert r["status"] == "infeasible" and r["iterations"] == 0 and r["implied_by"] == 0, (i, r["status"])
     r = json.load(open(f"{every}/points/{i:04d}.json"))
     assert r["status"] == "infeasible" and r["iterations"] > 0 and "implied_by" not in r, (i, r["status"])
+counts = [json.load(open(f"{d}/summary.json"))["implied"] for d in (imp, every)]
+assert counts == [2, 0], counts
 EOF
 rc=0
 "$BIN" sweep "$P" "${IMP[@]}" --solve-every-point --out "$WORK/implied" --quiet 2>"$WORK/other.err" || rc=$?

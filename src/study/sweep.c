@@ -436,19 +436,20 @@ static json_t *summary_json(const hgv_study *s, const sweep_meta *m, const hgv_s
     char h[HGV_STUDY_HASH_LEN];
     hgv_study_hash(s, h);
     json_t *pts = json_array(), *counts = json_object();
-    int missing = 0, disagree = 0;
+    int missing = 0, disagree = 0, implied = 0;
     for (int i = 0; i < s->npoints; i++) {
         const hgv_study_record *r = &recs[i];
         const char *tok = r->present ? hgv_study_status_token(r->status) : "missing";
         json_object_set_new(counts, tok, json_integer(json_integer_value(json_object_get(counts, tok)) + 1));
         missing += !r->present;
+        implied += r->present && r->implied_by >= 0;
         for (int a = 0; a < m->naxes; a++)
             disagree += slopes[(size_t)i * m->naxes + a].checked && !slopes[(size_t)i * m->naxes + a].agree;
         json_array_append_new(pts, point_summary(s, m, r, slopes + (size_t)i * m->naxes));
     }
     json_t *meta = hgv_study_meta(s), *axes = json_incref(json_object_get(meta, "axes"));
     json_decref(meta);
-    return json_pack(
+    json_t *root = json_pack(
         "{s:s, s:s, s:s, s:s, s:s, s:s, s:o, s:i, s:i, s:o, s:i, s:s, s:o}", "kind", "sweep", "problem",
         m->problem, "file", s->problem_file, "study_hash", h, "objective", m->objective, "objective_unit",
         m->objective_unit, "axes", axes, "npoints", s->npoints, "missing", missing, "status_counts", counts,
@@ -456,6 +457,8 @@ static json_t *summary_json(const hgv_study *s, const sweep_meta *m, const hgv_s
         "multiplier vs neighbour slope: disagree when they differ by more than max(5 % of the larger, "
         "2x the neighbour error estimate, 1e-5 |objective / value|)",
         "points", pts);
+    if (root) json_object_set_new(root, "implied", json_integer(implied)); /* points not solved (implied_by) */
+    return root;
 }
 
 hgv_status hgv_sweep_write(const hgv_study *s, const hgv_study_record *recs, const char *out, hgv_error *err)
