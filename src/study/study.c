@@ -261,26 +261,42 @@ hgv_status hgv_study_point_problem(const hgv_study *s, const hgv_problem *base, 
     return HGV_OK;
 }
 
-int hgv_study_is_path_limit(const char *key)
+int hgv_study_limit_quantity(const char *key)
 {
-    if (strncmp(key, "limits.", 7)) return 0;
-    for (int q = 0; q < HGV_NP; q++)
-        if (!strcmp(key + 7, hgv_study_path_key[q])) return 1;
-    return 0;
+    for (int q = 0; q < HGV_NP && !strncmp(key, "limits.", 7); q++)
+        if (!strcmp(key + 7, hgv_study_path_key[q])) return q;
+    return -1;
 }
 
-int hgv_study_point_tighter(const hgv_study *s, int i, int k)
+int hgv_study_is_path_limit(const char *key)
+{
+    return hgv_study_limit_quantity(key) >= 0;
+}
+
+int hgv_study_limits_differ(const hgv_study *s, int i, int k, int differs[HGV_NP], int *tighter)
 {
     const hgv_study_point *a = &s->points[i], *b = &s->points[k];
     if (a->action != b->action || a->direction != b->direction || a->downrange != b->downrange ||
         strcmp(a->law, b->law) || a->noverrides != b->noverrides || a->action == HGV_STUDY_FLY)
         return 0;
+    for (int q = 0; q < HGV_NP; q++)
+        differs[q] = 0;
+    *tighter = 1;
     for (int j = 0; j < a->noverrides; j++) { /* the same keys in the same order (as a sweep makes them) */
         const hgv_study_override *x = &a->ov[j], *y = &b->ov[j];
-        if (strcmp(x->key, y->key)) return 0;
-        if (!(x->value == y->value || (hgv_study_is_path_limit(x->key) && x->value <= y->value))) return 0;
+        int q = hgv_study_limit_quantity(x->key);
+        if (strcmp(x->key, y->key) || (x->value != y->value && q < 0)) return 0;
+        if (x->value == y->value) continue;
+        differs[q] = 1;
+        *tighter &= x->value < y->value;
     }
     return 1;
+}
+
+int hgv_study_point_tighter(const hgv_study *s, int i, int k)
+{
+    int differs[HGV_NP], tighter;
+    return hgv_study_limits_differ(s, i, k, differs, &tighter) && tighter;
 }
 
 /* ---- chains and shards --------------------------------------------------------------- */

@@ -69,6 +69,13 @@ void hgv_study_csv_num(FILE *f, double v);
 
 /* JSON number or null. */
 json_t *hgv_study_json_num(double v);
+/* The path quantity of a [limits] key ("limits.heat_flux": HGV_P_HEAT), else -1. */
+int hgv_study_limit_quantity(const char *key);
+/* 1 when points i and k ask the same but for path limits (same action,
+ * keys in the same order, every other value equal): differs[q] = 1 for
+ * each quantity whose limit differs, *tighter = 1 when each of those is
+ * lower at i. */
+int hgv_study_limits_differ(const hgv_study *s, int i, int k, int differs[HGV_NP], int *tighter);
 /* Short names and units of the path quantities: heat_flux / W_m2, ... */
 extern const char *const hgv_study_path_key[HGV_NP];
 extern const char *const hgv_study_path_unit[HGV_NP];

@@ -139,6 +139,12 @@ static void set_message(hgv_study_record *rec, const hgv_error *err)
 
 /* ---- evaluation --------------------------------------------------------------------------- */
 
+/* 1 when q's objective is minimised (entry.h: min-heat-load, min-time). */
+static int minimised(const hgv_problem *q)
+{
+    return q->objective == HGV_OBJ_MIN_HEAT_LOAD || q->objective == HGV_OBJ_MIN_TIME;
+}
+
 /* After an infeasible point of its chain a point is likely infeasible too:
  * Ipopt then turns to its restoration phase sooner (expect_infeasible_problem;
  * results/bench/solver-options.md), unless the problem file sets it. */
@@ -174,7 +180,7 @@ static hgv_status solve_point(const hgv_study *s, const hgv_study_point *pt, hgv
     }
     hgv_error err;
     hgv_error_clear(&err);
-    rec->minimise = q->objective == HGV_OBJ_MIN_HEAT_LOAD || q->objective == HGV_OBJ_MIN_TIME;
+    rec->minimise = minimised(q);
     rec->status = hgv_entry_solve(q, &o, sol, &err);
     if (rec->status != HGV_OK) set_message(rec, &err);
     if (sol->r.npoints > 0) record_from_solution(sol, rec);
@@ -262,7 +268,7 @@ static hgv_status fly_point(const hgv_study_point *pt, hgv_problem *q, hgv_study
         rec->c[k].limit = q->limit[k];
         rec->c[k].peak = res.peak[k]; /* over every RK4 step */
     }
-    rec->minimise = q->objective == HGV_OBJ_MIN_HEAT_LOAD || q->objective == HGV_OBJ_MIN_TIME;
+    rec->minimise = minimised(q);
     rec->objective_value = flight_objective(q, rec);
     return HGV_OK;
 }
@@ -303,24 +309,36 @@ hgv_status hgv_study_eval_after(const hgv_study *s, const hgv_problem *base, int
     return st;
 }
 
-int hgv_study_record_implied(const hgv_study *s, const hgv_problem *base, int i, int k, hgv_study_record *rec)
+/* The path limits of point i's problem and whether its objective is
+ * minimised; non-zero when the problem cannot be built (a bad point: then
+ * solved, to say why). */
+static int point_limits(const hgv_study *s, const hgv_problem *base, int i, double limit[HGV_NP], int *minimise)
 {
-    double t0 = hgv_clock_s();
     hgv_problem *q = hgv_malloc(sizeof *q);
     hgv_error err;
-    if (!q || hgv_study_point_problem(s, base, i, q, &err)) { /* a bad point: solved, to say so */
-        hgv_free(q);
-        return 0;
+    int bad = !q || hgv_study_point_problem(s, base, i, q, &err);
+    if (!bad) {
+        for (int c = 0; c < HGV_NP; c++)
+            limit[c] = q->limit[c];
+        *minimise = minimised(q);
     }
+    hgv_free(q);
+    return bad;
+}
+
+int hgv_study_record_implied(const hgv_study *s, const hgv_problem *base, int i, int k, hgv_study_record *rec)
+{
+    double t0 = hgv_clock_s(), limit[HGV_NP];
+    int minimise;
+    if (point_limits(s, base, i, limit, &minimise)) return 0;
     hgv_study_record_missing(s, i, rec);
     rec->present = 1;
     rec->status = HGV_ERR_INFEASIBLE;
     rec->implied_by = k;
     rec->iterations = 0;
-    rec->minimise = q->objective == HGV_OBJ_MIN_HEAT_LOAD || q->objective == HGV_OBJ_MIN_TIME;
+    rec->minimise = minimise;
     for (int c = 0; c < HGV_NP; c++)
-        rec->c[c].limit = q->limit[c];
-    hgv_free(q);
+        rec->c[c].limit = limit[c];
     char diff[300] = "";
     size_t n = 0;
     const hgv_study_point *a = &s->points[i], *b = &s->points[k];
@@ -337,47 +355,22 @@ int hgv_study_record_implied(const hgv_study *s, const hgv_problem *base, int i,
     return 1;
 }
 
-/* Index of path quantity of a [limits] key ("limits.heat_flux"), else -1. */
-static int limit_quantity(const char *key)
-{
-    for (int q = 0; q < HGV_NP && !strncmp(key, "limits.", 7); q++)
-        if (!strcmp(key + 7, hgv_study_path_key[q])) return q;
-    return -1;
-}
-
 int hgv_study_record_same(const hgv_study *s, const hgv_problem *base, int i, const hgv_study_record *k,
                           hgv_study_record *rec)
 {
-    const hgv_study_point *a = &s->points[i], *b = &s->points[k->index];
-    if (!k->present || k->status != HGV_OK || k->implied_by >= 0 || a->action != b->action ||
-        a->action == HGV_STUDY_FLY || a->direction != b->direction || a->downrange != b->downrange ||
-        a->noverrides != b->noverrides || hgv_problem_nlegs(base) > 1) /* legs: limits of their own */
-        return 0;
-    int differs[HGV_NP] = {0};
-    for (int j = 0; j < a->noverrides; j++) {
-        const hgv_study_override *x = &a->ov[j], *y = &b->ov[j];
-        int q = limit_quantity(x->key);
-        if (strcmp(x->key, y->key) || (x->value != y->value && q < 0)) return 0;
-        if (x->value != y->value) differs[q] = 1;
-    }
-    double t0 = hgv_clock_s();
-    hgv_problem *p = hgv_malloc(sizeof *p);
-    hgv_error err;
-    if (!p || hgv_study_point_problem(s, base, i, p, &err)) {
-        hgv_free(p);
-        return 0;
-    }
+    int differs[HGV_NP], tighter, minimise;
     double limit[HGV_NP];
-    int ok = 1;
+    if (!k->present || k->status != HGV_OK || k->implied_by >= 0 || hgv_problem_nlegs(base) > 1 ||
+        !hgv_study_limits_differ(s, i, k->index, differs, &tighter)) /* legs: limits of their own */
+        return 0;
+    double t0 = hgv_clock_s();
+    if (point_limits(s, base, i, limit, &minimise)) return 0;
     for (int q = 0; q < HGV_NP; q++) {
-        limit[q] = p->limit[q];
         const hgv_study_constraint *c = &k->c[q]; /* inactive there, and below this point's limit too */
         if (differs[q] && (c->active_points || !(c->peak < limit[q] * (1.0 - ACTIVE_REL)) ||
                            (k->has_recheck && !(k->recheck_peak[q] <= limit[q]))))
-            ok = 0;
+            return 0;
     }
-    hgv_free(p);
-    if (!ok) return 0;
     *rec = *k;
     rec->index = i;
     hgv_study_point_hash(s, i, rec->hash);

@@ -315,8 +315,8 @@ static hgv_status solve_one(worker *w, chain_state *c, int first, int i, hgv_err
 }
 
 /* Point i recorded without a solve when the chain implies it (study.h,
- * solve_every_point): infeasible as its last solved infeasible point, or
- * the optimum of its start's point, which i's limits do not cut. */
+ * study.infer): infeasible as its last solved infeasible point, or the
+ * optimum of its start's point, which i's limits do not cut. */
 static int imply_one(worker *w, chain_state *c, int i, hgv_status *st, hgv_error *err)
 {
     hgv_study_record rec;
@@ -326,11 +326,10 @@ static int imply_one(worker *w, chain_state *c, int i, hgv_status *st, hgv_error
                      hgv_study_record_implied(w->s, w->base, i, c->infeasible, &rec);
     if (!infeasible && !(c->start.present && hgv_study_record_same(w->s, w->base, i, &c->start, &rec)))
         return 0;
-    char path[1100];
+    hgv_entry_solution none;
+    memset(&none, 0, sizeof none); /* no solution: the record alone */
     warm_drop(w, i); /* a stale one (a killed run) must not make this record a start */
-    point_file(path, sizeof path, w->out, i, "json");
-    clear_special(path);
-    *st = hgv_study_record_write(path, w->s, &rec, err);
+    *st = save_point(w, i, &rec, &none, 0, err);
     w->evaluated++;
     w->implied++;
     w->failed += rec.status != HGV_OK;
