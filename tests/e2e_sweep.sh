@@ -128,8 +128,10 @@ EOF
 # --imply-infeasible the tighter two are recorded infeasible without a solve; solving every
 # point, Ipopt finds each infeasible too; the directory of one way refuses the other
 IMP=(--vary 'limits.heat_flux=1.2:1.0:3 MW/m2' --intervals 20 --no-recheck --chain 0 --no-plots)
-"$BIN" sweep "$P" "${IMP[@]}" --imply-infeasible --out "$WORK/implied" > "$WORK/implied.txt" ||
-    fail "sweep into the infeasible end"
+"$BIN" sweep "$P" "${IMP[@]}" --imply-infeasible --out "$WORK/implied" > "$WORK/implied.txt" \
+    2> "$WORK/implied.err" || fail "sweep into the infeasible end"
+grep -q 'point 2 infeasible (implied by point 0, not solved)' "$WORK/implied.err" ||
+    fail "the progress line does not say the point is implied: $(cat "$WORK/implied.err")"
 grep -q 'not solved: point 0 infeasible' "$WORK/implied.txt" || fail "the implied points are not marked in the table"
 grep -q '"implied_by": 0' "$WORK/implied/summary.json" || fail "summary.json does not name the implying point"
 "$BIN" sweep "$P" "${IMP[@]}" --solve-every-point --out "$WORK/every" --quiet || fail "--solve-every-point"

@@ -245,6 +245,7 @@ typedef struct {
     double objective_value;
     int iterations;
     double seconds; /* the point's time */
+    int implied_by; /* >= 0: recorded as that point's optimum, not solved (HGV_STUDY_INFER_*); -1 */
 } hgv_study_event;
 typedef void (*hgv_study_progress_fn)(void *ctx, const hgv_study_event *ev);
 

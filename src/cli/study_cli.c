@@ -175,7 +175,12 @@ static void on_event(void *ctx, const hgv_study_event *ev)
     if (ev->kept)
         snprintf(line, sizeof line, "%s [%d/%d] point %d kept (already done)", p->cmd, ev->finished,
                  ev->total, ev->index);
-    else
+    else if (ev->implied_by >= 0) { /* recorded from an earlier point of its chain (study.infer) */
+        char obj[48] = "";
+        if (ev->status == HGV_OK) snprintf(obj, sizeof obj, ", objective %.9g", ev->objective_value);
+        snprintf(line, sizeof line, "%s [%d/%d] point %d %s%s (implied by point %d, not solved)", p->cmd,
+                 ev->finished, ev->total, ev->index, hgv_study_status_token(ev->status), obj, ev->implied_by);
+    } else
         snprintf(line, sizeof line,
                  "%s [%d/%d] point %d %s, objective %.9g, %d it, %.2f s (elapsed %.0f s, left ~%.0f s)",
                  p->cmd, ev->finished, ev->total, ev->index, hgv_study_status_token(ev->status),

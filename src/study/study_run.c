@@ -53,7 +53,7 @@ static void emit(worker *w, const hgv_study_record *rec, int kept)
 {
     hgv_study_event ev = {
         rec->index,           ++w->finished,   w->total,         kept, w->worker, rec->status,
-        rec->objective_value, rec->iterations, rec->total_time_s};
+        rec->objective_value, rec->iterations, rec->total_time_s, rec->implied_by};
     if (w->fd >= 0) {
         wire m;
         memset(&m, 0, sizeof m);
