@@ -124,6 +124,36 @@ static void test_heat_at_entry(void **state)
     free(p);
 }
 
+/* Per leg: the entry state is the first leg's, so its [phase] limit is
+ * the one the entry check holds it to, and the final box the last leg's.
+ * The same 0.3798 MW/m2 at t = 0 against a first leg of 0.3 MW/m2 under
+ * a loose [limits] is infeasible; under a 0.3 MW/m2 [limits] with the
+ * first leg unlimited (none) it is not (the end's q is below 0.3 MW/m2). */
+static void test_heat_at_entry_per_leg(void **state)
+{
+    (void)state;
+    hgv_problem *p = hgv_test_problem("hgv-a1-max-range.ini");
+    p->limit[HGV_P_HEAT] = 5e6;
+    p->nphases = 2;
+    for (int k = 0; k < 2; k++) {
+        memset(&p->phases[k], 0, sizeof p->phases[k]);
+        snprintf(p->phases[k].name, sizeof p->phases[k].name, "leg%d", k);
+        for (int q = 0; q < HGV_NP; q++)
+            p->phases[k].limit[q] = NAN;
+    }
+    p->phases[0].limit[HGV_P_HEAT] = 0.3e6;
+    hgv_entry_diagnosis d;
+    hgv_error err;
+    assert_int_equal(hgv_entry_precheck(p, &d, &err), HGV_ERR_INFEASIBLE);
+    assert_string_equal(d.constraint, "heat flux");
+    assert_true(d.limit == 0.3e6 && d.time == 0.0);
+    p->limit[HGV_P_HEAT] = 0.3e6, p->phases[0].limit[HGV_P_HEAT] = INFINITY;
+    assert_int_equal(hgv_entry_precheck(p, &d, &err), HGV_OK);
+    p->nphases = 0; /* one leg: [limits] again */
+    assert_int_equal(hgv_entry_precheck(p, &d, &err), HGV_ERR_INFEASIBLE);
+    free(p);
+}
+
 /* The load factor depends on the control: its least value over C_L in
  * [0, 0.5] at the entry state is at C_L = 0, n = qbar S C_D0 / (m g0) =
  * 8.20e-3; a 0.005 g limit is infeasible, and the diagnosis reports that
@@ -364,6 +394,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_heat_at_entry),
+        cmocka_unit_test(test_heat_at_entry_per_leg),
         cmocka_unit_test(test_load_factor_at_entry),
         cmocka_unit_test(test_unreachable_energy),
         cmocka_unit_test(test_unreachable_in_time),

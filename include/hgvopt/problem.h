@@ -152,6 +152,9 @@ typedef struct {
 /* Legs of p's flight: nwaypoints + 1, or nphases when larger (1 for a
  * file with neither). */
 int hgv_problem_nlegs(const hgv_problem *p);
+/* The limit of path quantity q (HGV_P_*) on leg k: its [phase]'s, else
+ * [limits]'s (INFINITY: none). */
+double hgv_problem_leg_limit(const hgv_problem *p, int k, int q);
 
 /* Read and validate a problem file. On error returns HGV_ERR_INPUT (or
  * HGV_ERR_IO when the file cannot be opened) and fills err with the file,

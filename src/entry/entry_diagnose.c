@@ -174,7 +174,7 @@ static const char *lift_range(const hgv_problem *p, char *buf, size_t n)
 static hgv_status entry_limits(const hgv_problem *p, hgv_entry_diagnosis *d, hgv_error *err)
 {
     for (int q = 0; q < HGV_NP; q++) {
-        double lim = p->limit[q], u;
+        double lim = hgv_problem_leg_limit(p, 0, q), u; /* the first leg's */
         if (!isfinite(lim)) continue;
         double v = min_over_lift(p, p->x0, q, &u);
         char sv[32], sl[32], sh[32], sV[32], range[96];
@@ -207,7 +207,7 @@ static hgv_status final_limits(const hgv_problem *p, const hgv_ocp *o, hgv_entry
     x[HGV_X_V] = fmax(o->xf_lo[HGV_X_V], o->x_lo[HGV_X_V]);
     if (!isfinite(x[HGV_X_H])) return HGV_OK;
     for (int q = 0; q < HGV_NP; q++) {
-        double lim = p->limit[q];
+        double lim = hgv_problem_leg_limit(p, hgv_problem_nlegs(p) - 1, q); /* the last leg's */
         if (!isfinite(lim)) continue;
         double v = min_over_lift(p, x, q, &u);
         if (!isfinite(v) || !(v > lim * (1.0 + REL_SLACK)))

@@ -71,7 +71,7 @@ hgv_status hgv_entry_create_legs(const hgv_problem *p, int intervals, hgv_method
     double lim[HGV_MAX_PHASES][HGV_NP];
     for (int k = 0; k < K; k++)
         for (int q = 0; q < HGV_NP; q++) {
-            double l = k < p->nphases && !isnan(p->phases[k].limit[q]) ? p->phases[k].limit[q] : p->limit[q];
+            double l = hgv_problem_leg_limit(p, k, q);
             lim[k][q] = l;
             if (isfinite(l) && !isfinite(p->limit[q]))
                 return hgv_error_set_at(err, HGV_ERR_INPUT, "hgv_entry_solve", p->file, p->phases[k].line, "phase",
@@ -234,7 +234,7 @@ static void legs_path_check(const hgv_problem *p, hgv_entry_solution *s, const h
         while (k + 1 < K && tr->s[i].t > s->r.phase_t[k + 1])
             k++;
         for (int q = 0; q < HGV_NP; q++) {
-            double l = k < p->nphases && !isnan(p->phases[k].limit[q]) ? p->phases[k].limit[q] : p->limit[q];
+            double l = hgv_problem_leg_limit(p, k, q);
             if (isfinite(l) && l > 0.0) v[q] = fmax(v[q], tr->s[i].path[q] / l - 1.0);
         }
     }

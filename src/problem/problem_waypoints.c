@@ -18,6 +18,11 @@ int hgv_problem_nlegs(const hgv_problem *p)
     return p->nphases > n ? p->nphases : n;
 }
 
+double hgv_problem_leg_limit(const hgv_problem *p, int k, int q)
+{
+    return k >= 0 && k < p->nphases && !isnan(p->phases[k].limit[q]) ? p->phases[k].limit[q] : p->limit[q];
+}
+
 static hgv_status bad(hgv_error *err, const char *file, int line, const char *key, const char *msg)
 {
     return hgv_error_set_at(err, HGV_ERR_INPUT, "hgv_problem_parse", file, line, key, "%s", msg);
