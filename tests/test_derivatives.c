@@ -496,7 +496,7 @@ static void test_transcription_radau(void **state)
  * only, every phase's Lagrange integral): the shared boundary nodes, the
  * durations in the defects and the end times d_1 + ... + d_k in the
  * end-point functions, against central differences at random points. */
-static void check_phase_transcription(hgv_method method)
+static void check_phase_transcription_hp(hgv_method method, const int *const *degree)
 {
     hgv_ocp o[3];
     for (int k = 0; k < 3; k++) toy_setup(&o[k]);
@@ -509,17 +509,25 @@ static void check_phase_transcription(hgv_method method)
     int N[3] = {2, 3, 2};
     hgv_colloc *c = NULL;
     hgv_error err;
-    if (hgv_colloc_create_phases(3, o, method, N, mesh, &c, &err)) fail_msg("%s", err.message);
+    if (hgv_colloc_create_degrees(3, o, method, N, mesh, degree, &c, &err)) fail_msg("%s", err.message);
     hgv_colloc_sizes s;
     hgv_colloc_get_sizes(c, &s);
     int n = s.nvars, m = s.ncons, np = hgv_method_points(method); /* points per interval */
+    int pk[3] = {N[0] * np, N[1] * np, N[2] * np}; /* each phase's points but its end */
+    for (int k = 0; k < 3 && degree; k++)
+        for (int j = 0, q = pk[k] = 0; j < N[k]; j++) pk[k] = q += degree[k] ? degree[k][j] : np;
     assert_int_equal(s.intervals, 7);
-    assert_int_equal(s.npoints, 7 * np + 1); /* each boundary once */
-    assert_int_equal(m, np * 7 * 3 + ((2 * np + 1) + (3 * np + 1) + (2 * np + 1)) * 2 + 2 + 1 + 2);
+    assert_int_equal(s.npoints, pk[0] + pk[1] + pk[2] + 1); /* each boundary once */
+    assert_int_equal(m, (pk[0] + pk[1] + pk[2]) * 3 + ((pk[0] + 1) + (pk[1] + 1) + (pk[2] + 1)) * 2 + 2 + 1 + 2);
     if (hgv_method_degree(method)) /* Radau: every point's controls but the end's, and 3 durations */
         assert_int_equal(n, s.npoints * 3 + (s.npoints - 1) * 2 + 3);
     check_random_points(c, n, m, 3); /* the durations */
     hgv_colloc_free(&c);
+}
+
+static void check_phase_transcription(hgv_method method)
+{
+    check_phase_transcription_hp(method, NULL);
 }
 
 static void test_phases_trapezoidal(void **state)
@@ -543,6 +551,16 @@ static void test_phases_radau(void **state)
 {
     (void)state;
     for (int d = 1; d <= 5; d += 2) check_phase_transcription(hgv_method_radau(d));
+}
+
+/* An hp mesh: every phase's intervals of their own degrees (1 to 6), the
+ * middle phase's method degree (NULL). */
+static void test_phases_radau_hp(void **state)
+{
+    (void)state;
+    static const int d0[2] = {2, 6}, d2[2] = {1, 4};
+    const int *degree[3] = {d0, NULL, d2};
+    check_phase_transcription_hp(hgv_method_radau(3), degree);
 }
 
 /* The re-entry transcription (entry.c) as the solver sees it: gradient,
@@ -933,6 +951,7 @@ int main(void)
         cmocka_unit_test(test_phases_hs),
         cmocka_unit_test(test_phases_hs_mean),
         cmocka_unit_test(test_phases_radau),
+        cmocka_unit_test(test_phases_radau_hp),
         cmocka_unit_test(test_transcription_hs),
         cmocka_unit_test(test_transcription_hs_mean),
         cmocka_unit_test(test_transcription_radau),

@@ -229,7 +229,59 @@ static void test_refine_kappa(void **state)
     hgv_free(m);
 }
 
+/* hp (mesh.h): Radau degree 3 on four intervals, tol 1e-6. Error 1e-3
+ * asks for degree 3 + ceil(log(1e3) / log 3) = 3 + 7 = 10: raised with
+ * max_degree 12; with 8 it is split as an h refinement would, into
+ * min(ceil((1e-3 / 2.5e-7)^(1/4)), 5) = 5 pieces of degree 3. Error 2e-6
+ * asks for 3 + ceil(log 2 / log 3) = 4. The intervals within tol keep
+ * their degree; a degree-1 interval (log 1 = 0) can only be split. */
+static void test_refine_hp(void **state)
+{
+    (void)state;
+    double tau[13], e[4] = {1e-3, 1e-9, 2e-6, 1e-9}, *m;
+    int pts[5] = {0, 3, 6, 9, 12}, *deg;
+    for (int p = 0; p < 13; p++) tau[p] = 0.25 * (p / 3) + 0.25 * (p % 3) / 3.0; /* nodes at 0, 1/4, .. */
+    hgv_colloc_result r;
+    memset(&r, 0, sizeof r);
+    r.method = hgv_method_radau(3), r.intervals = 4, r.npoints = 13, r.tau = tau, r.interval_point = pts;
+    int n;
+    hgv_error err;
+    assert_int_equal(hgv_mesh_refine_hp(&r, e, 1e-6, 2000, 3, 12, &m, &deg, &n, &err), HGV_OK);
+    assert_int_equal(n, 4);
+    const int want[4] = {10, 3, 4, 3};
+    for (int k = 0; k < 4; k++) {
+        assert_int_equal(deg[k], want[k]);
+        assert_true(m[k] == 0.25 * k);
+    }
+    hgv_free(m), hgv_free(deg);
+    assert_int_equal(hgv_mesh_refine_hp(&r, e, 1e-6, 2000, 3, 8, &m, &deg, &n, &err), HGV_OK);
+    assert_int_equal(n, 8);
+    const int want8[8] = {3, 3, 3, 3, 3, 3, 4, 3};
+    for (int k = 0; k < 8; k++) assert_int_equal(deg[k], want8[k]);
+    assert_true(fabs(m[1] - 0.05) < 1e-15 && m[5] == 0.25 && m[6] == 0.5);
+    hgv_free(m), hgv_free(deg);
+    /* max_degree at the method's: intervals only split, as hgv_mesh_refine does */
+    assert_int_equal(hgv_mesh_refine_hp(&r, e, 1e-6, 2000, 3, 3, &m, &deg, &n, &err), HGV_OK);
+    double *mh;
+    int nh;
+    assert_int_equal(hgv_mesh_refine(&r, e, 1e-6, 2000, &mh, &nh, &err), HGV_OK);
+    assert_int_equal(n, nh);
+    for (int k = 0; k <= n; k++) assert_true(m[k] == mh[k]);
+    for (int k = 0; k < n; k++) assert_int_equal(deg[k], 3);
+    hgv_free(m), hgv_free(deg), hgv_free(mh);
+    int pts1[5] = {0, 1, 4, 7, 10}; /* a degree-1 first interval */
+    r.interval_point = pts1, r.npoints = 11;
+    double tau1[11] = {0.0, 0.25, 0, 0, 0.5, 0, 0, 0.75, 0, 0, 1.0};
+    r.tau = tau1;
+    assert_int_equal(hgv_mesh_refine_hp(&r, e, 1e-6, 2000, 3, 12, &m, &deg, &n, &err), HGV_OK);
+    assert_int_equal(n, 8);
+    assert_int_equal(deg[0], 3); /* its pieces get the method's degree */
+    hgv_free(m), hgv_free(deg);
+}
+
 /* ---- the loop ----------------------------------------------------------------------------- */
+
+static int refine_max_degree; /* hp refinement of refine() (mesh.h); 0: h */
 
 static hgv_status refine(const hgv_ocp *o, hgv_method m, int N, double tol, int passes, int max_n,
                          hgv_colloc_result *r, hgv_mesh_history *h, hgv_error *err)
@@ -237,7 +289,7 @@ static hgv_status refine(const hgv_ocp *o, hgv_method m, int N, double tol, int 
     hgv_colloc *c = NULL;
     memset(r, 0, sizeof *r); /* freeable when create fails */
     hgv_status s = try_make(o, m, N, &c, err);
-    hgv_mesh_options mo = {tol, passes, max_n, 0, 0};
+    hgv_mesh_options mo = {tol, passes, max_n, 0, 0, refine_max_degree};
     if (!s) s = hgv_mesh_solve(&c, &mo, NULL, 0, r, h, err);
     hgv_colloc_free(&c);
     return s;
@@ -306,6 +358,41 @@ static void test_refine_bryson_denham(void **state)
     hgv_colloc_result_free(&r);
 }
 
+/* hp on the (smooth) brachistochrone: Radau degree 3 from N = 4 to tol
+ * 1e-8, degrees raised up to 8, against intervals only split. Both meet
+ * the tolerance; hp does it with fewer points and at least one raised
+ * interval; the true error of both stays below 1e-6, as the HS mesh's
+ * (test_refine_brachistochrone; measured 3.1e-8 h, 2.1e-8 hp), with tf
+ * exact to 1e-8. Measured: 60 intervals, 181 points (h); 20, 121 (hp). */
+static void test_refine_hp_brachistochrone(void **state)
+{
+    (void)state;
+    static hgv_mesh_history h;
+    hgv_ocp o;
+    hgv_colloc_result r;
+    hgv_error err;
+    br_setup(&o);
+    int points[2];
+    for (int k = 0; k < 2; k++) {
+        refine_max_degree = k ? 8 : 0;
+        hgv_status s = refine(&o, hgv_method_radau(3), 4, 1e-8, 8, 2000, &r, &h, &err);
+        refine_max_degree = 0;
+        if (s) fail_msg("%s", err.message);
+        double mx, sum;
+        estimate(&o, &r, &mx, &sum);
+        points[k] = r.npoints;
+        int raised = 0;
+        for (int j = 0; j < r.intervals; j++) raised |= hgv_colloc_result_degree(&r, j) > 3;
+        print_message("  radau-3 %s: %d passes, N = %d, %d points, eta %.2e, true %.2e\n", k ? "hp" : "h",
+                      h.npasses, r.intervals, r.npoints, mx, br_true_error(&r));
+        assert_true(h.met && mx <= 1e-8 && raised == k && h.pass[h.npasses - 1].points == r.npoints);
+        assert_true(br_true_error(&r) < 1e-6 && sum > 0.0);
+        assert_true(fabs(r.tf - br_tf_exact()) < 1e-8);
+        hgv_colloc_result_free(&r);
+    }
+    assert_true(points[1] < points[0]);
+}
+
 /* The limits: passes run out (tol 1e-13 cannot be met in 2 passes) or the
  * mesh may not grow (max_intervals = the first mesh): HGV_ERR_NOT_CONVERGED
  * saying which, with the last converged solution kept; bad options are
@@ -348,7 +435,7 @@ static void test_refine_out_of_memory(void **state)
     hgv_ocp o;
     br_setup(&o);
     int failed = 0;
-    for (long k = 0; k < 1000; k++) {
+    for (long k = 0; k < 2000; k++) {
         hgv_colloc_result r;
         hgv_error err;
         long live = hgv_alloc_live();
@@ -367,6 +454,30 @@ static void test_refine_out_of_memory(void **state)
         failed++;
     }
     assert_true(failed >= 6); /* 3 passes: estimates, 2 refinements, 2 warm starts, 2 option lists */
+    /* hp (Radau degree 3 raised up to 8): the degree and raised-interval arrays too */
+    refine_max_degree = 8;
+    failed = 0;
+    for (long k = 0; k < 2000; k++) {
+        hgv_colloc_result r;
+        hgv_error err;
+        long live = hgv_alloc_live();
+        hgv_alloc_fail_after(k, 0);
+        hgv_status s = refine(&o, hgv_method_radau(3), 4, 1e-8, 8, 2000, &r, &h, &err);
+        long injected = hgv_alloc_failures();
+        hgv_alloc_fail_after(-1, 0);
+        if (!injected) assert_true(h.met && h.npasses >= 2);
+        hgv_colloc_result_free(&r);
+        assert_int_equal(hgv_alloc_live(), live);
+        if (!injected) {
+            assert_int_equal(s, HGV_OK);
+            break;
+        }
+        assert_int_equal(s, HGV_ERR_NOMEM);
+        assert_true(err.message[0] != '\0');
+        failed++;
+    }
+    refine_max_degree = 0;
+    assert_true(failed >= 8);
 }
 
 /* ---- coarse start ------------------------------------------------------------------------ */
@@ -379,7 +490,7 @@ static hgv_status coarse(int N, int n0, hgv_colloc_progress_fn stop, hgv_colloc_
     br_setup(&o);
     hgv_colloc *c = make(&o, HGV_METHOD_HERMITE_SIMPSON, N);
     if (stop) hgv_colloc_set_progress(c, stop, NULL);
-    hgv_mesh_options mo = {0.0, 1, N, n0, 0};
+    hgv_mesh_options mo = {0.0, 1, N, n0, 0, 0};
     memset(r, 0, sizeof *r);
     hgv_status s = hgv_mesh_solve(&c, &mo, NULL, 0, r, h, err);
     hgv_colloc_free(&c);
@@ -472,7 +583,7 @@ static void test_coarse_start_not_warm(void **state)
     hgv_colloc *c = make(&o, HGV_METHOD_HERMITE_SIMPSON, 40);
     solve_ok(c, &r0);
     assert_int_equal(hgv_colloc_set_guess_result(c, &r0, 1, &err), HGV_OK);
-    hgv_mesh_options mo = {0.0, 1, 40, 10, 0};
+    hgv_mesh_options mo = {0.0, 1, 40, 10, 0, 0};
     assert_int_equal(hgv_mesh_solve(&c, &mo, NULL, 0, &r, &h, &err), HGV_OK);
     assert_int_equal(h.nstages, 0);
     assert_true(fabs(r.tf - r0.tf) < 1e-9 * r0.tf);
@@ -568,6 +679,8 @@ int main(void)
         cmocka_unit_test(test_interpolate),
         cmocka_unit_test(test_refine),
         cmocka_unit_test(test_refine_kappa),
+        cmocka_unit_test(test_refine_hp),
+        cmocka_unit_test(test_refine_hp_brachistochrone),
         cmocka_unit_test(test_refine_brachistochrone),
         cmocka_unit_test(test_refine_bryson_denham),
         cmocka_unit_test(test_refine_limits),

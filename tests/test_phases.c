@@ -69,7 +69,7 @@ static void test_two_phase_split(void **state)
     double t_end[2] = {0.6, 1.0}, t0 = 0.0, x0[HGV_JET_MAX] = {0}, u0[HGV_JET_MAX] = {0};
     assert_int_equal(hgv_colloc_set_guess_times(c, t_end, 1, &t0, x0, u0, &err), HGV_OK);
     assert_int_equal(hgv_entry_guess_straight_line(p, e, c, &err), HGV_OK);
-    hgv_mesh_options mo = {MESH_TOL, o.mesh_max_passes, o.mesh_max_intervals, o.coarse_intervals, 0};
+    hgv_mesh_options mo = {MESH_TOL, o.mesh_max_passes, o.mesh_max_intervals, o.coarse_intervals, 0, 0};
 
     hgv_colloc_result r2;
     hgv_mesh_history h;

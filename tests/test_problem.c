@@ -304,6 +304,7 @@ static const bad_case bad_cases[] = {
     {NULL, "[solve]\nobjective = max-downrange\nintervals = 1@", "solve.intervals", MARK},
     {NULL, "[solve]\nobjective = max-downrange\nintervals = 100001@", "solve.intervals", MARK},
     {NULL, "[solve]\nobjective = max-downrange\nintervals = 1e2@", "solve.intervals", MARK},
+    {NULL, "[solve]\nobjective = max-downrange\nmesh_max_degree = 13@", "solve.mesh_max_degree", MARK},
     {NULL, "[solve]\nobjective = max-downrange\nrecheck_tolerance = 0@", "solve.recheck_tolerance", MARK},
     {NULL, "[solve]\nobjective = max-downrange\nrecheck_path_tolerance = -1@", "solve.recheck_path_tolerance",
      MARK},
@@ -710,8 +711,8 @@ static void test_get_number(void **state)
     }
     /* the numeric keys of the schema (problems/README.md), section by section:
      * vehicle 12, heating 4, planet 4, atmosphere 2, initial 8, final 18,
-     * bounds 12, limits 5, simulate 4, solve 12 */
-    assert_int_equal(nnum, 81);
+     * bounds 12, limits 5, simulate 4, solve 13 */
+    assert_int_equal(nnum, 82);
 }
 
 static void test_readme_documents_every_key(void **state)

@@ -207,6 +207,48 @@ static void test_bd_exact(void **state)
     }
 }
 
+/* An hp mesh: degrees 3, 5 and 4 on the same three segments. Each is at
+ * least the optimum's cubic, so the optimum is exact again (1e-6, as
+ * above); the layout is the degrees' sum plus the end (13 points, the
+ * segments' first points 0, 3, 8, 12), and the quadrature of u^2/2 by
+ * each segment's own weights is the objective (1e-13). */
+static void test_bd_exact_mixed(void **state)
+{
+    (void)state;
+    hgv_ocp o;
+    hgv_colloc_result r;
+    hgv_error err;
+    bd_setup(&o, BD_L);
+    static const int deg[3] = {3, 5, 4}, first[4] = {0, 3, 8, 12};
+    const int *degrees[1] = {deg};
+    int N = 3;
+    hgv_colloc *c = NULL;
+    if (hgv_colloc_create_degrees(1, &o, hgv_method_radau(4), &N, NULL, degrees, &c, &err))
+        fail_msg("%s", err.message);
+    hgv_colloc_sizes sz;
+    hgv_colloc_get_sizes(c, &sz);
+    assert_int_equal(sz.npoints, 13);
+    solve_ok(c, &o, &r);
+    assert_true(fabs(r.objective - 4.0) < 1e-6);
+    double J = 0.0, wq[DMAX + 1];
+    for (int k = 0; k < 3; k++) {
+        assert_int_equal(hgv_colloc_result_point(&r, k), first[k]);
+        assert_int_equal(hgv_colloc_result_degree(&r, k), deg[k]);
+        assert_int_equal(r.is_node[first[k]], 1);
+        hgv_colloc_interval_weights(&r, k, wq);
+        for (int q = 0; q <= deg[k]; q++) J += wq[q] * 0.5 * r.u[first[k] + q] * r.u[first[k] + q];
+    }
+    assert_int_equal(hgv_colloc_result_point(&r, 3), 12);
+    hgv_test_close("quadrature of u^2/2", J, r.objective, 1e-13, 0.0);
+    hgv_colloc_result_free(&r);
+    hgv_colloc_free(&c);
+    int bad[3] = {3, 13, 4};
+    const int *bads[1] = {bad};
+    assert_int_equal(hgv_colloc_create_degrees(1, &o, hgv_method_radau(4), &N, NULL, bads, &c, &err), HGV_ERR_INPUT);
+    assert_null(c);
+    assert_non_null(strstr(err.message, "Radau degree 13"));
+}
+
 /* With u >= -5 (active near both ends, the optimum starts and ends at u
  * = -6) the control bound multipliers, summed over the points, are dJ/du_lo
  * for the bound all points share: against a central difference of the
@@ -447,11 +489,32 @@ static void test_walk(void **state)
     hgv_ocp o;
     br_setup(&o);
     const hgv_method methods[] = {HGV_METHOD_HERMITE_SIMPSON, HGV_METHOD_HERMITE_SIMPSON_MEAN, HGV_METHOD_TRAPEZOIDAL,
-                                  hgv_method_radau(3)};
+                                  hgv_method_radau(3), hgv_method_radau(3)};
+    static const int hp[7] = {2, 4, 3, 1, 5, 3, 2}; /* the last: an hp mesh */
+    const int *hps[1] = {hp};
     for (size_t m = 0; m < sizeof methods / sizeof methods[0]; m++) {
-        hgv_colloc *c = make(&o, methods[m], 7, NULL);
+        hgv_colloc *c = NULL;
+        int N = 7;
+        hgv_error err;
+        if (hgv_colloc_create_degrees(1, &o, methods[m], &N, NULL, m == 4 ? hps : NULL, &c, &err))
+            fail_msg("%s", err.message);
         hgv_colloc_result r;
         solve_ok(c, &o, &r);
+        /* the interpolant passes through each point's control (the Radau end's is not its own), and
+         * its integral to tf is the quadrature of the points' controls: 1e-12, rounding */
+        double sum = 0.0, wq[DMAX + 1], uend;
+        for (int p = 0; p + 1 < r.npoints; p++) {
+            double u;
+            hgv_colloc_control_at(&r, r.t[p], &u);
+            hgv_test_close("control at its point", u, r.u[p], 1e-12, 1e-12);
+        }
+        for (int k = 0; k < r.intervals; k++) {
+            int pa = hgv_colloc_result_point(&r, k), np = hgv_colloc_result_point(&r, k + 1) - pa;
+            hgv_colloc_interval_weights(&r, k, wq);
+            for (int q = 0; q <= np; q++) sum += wq[q] * r.u[pa + q];
+        }
+        hgv_colloc_control_integral(&r, r.tf, &uend);
+        hgv_test_close("integral to tf", uend, sum, 1e-12, 1e-12);
         double times[400];
         int n = 0;
         times[n++] = -1.0;
@@ -519,6 +582,7 @@ int main(void)
         cmocka_unit_test(test_lagrange_bases),
         cmocka_unit_test(test_layout_and_errors),
         cmocka_unit_test(test_bd_exact),
+        cmocka_unit_test(test_bd_exact_mixed),
         cmocka_unit_test(test_bd_control_bound),
         cmocka_unit_test(test_brachistochrone_orders),
         cmocka_unit_test(test_brachistochrone_vs_hs),

@@ -36,6 +36,8 @@
 #define MAX_ITER 160
 
 /* method 0: the file's (Hermite-Simpson, 100 intervals), else that method on `intervals`. */
+static int mesh_max_degree; /* hp refinement of solve_file_with (mesh.h); 0: h */
+
 static void solve_file_with(const char *name, double mesh_tolerance, hgv_method method, int intervals,
                             hgv_problem **pp, hgv_entry_solution *s)
 {
@@ -51,6 +53,7 @@ static void solve_file_with(const char *name, double mesh_tolerance, hgv_method 
     assert_int_equal(o.method, HGV_METHOD_HERMITE_SIMPSON);
     assert_true(o.mesh_tolerance == 0.0 && o.mesh_max_passes == 8 && o.mesh_max_intervals == 2000);
     o.mesh_tolerance = mesh_tolerance;
+    o.mesh_max_degree = mesh_max_degree;
     if (method) o.method = method, o.intervals = intervals;
     hgv_status st = hgv_entry_solve(p, &o, s, &err);
     if (st != HGV_OK) fail_msg("%s: %s", name, err.message);
@@ -220,6 +223,31 @@ static void test_shuttle_radau_refined(void **state)
     free(p);
 }
 
+/* The same by hp refinement (mesh.h), degrees raised up to 10: the same
+ * published digits, with fewer points than intervals only split (the
+ * above: 313 and 285). Found: 25 intervals, 176 points, 34.1411844 deg;
+ * 29 intervals, 172 points, 30.6254750 deg. */
+static void test_shuttle_radau_hp(void **state)
+{
+    (void)state;
+    hgv_problem *p;
+    hgv_entry_solution s;
+    const char *file[2] = {"shuttle-max-crossrange.ini", "shuttle-max-crossrange-heat.ini"};
+    const double lat[2] = {34.1412, 30.6255}, tf[2] = {2008.59, 2198.67}, tf_tol[2] = {0.005, 0.05};
+    const int h_points[2] = {313, 285};
+    mesh_max_degree = 10;
+    for (int k = 0; k < 2; k++) {
+        solve_file_with(file[k], 1e-6, hgv_method_radau(4), 25, &p, &s);
+        check_refined_from(&s, 25, lat[k], 5e-5, tf[k], tf_tol[k]);
+        int raised = 0;
+        for (int j = 0; j < s.r.intervals; j++) raised |= hgv_colloc_result_degree(&s.r, j) > 4;
+        assert_true(raised && s.r.npoints < h_points[k]);
+        hgv_entry_solution_free(&s);
+        free(p);
+    }
+    mesh_max_degree = 0;
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -228,6 +256,7 @@ int main(void)
         cmocka_unit_test(test_shuttle_refined),
         cmocka_unit_test(test_shuttle_heat_limit_refined),
         cmocka_unit_test(test_shuttle_radau_refined),
+        cmocka_unit_test(test_shuttle_radau_hp),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

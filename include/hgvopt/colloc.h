@@ -73,6 +73,13 @@ void hgv_colloc_free(hgv_colloc **c);
  * last phase's final bounds. */
 hgv_status hgv_colloc_create_phases(int nphases, const hgv_ocp *ocp, hgv_method method, const int *intervals,
                                     const double *const *mesh, hgv_colloc **out, hgv_error *err);
+/* The same with a Radau degree per interval: degree NULL, or degree[k]
+ * NULL (every interval of phase k the method's degree), or degree[k][j]
+ * in 1 .. HGV_RADAU_MAX_DEGREE for interval j of phase k (hp meshes,
+ * mesh.h). Ignored unless the method is Radau. */
+hgv_status hgv_colloc_create_degrees(int nphases, const hgv_ocp *ocp, hgv_method method, const int *intervals,
+                                     const double *const *mesh, const int *const *degree, hgv_colloc **out,
+                                     hgv_error *err);
 /* Phases of c, and phase k's OCP (its own copy). */
 int hgv_colloc_get_nphases(const hgv_colloc *c);
 const hgv_ocp *hgv_colloc_get_phase_ocp(const hgv_colloc *c, int k);
@@ -158,6 +165,9 @@ typedef struct {
     double *tau;          /* [npoints] */
     double *t;            /* [npoints] t = tf tau [s] */
     int *is_node;         /* [npoints] 1 = mesh node, 0 = interval midpoint (Radau: inside point) */
+    int *interval_point;  /* [intervals + 1] first point of each interval, the last npoints - 1 (a
+                             Radau interval's degree: the difference); NULL: k hgv_method_points
+                             (hgv_colloc_result_point) */
     double *x, *u;        /* [npoints*nx], [npoints*nu] */
     double *path;         /* [npoints*npath] path function values */
     double *path_mult;    /* [npoints*npath] dJopt/d(path limit) */
@@ -203,6 +213,11 @@ typedef struct {
 
 void hgv_colloc_result_free(hgv_colloc_result *r);
 
+/* First point of interval k of r (k = intervals: the last point), and the
+ * Radau degree of interval k (0 for the other methods). */
+int hgv_colloc_result_point(const hgv_colloc_result *r, int k);
+int hgv_colloc_result_degree(const hgv_colloc_result *r, int k);
+
 /* Control the transcription represents at time t [s] (clamped to [0, tf]):
  * linear between nodes (trapezoidal, HS-mean), quadratic through node,
  * midpoint and node (Hermite-Simpson), on a Radau segment the degree d - 1
@@ -232,8 +247,8 @@ void hgv_colloc_walk_at(const hgv_colloc_result *r, double t, hgv_colloc_walk *w
                         double *int_out);
 
 /* The transcription's quadrature weights [s] on interval k: w[q] of its
- * point k np + q, q = 0 .. np (np = hgv_method_points; the last is the
- * next interval's first). Summed over the intervals, sum w v(t_p)
+ * point p0 + q, q = 0 .. np (p0 = hgv_colloc_result_point(r, k), np its
+ * points, the last being the next interval's first). Summed over the intervals, sum w v(t_p)
  * integrates v over [0, tf] as the Lagrange term does (trapezoid; Simpson
  * on Hermite-Simpson intervals; Radau on Radau segments, w[np] = 0). */
 void hgv_colloc_interval_weights(const hgv_colloc_result *r, int k, double *w);

@@ -277,9 +277,10 @@ typedef struct {
     double downrange;
     /* Mesh refinement (mesh.h): defaults p->mesh_tolerance (0 = solve once
      * on the `intervals` mesh), p->mesh_max_passes, p->mesh_max_intervals
-     * (raised to `intervals` when below). */
+     * (raised to `intervals` when below), p->mesh_max_degree (Radau: hp
+     * refinement up to that degree; 0: intervals only split). */
     double mesh_tolerance;
-    int mesh_max_passes, mesh_max_intervals;
+    int mesh_max_passes, mesh_max_intervals, mesh_max_degree;
     /* Coarse start (mesh.h "Coarse start"): p->coarse_intervals; 0 = none.
      * Not used with a warm start. */
     int coarse_intervals;

@@ -25,13 +25,24 @@
  * Lagrange integrand's quadrature error is not included. The error of the
  * whole trajectory is about the sum of the eta_k.
  *
- * Refinement (Betts sec. 4.7.4, simplified: intervals are only split).
+ * Refinement (Betts sec. 4.7.4, simplified: intervals are only split;
+ * for Radau with max_degree see hp refinement below).
  * An interval with eta_k > tol is split into n_k equal pieces,
  * n_k = ceil((eta_k / (kappa tol))^(1/p)) clamped to 2 .. HGV_MESH_MAX_SPLIT,
  * p = 4 for Hermite-Simpson, 3 for trapezoidal and d + 1 for Radau (the
- * order at which eta falls with the interval length; a Radau interval keeps
- * its degree), kappa = 1/4 (aim below the tolerance).
+ * order at which eta falls with the interval length; a Radau interval's
+ * pieces keep its degree), kappa = 1/4 (aim below the tolerance).
  * When the splits would exceed max_intervals the worst intervals go first.
+ *
+ * hp refinement (Radau, max_degree above the method's degree d0; after
+ * Patterson, Hager and Rao, "A ph mesh refinement method for optimal
+ * control", Optim. Control Appl. Meth. 36, 2015, as in GPOPS-II). An
+ * interval of degree d with eta_k > tol is raised to degree
+ *   d + ceil(log(eta_k / tol) / log d)
+ * when that is at most max_degree (no new interval); otherwise it is split
+ * as above into pieces of degree d0. Smooth arcs so gain degree, corners
+ * (where a path constraint becomes active) get short low-degree intervals.
+ * The budget max_intervals limits the splits only.
  *
  * Warm start. Each refined pass starts from the previous solution's
  * interpolant with hgv_nlp_settings.start_push = 1e-8 (the caller's
@@ -87,6 +98,8 @@ typedef struct {
     int coarse_intervals; /* coarse start (above): n0 >= 2, or 0 (also 1) for none */
     int warm_first;       /* 1: the first mesh's guess is an earlier solution (not from multipliers):
                              it starts with the refined passes' start_push, as they do */
+    int max_degree;       /* Radau: hp refinement up to this degree (above, <= HGV_RADAU_MAX_DEGREE);
+                             at most the method's degree (also 0): intervals are only split */
 } hgv_mesh_options;
 
 /* One pass: a solve on a mesh, then the estimate on it; or one
@@ -94,6 +107,7 @@ typedef struct {
 typedef struct {
     int pass;          /* 1-based */
     int intervals;     /* N of this pass */
+    int points;        /* its collocation points (with hp refinement more than N times a degree) */
     double max_error;  /* max_k eta_k after the solve; NAN when the solve failed */
     int worst;         /* interval of max_error (-1 when not estimated) */
     int iterations;    /* Ipopt iterations */
@@ -134,6 +148,15 @@ int hgv_mesh_interpolate(const hgv_ocp *ocp, const hgv_colloc_result *r, double 
  * max_intervals intervals; HGV_ERR_NOMEM. */
 hgv_status hgv_mesh_refine(const hgv_colloc_result *r, const double *error, double tol, int max_intervals,
                            double **mesh, int *intervals, hgv_error *err);
+
+/* The same for an hp mesh (above): intervals of error above tol raised in
+ * degree up to max_degree or split into pieces of min_degree (the
+ * method's); *degree (hgv_free; NULL when not Radau, or when *mesh is
+ * NULL) gets the degree of each of the *intervals intervals. *mesh NULL:
+ * nothing split or raised. degree NULL: intervals only split. */
+hgv_status hgv_mesh_refine_hp(const hgv_colloc_result *r, const double *error, double tol, int max_intervals,
+                              int min_degree, int max_degree, double **mesh, int **degree, int *intervals,
+                              hgv_error *err);
 
 /* Coarse start when o->coarse_intervals asks for it (above); solve *c
  * (a transcription with its guess and progress callback set),

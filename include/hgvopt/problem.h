@@ -137,6 +137,7 @@ typedef struct {
     double mesh_tolerance;        /* relative local error target of mesh refinement (mesh.h); 0 = none */
     int mesh_max_passes;          /* solves of one refinement, 1 .. 100 */
     int mesh_max_intervals;       /* largest refined mesh */
+    int mesh_max_degree;          /* Radau: hp refinement up to this degree (mesh.h); 0 = intervals only split */
     int coarse_intervals;         /* coarse start (mesh.h): first coarse mesh, 0 = none */
     double control_rate_weight;   /* smoothness penalty on the control rates (entry.h), 0 = none */
     int nsolver_options;

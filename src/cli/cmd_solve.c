@@ -2,7 +2,7 @@
  *                         [--out DIR [--out-flown]] [--intervals N]
  *                         [--method trapezoidal|hermite-simpson|hermite-simpson-mean|radau-D]
  *                         [--guess straight-line|LAW|RESULT.csv|RESULT.json]
- *                         [--mesh-tolerance TOL] [--coarse N] [--quiet]
+ *                         [--mesh-tolerance TOL [--mesh-max-degree D]] [--coarse N] [--quiet]
  *
  * Solves the optimal control problem of each problem file's [solve]
  * section (entry.h), refining the mesh when asked (mesh.h), rechecks it
@@ -52,7 +52,7 @@ static void usage(FILE *out)
                  "                    [--out DIR [--out-flown]] [--intervals N]\n"
                  "                    [--method trapezoidal|hermite-simpson|hermite-simpson-mean|radau-D]\n"
                  "                    [--guess straight-line|LAW|RESULT.csv|RESULT.json]\n"
-                 "                    [--mesh-tolerance TOL] [--coarse N] [--quiet]\n\n"
+                 "                    [--mesh-tolerance TOL [--mesh-max-degree D]] [--coarse N] [--quiet]\n\n"
                  "Solves the [solve] section of PROBLEM by direct collocation and Ipopt, re-flies the\n"
                  "optimal controls with the RK4 simulator, and prints the optimum, its path peaks and\n"
                  "the recheck errors. Several PROBLEMs are solved one after the other, with one line\n"
@@ -72,6 +72,8 @@ static void usage(FILE *out)
                  "                   one, on any mesh or method (then no coarse start)\n"
                  "  --mesh-tolerance TOL  refine the mesh until every interval's relative local error\n"
                  "                   is at most TOL (overrides solve.mesh_tolerance; 0: no refinement)\n"
+                 "  --mesh-max-degree D  Radau: hp refinement, an interval's degree raised up to D before\n"
+                 "                   it is split (overrides solve.mesh_max_degree; 0: only split)\n"
                  "  --coarse N       coarse start: solve on N, 4N, ... intervals first, each started from\n"
                  "                   the last (overrides solve.coarse_intervals, default 25; 0: none)\n"
                  "  --quiet          print nothing but errors (no progress line, no summary)\n"
@@ -100,6 +102,7 @@ static void parse_one(hgv_args *g, void *ctx)
            hgv_args_string(g, "--guess", NULL, &a->guess) ||
            hgv_args_override(g, "--mesh-tolerance", "solve.mesh_tolerance", &a->overrides) ||
            hgv_args_override_int(g, "--intervals", "solve.intervals", &a->overrides) ||
+           hgv_args_override_int(g, "--mesh-max-degree", "solve.mesh_max_degree", &a->overrides) ||
            hgv_args_override_int(g, "--coarse", "solve.coarse_intervals", &a->overrides) ||
            hgv_args_positional_list(g, a->problems, &a->nproblems));
 }
@@ -310,10 +313,10 @@ static void print_mesh(const hgv_entry_solution *s)
                h->pass[0].max_error);
         return;
     }
-    printf("  mesh       pass  intervals  max error  iterations  time\n");
+    printf("  mesh       pass  intervals  points  max error  iterations  time\n");
     for (int k = 0; k < h->npasses; k++)
-        printf("             %4d  %9d  %9.2e  %10d  %.2f s\n", h->pass[k].pass, h->pass[k].intervals,
-               h->pass[k].max_error, h->pass[k].iterations, h->pass[k].time_s);
+        printf("             %4d  %9d  %6d  %9.2e  %10d  %.2f s\n", h->pass[k].pass, h->pass[k].intervals,
+               h->pass[k].points, h->pass[k].max_error, h->pass[k].iterations, h->pass[k].time_s);
     printf("             tolerance %.2g: %s\n", h->tolerance, h->met ? "met" : "NOT met");
 }
 

@@ -78,7 +78,7 @@ static void defect_violation(const hgv_colloc *c, const hgv_cphase *ph, const do
 {
     const hgv_ocp *o = &c->ocp;
     int q = (int)(ph - c->ph), rl = r - ph->row0;
-    int blk = rl / o->nx, i = rl % o->nx, k = blk / c->np;
+    int blk = rl / o->nx, i = rl % o->nx, k = c->interval[ph->p0 + blk] - ph->k0; /* a block per point */
     int mid = !c->deg && c->np == 2 && blk % 2 == 0; /* HS: the interpolation defect */
     double tf = z[ph->dcol] * c->pocp[q].t_scale, t0 = c->K == 1 ? 0.0 : T[q];
     const double *mesh = c->mesh + ph->m0;

@@ -210,7 +210,7 @@ void hgv_colloc_result_free(hgv_colloc_result *r)
     void *arrays[] = {r->tau,          r->t,       r->is_node,  r->x,      r->u,
                       r->path,         r->path_mult, r->x_bound_mult, r->u_bound_mult,
                       r->costate,      r->z,       r->lambda,   r->z_lo_mult, r->z_hi_mult,
-                      r->z_scale,      r->g_scale};
+                      r->z_scale,      r->g_scale, r->interval_point};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) hgv_free(arrays[i]);
     memset(r, 0, sizeof *r);
 }
@@ -230,26 +230,39 @@ static void quadratic_weights(double s, int integral, double w[3])
     w[2] = 2.0 * s * (s - 0.5);
 }
 
+int hgv_colloc_result_point(const hgv_colloc_result *r, int k)
+{
+    return r->interval_point ? r->interval_point[k] : k * hgv_method_points(r->method);
+}
+
+int hgv_colloc_result_degree(const hgv_colloc_result *r, int k)
+{
+    if (!hgv_method_degree(r->method)) return 0;
+    return hgv_colloc_result_point(r, k + 1) - hgv_colloc_result_point(r, k);
+}
+
+#define POINT(r, k) hgv_colloc_result_point(r, k)
+
 /* Interval of t (clamped to the result): the largest k with t_k <= t.
  * With a cursor, its interval or the next is tried first (a flight moving
  * forward in time), else the search starts from it; the same k either way. */
 static int find_interval(const hgv_colloc_result *r, double t, int *cursor, double *sig)
 {
-    int stride = hgv_method_points(r->method), n = r->intervals, lo = 0, hi = n;
+    int n = r->intervals, lo = 0, hi = n;
     t = fmin(fmax(t, r->t[0]), r->t[r->npoints - 1]);
     int g = cursor ? *cursor : -1;
-    if (g >= 0 && g < n && r->t[g * stride] <= t) {
+    if (g >= 0 && g < n && r->t[POINT(r, g)] <= t) {
         lo = g;
-        if (g + 1 < n && r->t[(g + 1) * stride] <= t) lo = ++g;
-        if (g + 1 == n || t < r->t[(g + 1) * stride]) hi = g + 1;
+        if (g + 1 < n && r->t[POINT(r, g + 1)] <= t) lo = ++g;
+        if (g + 1 == n || t < r->t[POINT(r, g + 1)]) hi = g + 1;
     }
     while (hi - lo > 1) { /* by time, not tau: t = r->t[p] finds p's own interval */
         int m = (lo + hi) / 2;
-        if (r->t[m * stride] <= t) lo = m;
+        if (r->t[POINT(r, m)] <= t) lo = m;
         else hi = m;
     }
     if (cursor) *cursor = lo;
-    int pa = lo * stride, pb = (lo + 1) * stride;
+    int pa = POINT(r, lo), pb = POINT(r, lo + 1);
     *sig = (t - r->t[pa]) / (r->t[pb] - r->t[pa]);
     return lo;
 }
@@ -261,7 +274,7 @@ int hgv_colloc_result_interval(const hgv_colloc_result *r, double t, double *sig
 
 void hgv_colloc_segment_points(const hgv_colloc_result *r, int k, double *s)
 {
-    int np = hgv_method_points(r->method), pa = k * np;
+    int pa = POINT(r, k), np = POINT(r, k + 1) - pa;
     double len = r->tau[pa + np] - r->tau[pa];
     for (int q = 0; q <= np; q++) s[q] = 2.0 * (r->tau[pa + q] - r->tau[pa]) / len - 1.0;
 }
@@ -284,7 +297,7 @@ static void interval_weights(const hgv_colloc_result *r, double sig, int integra
 /* Add c times interval k's control combination w into out[nu]. */
 static void add_interval(const hgv_colloc_result *r, int k, const double w[3], double c, double *out)
 {
-    int nu = r->nu, stride = hgv_method_points(r->method), pa = k * stride, pb = pa + stride;
+    int nu = r->nu, pa = POINT(r, k), pb = POINT(r, k + 1), stride = pb - pa;
     const double *ua = r->u + pa * nu, *ub = r->u + pb * nu, *um = stride == 2 ? r->u + (pa + 1) * nu : ua;
     for (int i = 0; i < nu; i++)
         out[i] += c * (w[0] * ua[i] + w[1] * um[i] + w[2] * ub[i]);
@@ -295,7 +308,7 @@ static void add_interval(const hgv_colloc_result *r, int k, const double w[3], d
  * [0, sig] in units of the segment's length, added into out[nu]. */
 static void radau_control(const hgv_colloc_result *r, int k, double sig, int integral, double c, double *out)
 {
-    int d = hgv_method_degree(r->method), pa = k * d;
+    int d = hgv_colloc_result_degree(r, k), pa = POINT(r, k);
     double s[HGV_RADAU_MAX_DEGREE + 1], l[HGV_RADAU_MAX_DEGREE];
     hgv_colloc_segment_points(r, k, s); /* the first d: the collocation points */
     if (integral)
@@ -309,7 +322,7 @@ static void radau_control(const hgv_colloc_result *r, int k, double sig, int int
 
 void hgv_colloc_interval_weights(const hgv_colloc_result *r, int k, double *w)
 {
-    int np = hgv_method_points(r->method), d = hgv_method_degree(r->method), pa = k * np;
+    int pa = POINT(r, k), np = POINT(r, k + 1) - pa, d = hgv_colloc_result_degree(r, k);
     double h = r->t[pa + np] - r->t[pa], s[HGV_RADAU_MAX_DEGREE];
     if (d) {
         hgv_radau_points(d, s, w);
@@ -339,23 +352,22 @@ static void control_in(const hgv_colloc_result *r, int k, double sig, double *u_
 /* Add the integral of the control over whole interval j into out[nu]. */
 static void add_whole_interval(const hgv_colloc_result *r, int j, double *out)
 {
-    int stride = hgv_method_points(r->method), d = hgv_method_degree(r->method);
+    int d = hgv_colloc_result_degree(r, j), pa = POINT(r, j);
     double w[HGV_RADAU_MAX_DEGREE + 1];
     if (d) { /* by its Radau quadrature (exact for the control's degree d - 1) */
         hgv_colloc_interval_weights(r, j, w);
         for (int q = 0; q < d; q++)
-            for (int i = 0; i < r->nu; i++) out[i] += w[q] * r->u[(j * d + q) * r->nu + i];
+            for (int i = 0; i < r->nu; i++) out[i] += w[q] * r->u[(pa + q) * r->nu + i];
         return;
     }
     interval_weights(r, 1.0, 1, w);
-    add_interval(r, j, w, r->t[(j + 1) * stride] - r->t[j * stride], out);
+    add_interval(r, j, w, r->t[POINT(r, j + 1)] - r->t[pa], out);
 }
 
 /* Add the integral of the control over [start of k, fraction sig of it]. */
 static void add_part_interval(const hgv_colloc_result *r, int k, double sig, double *out)
 {
-    int stride = hgv_method_points(r->method);
-    double w[3], h = r->t[(k + 1) * stride] - r->t[k * stride];
+    double w[3], h = r->t[POINT(r, k + 1)] - r->t[POINT(r, k)];
     if (hgv_method_degree(r->method)) {
         radau_control(r, k, sig, 1, h, out);
         return;

@@ -78,6 +78,13 @@ typedef struct {
     double w;
 } hgv_chop;
 
+/* One Radau rule: points s and weights w on [-1, 1), and the
+ * differentiation matrix D[d][d + 1] of the polynomial through s and 1. */
+typedef struct {
+    double s[HGV_RADAU_MAX_DEGREE], w[HGV_RADAU_MAX_DEGREE];
+    double D[HGV_RADAU_MAX_DEGREE * (HGV_RADAU_MAX_DEGREE + 1)];
+} hgv_radau_rule;
+
 struct hgv_colloc {
     hgv_ocp ocp;       /* phase 0's (the one-phase OCP) */
     int K;             /* phases */
@@ -87,10 +94,11 @@ struct hgv_colloc {
     int *jgroup;       /* [njet] group of each jet */
     hgv_method method;
     int np;            /* points per interval (hgv_method_points) */
-    int deg;           /* Radau degree, 0 for the others */
-    double rs[HGV_RADAU_MAX_DEGREE], rw[HGV_RADAU_MAX_DEGREE]; /* Radau points and weights on [-1, 1) */
-    double rd[HGV_RADAU_MAX_DEGREE * (HGV_RADAU_MAX_DEGREE + 1)]; /* their differentiation matrix */
+    int deg;           /* Radau: the method's degree (intervals may have others: kdeg), 0 for the others */
+    hgv_radau_rule rule[HGV_RADAU_MAX_DEGREE + 1]; /* Radau rules of the degrees in use, by degree */
     int N, P;          /* intervals, collocation points */
+    int *kp;           /* [N + 1] first point of each (global) interval; kp[N] = P - 1 */
+    int *kdeg;         /* [N] Radau degree of each interval (kp[k + 1] - kp[k]); NULL for the others */
     int n, m;          /* NLP variables, constraints */
     int ndef;          /* defect rows (first in g) */
     double *mesh;      /* [N+K] each phase's breakpoints in its own tau (one phase: [N+1]) */

@@ -57,18 +57,21 @@ static hgv_status set_mesh(hgv_colloc *c, int k, const double *mesh, hgv_error *
  * midpoint) its controls, a phase boundary once; the durations last. */
 static void set_layout(hgv_colloc *c)
 {
-    int col = 0, np = c->np;
+    int col = 0;
     for (int k = 0; k < c->K; k++) {
         const hgv_cphase *ph = &c->ph[k];
         const double *mesh = c->mesh + ph->m0;
-        for (int i = 0; i < ph->P; i++) {
-            int p = ph->p0 + i, j = i / np, r = i % np;
+        for (int i = 0, j = 0; i < ph->P; i++) {
+            int p = ph->p0 + i;
+            if (j + 1 < ph->N && p == c->kp[ph->k0 + j + 1]) j++;
+            int r = p - c->kp[ph->k0 + j];
+            if (j == ph->N - 1 && i == ph->P - 1) r = 0; /* the phase's end node */
             c->owner[p] = k;
             c->is_node[p] = r == 0;
-            c->interval[p] = ph->k0 + (j < ph->N ? j : ph->N - 1);
-            c->tau[p] = mesh[j];
+            c->interval[p] = ph->k0 + j;
+            c->tau[p] = i == ph->P - 1 ? mesh[ph->N] : mesh[j];
             if (r > 0) /* an HS midpoint, or a Radau point inside segment j */
-                c->tau[p] += (c->deg ? 0.5 * (c->rs[r] + 1.0) : 0.5) * (mesh[j + 1] - mesh[j]);
+                c->tau[p] += (c->deg ? 0.5 * (c->rule[c->kdeg[ph->k0 + j]].s[r] + 1.0) : 0.5) * (mesh[j + 1] - mesh[j]);
             if (i == 0 && k > 0) continue; /* the boundary: laid out by the phase before */
             c->xcol[p] = col;
             col += c->ocp.nx;
@@ -218,12 +221,13 @@ static void radau_defects(hgv_colloc *c, const hgv_cphase *ph, int k)
 {
     const hgv_ocp *o = &c->pocp[ph - c->ph];
     const double *mesh = c->mesh + ph->m0;
-    int d = c->deg, p0 = k * d;
+    int d = c->kdeg[ph->k0 + k], p0 = c->kp[ph->k0 + k] - ph->p0;
+    const double *D = c->rule[d].D;
     double h = mesh[k + 1] - mesh[k];
     for (int r = 0; r < d; r++)
         for (int i = 0; i < o->nx; i++) {
             int row = ph->row0 + (p0 + r) * o->nx + i;
-            for (int q = 0; q <= d; q++) add_lin(c, row, c->xcol[ph->p0 + p0 + q] + i, c->rd[r * (d + 1) + q]);
+            for (int q = 0; q <= d; q++) add_lin(c, row, c->xcol[ph->p0 + p0 + q] + i, D[r * (d + 1) + q]);
             add_use(c, fjet(c, ph, p0 + r, i), row, -o->t_scale * h / (2.0 * o->x_scale[i]), 1);
         }
 }
@@ -235,8 +239,9 @@ static double quad_weight(const hgv_colloc *c, const hgv_cphase *ph, int p)
 {
     const double *mesh = c->mesh + ph->m0;
     if (c->deg) {
-        int k = p / c->deg;
-        return k < ph->N ? 0.5 * (mesh[k + 1] - mesh[k]) * c->rw[p % c->deg] : 0.0;
+        if (p == ph->P - 1) return 0.0; /* the phase's end */
+        int g = c->interval[ph->p0 + p], k = g - ph->k0;
+        return 0.5 * (mesh[k + 1] - mesh[k]) * c->rule[c->kdeg[g]].w[ph->p0 + p - c->kp[g]];
     }
     int hs = c->np == 2, k = hs ? p / 2 : p;
     if (hs && p % 2) return 4.0 * (mesh[k + 1] - mesh[k]) / 6.0;
@@ -683,15 +688,14 @@ static void default_guess(hgv_colloc *c)
 
 /* ---- create / free ---------------------------------------------------------- */
 
-/* The Radau points, weights and differentiation matrix D[d][d + 1] of c->deg. */
-static void radau_matrices(hgv_colloc *c)
+/* The Radau points, weights and differentiation matrix D[d][d + 1] of degree d. */
+static void radau_rule(hgv_radau_rule *rule, int d)
 {
-    int d = c->deg;
     double s[HGV_RADAU_MAX_DEGREE + 1];
-    hgv_radau_points(d, c->rs, c->rw);
-    for (int r = 0; r < d; r++) s[r] = c->rs[r];
+    hgv_radau_points(d, rule->s, rule->w);
+    for (int r = 0; r < d; r++) s[r] = rule->s[r];
     s[d] = 1.0;
-    for (int r = 0; r < d; r++) hgv_lagrange_basis(d + 1, s, s[r], 1, c->rd + r * (d + 1));
+    for (int r = 0; r < d; r++) hgv_lagrange_basis(d + 1, s, s[r], 1, rule->D + r * (d + 1));
 }
 
 static hgv_status allocate(hgv_colloc *c)
@@ -701,9 +705,12 @@ static hgv_status allocate(hgv_colloc *c)
     for (int k = 0; k < c->K; k++) PP += c->ph[k].P, nend += c->pocp[k].nend;
     int maxvar = P * (nx + o->nu) + c->K;
     /* linear terms and f uses per interval and state */
-    int per_lin = c->deg ? c->deg * (c->deg + 1) : c->np == 2 ? 5 : 2, per_use = c->deg ? c->deg : per_lin;
-    int nlin = per_lin * N * nx;
-    int nuse = per_use * N * nx + PP * (o->npath + 1) + 1 + nend;
+    long nlin = 0, nuse = PP * (o->npath + 1) + 1 + nend;
+    for (int k = 0; k < N; k++) {
+        int d = c->kdeg ? c->kdeg[k] : 0, per_lin = d ? d * (d + 1) : c->np == 2 ? 5 : 2;
+        nlin += (long)per_lin * nx;
+        nuse += (long)(d ? d : per_lin) * nx;
+    }
     int njet = PP * per_point_jets(o) + 1 + nend;
     c->mesh = hgv_malloc(sizeof(double) * (size_t)(N + c->K));
     c->tau = hgv_malloc(sizeof(double) * (size_t)P);
@@ -722,6 +729,7 @@ static hgv_status allocate(hgv_colloc *c)
     c->alpha = hgv_calloc((size_t)njet, sizeof(double));
     c->beta = hgv_calloc((size_t)njet, sizeof(double));
     c->lin = hgv_malloc(sizeof *c->lin * (size_t)nlin);
+    /* c->kp, c->kdeg: allocated and filled by the caller (they set the sizes) */
     c->use = hgv_malloc(sizeof *c->use * (size_t)nuse);
     c->z_lo = hgv_malloc(sizeof(double) * (size_t)maxvar);
     c->z_hi = hgv_malloc(sizeof(double) * (size_t)maxvar);
@@ -758,8 +766,59 @@ static hgv_status check_phases(int K, const hgv_ocp *o, hgv_error *err)
     return HGV_OK;
 }
 
+/* Interval sizes: kp and kdeg of every interval (degree[k][j], NULL: the
+ * method's), the phases' points and rows. HGV_ERR_INPUT for a degree
+ * out of range. */
+static hgv_status set_sizes(hgv_colloc *c, const int *intervals, const int *const *degree, hgv_error *err)
+{
+    int N = 0;
+    for (int k = 0; k < c->K; k++) N += intervals[k];
+    c->kp = hgv_malloc(sizeof(int) * (size_t)(N + 1));
+    c->kdeg = c->deg ? hgv_malloc(sizeof(int) * (size_t)N) : NULL;
+    if (!c->kp || (c->deg && !c->kdeg)) return HGV_ERR_NOMEM;
+    int p0 = 0, k0 = 0, row = 0;
+    c->ngroup = 0;
+    for (int k = 0; k < c->K; k++) { /* sizes and offsets of each phase */
+        hgv_cphase *ph = &c->ph[k];
+        ph->N = intervals[k];
+        ph->p0 = p0, ph->k0 = k0, ph->m0 = k0 + k, ph->row0 = row;
+        int p = p0;
+        for (int j = 0; j < ph->N; j++) {
+            int d = c->deg && degree && degree[k] ? degree[k][j] : c->np;
+            if (d < 1 || d > HGV_RADAU_MAX_DEGREE)
+                return hgv_error_set(err, HGV_ERR_INPUT, "hgv_colloc_create",
+                                     "interval %d of phase %d: Radau degree %d (need 1 .. %d)", j, k, d,
+                                     HGV_RADAU_MAX_DEGREE);
+            c->kp[k0 + j] = p;
+            if (c->deg) c->kdeg[k0 + j] = d;
+            p += d;
+        }
+        ph->P = p - p0 + 1;
+        ph->ndef = (ph->P - 1) * c->pocp[k].nx; /* a defect block per point but the end */
+        row += ph->ndef + ph->P * c->pocp[k].npath + c->pocp[k].nend;
+        p0 += ph->P - 1;
+        k0 += ph->N;
+        c->ngroup += ph->P + (end_jets(c, k) > 0 ? 1 : 0);
+    }
+    c->kp[k0] = p0;
+    c->N = k0;
+    c->P = p0 + 1;
+    c->ndef = c->ph[0].ndef;
+    c->m = row;
+    for (int g = 0; c->deg && g < c->N; g++)
+        if (c->rule[c->kdeg[g]].w[0] == 0.0) radau_rule(&c->rule[c->kdeg[g]], c->kdeg[g]);
+    return HGV_OK;
+}
+
 hgv_status hgv_colloc_create_phases(int K, const hgv_ocp *ocp, hgv_method method, const int *intervals,
                                     const double *const *mesh, hgv_colloc **out, hgv_error *err)
+{
+    return hgv_colloc_create_degrees(K, ocp, method, intervals, mesh, NULL, out, err);
+}
+
+hgv_status hgv_colloc_create_degrees(int K, const hgv_ocp *ocp, hgv_method method, const int *intervals,
+                                     const double *const *mesh, const int *const *degree, hgv_colloc **out,
+                                     hgv_error *err)
 {
     static const char *f = "hgv_colloc_create";
     if (!out) return hgv_error_set(err, HGV_ERR_INPUT, f, "out is NULL");
@@ -793,25 +852,8 @@ hgv_status hgv_colloc_create_phases(int K, const hgv_ocp *ocp, hgv_method method
     c->method = method;
     c->np = hgv_method_points(method);
     c->deg = hgv_method_degree(method);
-    if (c->deg) radau_matrices(c);
-    int p0 = 0, k0 = 0, row = 0;
-    c->ngroup = 0;
-    for (int k = 0; k < K; k++) { /* sizes and offsets of each phase */
-        hgv_cphase *ph = &c->ph[k];
-        ph->N = intervals[k];
-        ph->P = c->np * ph->N + 1;
-        ph->p0 = p0, ph->k0 = k0, ph->m0 = k0 + k, ph->row0 = row;
-        ph->ndef = c->np * ph->N * ocp[k].nx;
-        row += ph->ndef + ph->P * ocp[k].npath + ocp[k].nend;
-        p0 += ph->P - 1;
-        k0 += ph->N;
-        c->ngroup += ph->P + (end_jets(c, k) > 0 ? 1 : 0);
-    }
-    c->N = k0;
-    c->P = p0 + 1;
-    c->ndef = c->ph[0].ndef;
-    c->m = row;
-    s = allocate(c);
+    s = set_sizes(c, intervals, degree, err);
+    if (!s) s = allocate(c);
     for (int k = 0; k < K && !s; k++) s = set_mesh(c, k, mesh ? mesh[k] : NULL, err);
     if (!s) {
         set_layout(c);
@@ -868,7 +910,8 @@ void hgv_colloc_free(hgv_colloc **cp)
                       c->cvar, c->jet, c->alpha, c->beta, c->use, c->lin, c->jrow, c->jcol,
                       c->jop, c->ljop, c->gop, c->hrow, c->hcol, c->hop, c->cop, c->z_lo,
                       c->z_hi, c->g_lo, c->g_hi, c->z0, c->lam0, c->zl0, c->zu0, c->zcache,
-                      c->owner, c->jgroup, c->pocp, c->jgm, c->ghm, c->gcm, c->z_scale, c->g_scale};
+                      c->owner, c->jgroup, c->pocp, c->jgm, c->ghm, c->gcm, c->z_scale, c->g_scale,
+                      c->kp, c->kdeg};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) hgv_free(arrays[i]);
     hgv_free(c);
     *cp = NULL;

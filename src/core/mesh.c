@@ -7,6 +7,7 @@
 #include "core/colloc_impl.h"
 #include "core/radau.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,10 +17,7 @@
 #define KAPPA 0.25     /* aim at kappa tol when choosing how many pieces (mesh.h) */
 #define WARM_PUSH 1e-8 /* mu_init, bound_push, bound_frac of a refined pass (mesh.h) */
 
-static int stride(const hgv_colloc_result *r)
-{
-    return hgv_method_points(r->method);
-}
+#define POINT(r, k) hgv_colloc_result_point(r, k)
 
 /* f[nx] = f(x, u), values only. 0, or non-zero when the dynamics fail or
  * give a non-finite value. */
@@ -66,7 +64,7 @@ static void state_interp(hgv_method m, int nx, double h, double sg, const double
  * fraction sg of it, and its time derivative (segment time length h). */
 static void radau_state(const hgv_colloc_result *r, int k, double h, double sg, double *x, double *xd)
 {
-    int d = stride(r), pa = k * d, nx = r->nx;
+    int d = hgv_colloc_result_degree(r, k), pa = POINT(r, k), nx = r->nx;
     double s[HGV_RADAU_MAX_DEGREE + 1], l[HGV_RADAU_MAX_DEGREE + 1], dl[HGV_RADAU_MAX_DEGREE + 1];
     hgv_colloc_segment_points(r, k, s);
     hgv_lagrange_basis(d + 1, s, 2.0 * sg - 1.0, 0, l);
@@ -89,14 +87,14 @@ static void interval_state(const hgv_colloc_result *r, int k, double h, double s
         radau_state(r, k, h, sg, x, xd);
         return;
     }
-    int pa = k * stride(r), pb = (k + 1) * stride(r);
+    int pa = POINT(r, k), pb = POINT(r, k + 1);
     state_interp(r->method, r->nx, h, sg, r->x + pa * r->nx, fa, r->x + pb * r->nx, fb, x, xd);
 }
 
 int hgv_mesh_interpolate(const hgv_ocp *o, const hgv_colloc_result *r, double t, double *x, double *u)
 {
     double sg;
-    int k = hgv_colloc_result_interval(r, t, &sg), pa = k * stride(r), pb = (k + 1) * stride(r), nx = o->nx, nu = o->nu;
+    int k = hgv_colloc_result_interval(r, t, &sg), pa = POINT(r, k), pb = POINT(r, k + 1), nx = o->nx, nu = o->nu;
     double fa[HGV_JET_MAX], fb[HGV_JET_MAX], xd[HGV_JET_MAX];
     if (!hgv_method_degree(r->method) &&
         (rates(o, r->x + pa * nx, r->u + pa * nu, fa) || rates(o, r->x + pb * nx, r->u + pb * nu, fb)))
@@ -126,7 +124,7 @@ static void state_sizes(const hgv_colloc_result *r, double *w)
 static int interval_error(const hgv_ocp *o, const hgv_colloc_result *r, const double *fn, const double *w,
                           int k, double *eta, double *t_bad)
 {
-    const int M = HGV_MESH_QUAD_STEPS, nx = o->nx, pa = k * stride(r), pb = (k + 1) * stride(r);
+    const int M = HGV_MESH_QUAD_STEPS, nx = o->nx, pa = POINT(r, k), pb = POINT(r, k + 1);
     double h = r->tf * (r->tau[pb] - r->tau[pa]), sum[HGV_JET_MAX] = {0};
     double x[HGV_JET_MAX], xd[HGV_JET_MAX], u[HGV_JET_MAX], f[HGV_JET_MAX];
     for (int j = 1; j < M; j++) {
@@ -148,9 +146,8 @@ static int interval_error(const hgv_ocp *o, const hgv_colloc_result *r, const do
 
 static hgv_status check_result(const hgv_ocp *o, const hgv_colloc_result *r, hgv_error *err)
 {
-    int st = r && r->tau ? stride(r) : 1;
     if (!o || !r || !r->tau || !r->x || r->nx != o->nx || r->nu != o->nu || r->intervals < 1 ||
-        r->npoints != st * r->intervals + 1 || !(r->tf > 0.0))
+        r->npoints != POINT(r, r->intervals) + 1 || !(r->tf > 0.0))
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_mesh_estimate",
                              "the result does not belong to this OCP or holds no solution");
     return HGV_OK;
@@ -160,7 +157,7 @@ static hgv_status check_result(const hgv_ocp *o, const hgv_colloc_result *r, hgv
 static int node_rates(const hgv_ocp *o, const hgv_colloc_result *r, double *fn)
 {
     for (int k = 0; k <= r->intervals; k++) {
-        int p = k * stride(r);
+        int p = POINT(r, k);
         if (rates(o, r->x + p * o->nx, r->u + p * o->nu, fn + k * o->nx)) return k + 1;
     }
     return 0;
@@ -177,7 +174,7 @@ hgv_status hgv_mesh_estimate(const hgv_ocp *o, const hgv_colloc_result *r, doubl
     double w[HGV_JET_MAX], t_bad = 0.0;
     state_sizes(r, w);
     int bad = node_rates(o, r, fn), kmax = 0;
-    if (bad) t_bad = r->t[(bad - 1) * stride(r)];
+    if (bad) t_bad = r->t[POINT(r, bad - 1)];
     for (int k = 0; k < r->intervals && !bad; k++) {
         bad = interval_error(o, r, fn, w, k, &error[k], &t_bad);
         if (!bad && error[k] > error[kmax]) kmax = k;
@@ -212,58 +209,116 @@ static int by_error_desc(const void *a, const void *b)
     return (x->k > y->k) - (x->k < y->k); /* ties in index order: deterministic */
 }
 
-/* n[k]: pieces of each interval within the budget of max_intervals,
- * the largest errors first. Returns the new interval count. */
-static int choose_pieces(const double *error, int N, double tol, int order, int max_intervals, ranked *rk,
-                         int *n)
+/* Error order in h of an interval of degree d (0: not Radau) (mesh.h). */
+static int order_of(hgv_method m, int d)
 {
-    int total = N;
+    return d ? d + 1 : m == HGV_METHOD_TRAPEZOIDAL ? 3 : 4;
+}
+
+/* The degree an interval of degree d and error e > tol is raised to (mesh.h,
+ * hp): d + ceil(log(e / tol) / log d); INT_MAX when that is not finite. */
+static int raised_degree(int d, double e, double tol)
+{
+    if (d < 2) return INT_MAX;
+    double p = ceil(log(e / tol) / log((double)d));
+    if (!(p <= HGV_RADAU_MAX_DEGREE)) return INT_MAX;
+    return d + (p < 1.0 ? 1 : (int)p);
+}
+
+/* n[k] pieces of each interval and deg[k] their degree, the largest errors
+ * first: a degree raised up to dmax (hp, dmax > dmin) unless the interval
+ * was raised by the last refinement (raised[k], may be NULL: the error did
+ * not follow the degree, a corner), else a split within the budget of
+ * max_intervals (pieces of degree dmin under hp, else the interval's own).
+ * Returns the new interval count; *changed 1 when any interval is split or
+ * raised. */
+static int plan(const hgv_colloc_result *r, const double *error, double tol, int max_intervals, int dmin, int dmax,
+                const unsigned char *raised, ranked *rk, int *n, int *deg, int *changed)
+{
+    int N = r->intervals, total = N, hp = dmax > dmin;
+    *changed = 0;
     for (int k = 0; k < N; k++) {
         n[k] = 1;
+        deg[k] = hgv_colloc_result_degree(r, k);
         rk[k].e = error[k];
         rk[k].k = k;
     }
     qsort(rk, (size_t)N, sizeof *rk, by_error_desc);
-    for (int j = 0; j < N && rk[j].e > tol && total < max_intervals; j++) {
-        int want = pieces(rk[j].e, tol, order), room = max_intervals - total + 1;
-        n[rk[j].k] = want < room ? want : room;
-        total += n[rk[j].k] - 1;
+    for (int j = 0; j < N && rk[j].e > tol; j++) {
+        int k = rk[j].k, d = deg[k];
+        if (hp && !(raised && raised[k])) {
+            int up = raised_degree(d, rk[j].e, tol);
+            if (up <= dmax) {
+                deg[k] = up, *changed = 1;
+                continue;
+            }
+        }
+        if (total >= max_intervals) {
+            if (hp) continue; /* others may still be raised */
+            break;
+        }
+        if (hp) deg[k] = dmin;
+        int want = pieces(rk[j].e, tol, order_of(r->method, deg[k])), room = max_intervals - total + 1;
+        n[k] = want < room ? want : room;
+        total += n[k] - 1;
+        *changed = 1;
     }
     return total;
+}
+
+/* hgv_mesh_refine_hp with the last refinement's raised intervals (may be
+ * NULL) in, and this one's out into *raised_out (hgv_free, may be NULL). */
+static hgv_status refine_hp(const hgv_colloc_result *r, const double *error, double tol, int max_intervals,
+                            int min_degree, int max_degree, const unsigned char *raised, double **mesh,
+                            int **degree, unsigned char **raised_out, int *intervals, hgv_error *err)
+{
+    static const char *f = "hgv_mesh_refine";
+    int N = r->intervals, radau = hgv_method_degree(r->method) > 0, changed = 0;
+    *mesh = NULL;
+    if (degree) *degree = NULL;
+    *intervals = N;
+    if (!radau || !degree) max_degree = 0; /* intervals only split */
+    ranked *rk = hgv_malloc(sizeof *rk * (size_t)N);
+    int *n = hgv_malloc(sizeof *n * (size_t)N), *dk = hgv_malloc(sizeof *dk * (size_t)N);
+    int ok = rk && n && dk;
+    int total = ok ? plan(r, error, tol, max_intervals, min_degree, max_degree, raised, rk, n, dk, &changed) : 0;
+    hgv_free(rk);
+    double *m = changed ? hgv_malloc(sizeof *m * (size_t)(total + 1)) : NULL;
+    int *md = changed && radau && degree ? hgv_malloc(sizeof *md * (size_t)total) : NULL;
+    unsigned char *ro = md && raised_out ? hgv_malloc((size_t)total) : NULL;
+    if (!ok || (changed && (!m || (radau && degree && !md) || (md && raised_out && !ro)))) {
+        hgv_free(n), hgv_free(dk), hgv_free(m), hgv_free(md), hgv_free(ro);
+        return hgv_error_set(err, HGV_ERR_NOMEM, f, "no memory for the refined mesh");
+    }
+    for (int k = 0, q = 0; m && k < N; k++) { /* n_k equal pieces of [tau_k, tau_k+1] */
+        double a = r->tau[POINT(r, k)], b = r->tau[POINT(r, k + 1)];
+        for (int j = 0; j < n[k]; j++) {
+            if (md) md[q] = dk[k];
+            if (ro) ro[q] = n[k] == 1 && dk[k] > hgv_colloc_result_degree(r, k);
+            m[q++] = a + (b - a) * j / n[k];
+        }
+    }
+    if (m) m[total] = 1.0;
+    hgv_free(n), hgv_free(dk);
+    *mesh = m;
+    if (degree) *degree = md;
+    if (raised_out) *raised_out = ro;
+    *intervals = total;
+    return HGV_OK;
+}
+
+hgv_status hgv_mesh_refine_hp(const hgv_colloc_result *r, const double *error, double tol, int max_intervals,
+                              int min_degree, int max_degree, double **mesh, int **degree, int *intervals,
+                              hgv_error *err)
+{
+    return refine_hp(r, error, tol, max_intervals, min_degree, max_degree, NULL, mesh, degree, NULL, intervals,
+                     err);
 }
 
 hgv_status hgv_mesh_refine(const hgv_colloc_result *r, const double *error, double tol, int max_intervals,
                            double **mesh, int *intervals, hgv_error *err)
 {
-    static const char *f = "hgv_mesh_refine";
-    int d = hgv_method_degree(r->method), N = r->intervals;
-    int order = d ? d + 1 : r->method == HGV_METHOD_TRAPEZOIDAL ? 3 : 4; /* of the error in h (mesh.h) */
-    *mesh = NULL;
-    *intervals = N;
-    ranked *rk = hgv_malloc(sizeof *rk * (size_t)N);
-    int *n = hgv_malloc(sizeof *n * (size_t)N);
-    if (!rk || !n) {
-        hgv_free(rk);
-        hgv_free(n);
-        return hgv_error_set(err, HGV_ERR_NOMEM, f, "no memory for the refined mesh");
-    }
-    int total = choose_pieces(error, N, tol, order, max_intervals, rk, n);
-    hgv_free(rk);
-    double *m = total > N ? hgv_malloc(sizeof *m * (size_t)(total + 1)) : NULL;
-    if (total > N && !m) {
-        hgv_free(n);
-        return hgv_error_set(err, HGV_ERR_NOMEM, f, "no memory for the refined mesh");
-    }
-    for (int k = 0, q = 0; m && k < N; k++) { /* n_k equal pieces of [tau_k, tau_k+1] */
-        double a = r->tau[k * stride(r)], b = r->tau[(k + 1) * stride(r)];
-        for (int j = 0; j < n[k]; j++)
-            m[q++] = a + (b - a) * j / n[k];
-    }
-    if (m) m[total] = 1.0;
-    hgv_free(n);
-    *mesh = m;
-    *intervals = total;
-    return HGV_OK;
+    return hgv_mesh_refine_hp(r, error, tol, max_intervals, 0, 0, mesh, NULL, intervals, err);
 }
 
 /* ---- transcriptions and options ------------------------------------------------------- */
@@ -317,10 +372,11 @@ static hgv_status start_from(hgv_colloc *c, const hgv_colloc_result *r, hgv_erro
  * phase boundaries are nodes) cut at them, or (mesh NULL) uniform meshes
  * of N split in proportion to c's phases, each at least 1. */
 static hgv_status create_phases_like(const hgv_colloc *c, hgv_method method, const hgv_colloc_result *r, int N,
-                                     const double *mesh, hgv_colloc **out, hgv_error *err)
+                                     const double *mesh, const int *degree, hgv_colloc **out, hgv_error *err)
 {
     int nk[HGV_COLLOC_MAX_PHASES];
     const double *mk[HGV_COLLOC_MAX_PHASES] = {0};
+    const int *dk[HGV_COLLOC_MAX_PHASES] = {0};
     double *buf = mesh ? hgv_malloc(sizeof(double) * (size_t)(N + c->K + 1)) : NULL;
     if (mesh && !buf) return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_mesh_solve", "no memory for the phase meshes");
     for (int k = 0, q = 0, used = 0; k < c->K; k++) {
@@ -335,23 +391,27 @@ static hgv_status create_phases_like(const hgv_colloc *c, hgv_method method, con
         if (k == c->K - 1) q = N;
         if (q == j0) q = j0 + 1 <= N ? j0 + 1 : N;
         nk[k] = q - j0;
+        if (degree) dk[k] = degree + j0;
         double *m = buf + used;
         for (int j = 0; j <= nk[k]; j++) m[j] = (mesh[j0 + j] - a) / (b - a);
         m[0] = 0.0, m[nk[k]] = 1.0;
         mk[k] = m;
         used += nk[k] + 1;
     }
-    hgv_status s = hgv_colloc_create_phases(c->K, c->pocp, method, nk, mk, out, err);
+    hgv_status s = hgv_colloc_create_degrees(c->K, c->pocp, method, nk, mk, dk, out, err);
     hgv_free(buf);
     return s;
 }
 
-/* c's problem on N intervals of `method` (mesh NULL: uniform), started from r. */
+/* c's problem on N intervals of `method` (mesh NULL: uniform; degree NULL:
+ * the method's), started from r. */
 static hgv_status next_transcription(const hgv_colloc *c, hgv_method method, const hgv_colloc_result *r, int N,
-                                     const double *mesh, hgv_colloc **out, hgv_error *err)
+                                     const double *mesh, const int *degree, hgv_colloc **out, hgv_error *err)
 {
-    hgv_status s = c->K > 1 ? create_phases_like(c, method, r, N, mesh, out, err)
-                            : hgv_colloc_create(&c->ocp, method, N, mesh, out, err);
+    const double *meshes[1] = {mesh};
+    const int *degrees[1] = {degree};
+    hgv_status s = c->K > 1 ? create_phases_like(c, method, r, N, mesh, degree, out, err)
+                            : hgv_colloc_create_degrees(1, &c->ocp, method, &N, meshes, degrees, out, err);
     if (s) return s;
     hgv_colloc_set_progress(*out, c->progress, c->progress_ctx);
     s = start_from(*out, r, err);
@@ -388,6 +448,7 @@ static hgv_status solve_one(hgv_colloc *c, const hgv_solver_option *opts, int no
                             hgv_colloc_result *res, hgv_mesh_pass *ps, hgv_mesh_history *hist, hgv_error *err)
 {
     ps->intervals = c->N;
+    ps->points = c->P;
     ps->max_error = NAN;
     ps->worst = -1;
     hgv_nlp_settings set = solve_settings(opts, nopts, c->N, warm, coarse);
@@ -421,7 +482,7 @@ static hgv_status not_met(const hgv_mesh_history *h, const hgv_colloc_result *r,
         err, HGV_ERR_NOT_CONVERGED, "hgv_mesh_solve",
         "mesh refinement stopped (%s) after %d passes at %d intervals: the largest relative "
         "local error is %.3g on interval %d (t = %.6g .. %.6g s), above the mesh tolerance %.3g",
-        why, h->npasses, ps->intervals, ps->max_error, k, r->t[k * stride(r)], r->t[(k + 1) * stride(r)],
+        why, h->npasses, ps->intervals, ps->max_error, k, r->t[POINT(r, k)], r->t[POINT(r, k + 1)],
         h->tolerance);
 }
 
@@ -437,7 +498,7 @@ static hgv_method stage_method(const hgv_colloc *c)
  * n0, 4 n0, 16 n0, ... each with at most half its points. Returns how many. */
 static int stage_sizes(int n0, const hgv_colloc *c, int size[HGV_MESH_MAX_STAGES])
 {
-    long N = (long)c->N * c->np / hgv_method_points(stage_method(c)); /* c's points in stage intervals */
+    long N = (long)(c->P - 1) / hgv_method_points(stage_method(c)); /* c's points in stage intervals */
     int n = 0;
     for (long k = n0; n0 >= 2 && 2 * k <= N && n < HGV_MESH_MAX_STAGES; k *= 4)
         size[n++] = (int)k;
@@ -449,9 +510,8 @@ static int stage_sizes(int n0, const hgv_colloc *c, int size[HGV_MESH_MAX_STAGES
 static void node_table(const hgv_colloc *c, double *tau, double *x, double *u, double *tf)
 {
     const hgv_ocp *o = &c->ocp;
-    int st = c->np;
     for (int k = 0; k <= c->N; k++) {
-        int p = k * st;
+        int p = c->kp[k];
         tau[k] = c->tau[p];
         for (int i = 0; i < o->nx; i++) x[k * o->nx + i] = c->z0[c->xcol[p] + i] * o->x_scale[i];
         for (int i = 0; i < o->nu; i++) u[k * o->nu + i] = c->z0[c->ucol[p] + i] * o->u_scale[i];
@@ -476,7 +536,7 @@ static hgv_status first_phases_stage(const hgv_colloc *c, int n, hgv_colloc **ou
             u[p * o->nu + i] = c->ucol[p] >= 0 ? c->z0[c->ucol[p] + i] * o->u_scale[i]
                                                : 0.5 * (c->z0[c->ucol[p - 1] + i] + c->z0[c->ucol[p + 1] + i]) * o->u_scale[i];
     }
-    hgv_status s = create_phases_like(c, stage_method(c), NULL, n, NULL, out, err);
+    hgv_status s = create_phases_like(c, stage_method(c), NULL, n, NULL, NULL, out, err);
     if (!s) {
         hgv_colloc_set_progress(*out, c->progress, c->progress_ctx);
         s = hgv_colloc_set_guess_times(*out, T + 1, P, t, x, u, err);
@@ -527,7 +587,7 @@ static hgv_status coarse_start(hgv_colloc *c, const hgv_mesh_options *o, const h
         ps->max_error = NAN;
         ps->worst = -1;
         ps->status = j == 0 ? first_stage(c, size[j], &cur, &serr)
-                            : next_transcription(c, stage_method(c), &prev, size[j], NULL, &cur, &serr);
+                            : next_transcription(c, stage_method(c), &prev, size[j], NULL, NULL, &cur, &serr);
         if (!ps->status) solve_one(cur, opts, nopts, j > 0, 1, &r, ps, hist, &serr);
         hgv_colloc_free(&cur);
         hgv_colloc_result_free(&prev);
@@ -564,32 +624,46 @@ hgv_status hgv_mesh_solve(hgv_colloc **c, const hgv_mesh_options *o, const hgv_s
     hist->tolerance = o->tolerance;
     if ((s = coarse_start(*c, o, opts, nopts, hist, err))) return s;
     double setup = 0.0; /* wall time of the next pass's transcription and guess [s] */
+    unsigned char *raised = NULL; /* hp: the intervals the last refinement raised (mesh.h) */
     for (;;) {
         double t0 = hgv_clock_s(), *e = NULL, *mesh = NULL;
+        int *degree = NULL;
+        unsigned char *next_raised = NULL;
         hgv_mesh_pass *ps = &hist->pass[hist->npasses++];
         ps->pass = hist->npasses;
         s = one_pass(*c, opts, nopts, ps->pass > 1 || hist->stages_used || o->warm_first, res, ps, hist, &e,
                      err);
         int N = (*c)->N;
         if (!s && o->tolerance > 0.0 && ps->max_error > o->tolerance && hist->npasses < o->max_passes)
-            s = hgv_mesh_refine(res, e, o->tolerance, o->max_intervals, &mesh, &N, err);
+            s = refine_hp(res, e, o->tolerance, o->max_intervals, (*c)->deg, o->max_degree, raised, &mesh,
+                          &degree, &next_raised, &N, err);
         hgv_free(e);
+        hgv_free(raised);
+        raised = next_raised;
         ps->time_s = setup + hgv_clock_s() - t0;
-        if (s || o->tolerance <= 0.0) return s;
+        if (s || o->tolerance <= 0.0) break;
         if (ps->max_error <= o->tolerance) {
             hist->met = 1;
-            return HGV_OK;
+            break;
         }
-        if (hist->npasses == o->max_passes) return not_met(hist, res, "mesh_max_passes reached", err);
-        if (!mesh) return not_met(hist, res, "mesh_max_intervals reached", err);
+        if (hist->npasses == o->max_passes || !mesh) {
+            s = not_met(hist, res,
+                        hist->npasses == o->max_passes ? "mesh_max_passes reached" : "mesh_max_intervals reached",
+                        err);
+            hgv_free(mesh), hgv_free(degree);
+            break;
+        }
         hgv_colloc *next = NULL;
         t0 = hgv_clock_s();
-        s = next_transcription(*c, (*c)->method, res, N, mesh, &next, err);
+        s = next_transcription(*c, (*c)->method, res, N, mesh, degree, &next, err);
         hgv_free(mesh);
-        if (s) return s;
+        hgv_free(degree);
+        if (s) break;
         hgv_colloc_free(c);
         *c = next;
         hgv_colloc_result_free(res);
         setup = hgv_clock_s() - t0;
     }
+    hgv_free(raised);
+    return s;
 }

@@ -315,9 +315,10 @@ static hgv_status alloc_result(hgv_colloc_result *r, const hgv_colloc *c)
     r->z_hi_mult = hgv_calloc((size_t)c->n, sizeof(double));
     r->z_scale = hgv_malloc(sizeof(double) * (size_t)c->n);
     r->g_scale = hgv_malloc(sizeof(double) * ((size_t)c->m + 1));
+    r->interval_point = hgv_malloc(sizeof(int) * ((size_t)c->N + 1));
     int ok = r->tau && r->t && r->is_node && r->x && r->u && r->path && r->path_mult &&
              r->x_bound_mult && r->u_bound_mult && r->costate && r->z && r->lambda &&
-             r->z_lo_mult && r->z_hi_mult && r->z_scale && r->g_scale;
+             r->z_lo_mult && r->z_hi_mult && r->z_scale && r->g_scale && r->interval_point;
     return ok ? HGV_OK : HGV_ERR_NOMEM;
 }
 
@@ -352,14 +353,17 @@ static void unscale_points(hgv_colloc_result *r, const hgv_colloc *c)
 static void radau_costates(hgv_colloc_result *r, const hgv_colloc *c, const hgv_cphase *ph)
 {
     const hgv_ocp *o = &c->ocp;
-    int nx = o->nx, d = c->deg, last = ph->N * d;
+    int nx = o->nx, last = ph->P - 1, gl = ph->k0 + ph->N - 1, d = c->kdeg[gl];
     double *cs = r->costate + (size_t)ph->p0 * nx, l[HGV_RADAU_MAX_DEGREE];
     const double *lam = r->lambda + ph->row0;
-    for (int p = 0; p < last; p++)
-        for (int i = 0; i < nx; i++)
-            cs[p * nx + i] = -lam[p * nx + i] * o->obj_scale / (o->x_scale[i] * c->rw[p % d]);
+    for (int g = ph->k0; g <= gl; g++)
+        for (int q = 0; q < c->kdeg[g]; q++) {
+            int p = c->kp[g] + q - ph->p0;
+            for (int i = 0; i < nx; i++)
+                cs[p * nx + i] = -lam[p * nx + i] * o->obj_scale / (o->x_scale[i] * c->rule[c->kdeg[g]].w[q]);
+        }
     if (ph + 1 < c->ph + c->K) return;
-    hgv_lagrange_basis(d, c->rs, 1.0, 0, l);
+    hgv_lagrange_basis(d, c->rule[d].s, 1.0, 0, l);
     for (int i = 0; i < nx; i++) {
         double v = 0.0;
         for (int q = 0; q < d; q++) v += l[q] * cs[(last - d + q) * nx + i];
@@ -499,6 +503,7 @@ static hgv_status fill_result(hgv_colloc_result *r, hgv_colloc *c, const double 
         r->t[p] = r->tf * c->tau[p];
         r->is_node[p] = c->is_node[p];
     }
+    memcpy(r->interval_point, c->kp, sizeof(int) * ((size_t)c->N + 1));
     if (c->K > 1) { /* tau over the whole solution */
         hgv_colloc_point_times(c, r->phase_t, r->t);
         for (int p = 0; p < c->P; p++) r->tau[p] = r->t[p] / r->tf;

@@ -544,10 +544,10 @@ void hgv_entry_diagnose_mesh(const hgv_mesh_history *hist, const hgv_colloc_resu
                              hgv_entry_diagnosis *d, hgv_error *err)
 {
     const hgv_mesh_pass *ps = &hist->pass[hist->npasses - 1];
-    int stride = hgv_method_points(r->method), k = ps->worst >= 0 ? ps->worst : 0;
+    int k = ps->worst >= 0 ? ps->worst : 0;
     char msg[512];
     snprintf(msg, sizeof msg, "%s", err ? err->message : "mesh refinement failed");
-    diag_fields f = fields(HGV_DIAG_MESH, "mesh error", r->t[k * stride], ps->max_error, hist->tolerance,
+    diag_fields f = fields(HGV_DIAG_MESH, "mesh error", r->t[hgv_colloc_result_point(r, k)], ps->max_error, hist->tolerance,
                            ps->max_error - hist->tolerance, Q_NONE);
     if (st != HGV_ERR_NOT_CONVERGED) /* the estimate or the next pass's set-up failed: err says where */
         f = fields(HGV_DIAG_MESH, "mesh refinement", NAN, NAN, NAN, NAN, Q_NONE);

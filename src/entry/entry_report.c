@@ -128,6 +128,22 @@ static json_t *timing_json(const hgv_entry_solution *s)
     return o;
 }
 
+/* 1 unless r is an hp mesh: Radau intervals of several degrees. */
+static int uniform_degree(const hgv_colloc_result *r)
+{
+    for (int k = 1; k < r->intervals; k++)
+        if (hgv_colloc_result_degree(r, k) != hgv_colloc_result_degree(r, 0)) return 0;
+    return 1;
+}
+
+/* "interval_degrees": each interval's Radau degree (hp meshes only). */
+static json_t *degrees_json(const hgv_colloc_result *r)
+{
+    json_t *a = json_array();
+    for (int k = 0; a && k < r->intervals; k++) json_array_append_new(a, json_integer(hgv_colloc_result_degree(r, k)));
+    return a;
+}
+
 /* "mesh": one entry per solve (mesh.h); time_s is a timing field. */
 static json_t *mesh_json(const hgv_mesh_history *h)
 {
@@ -135,8 +151,8 @@ static json_t *mesh_json(const hgv_mesh_history *h)
     for (int k = 0; k < h->npasses; k++) {
         const hgv_mesh_pass *ps = &h->pass[k];
         json_t *e =
-            json_pack("{s:i, s:i, s:o, s:i, s:i, s:s, s:o}", "pass", ps->pass, "intervals", ps->intervals,
-                      "max_error", num(ps->max_error), "worst_interval", ps->worst, "iterations",
+            json_pack("{s:i, s:i, s:i, s:o, s:i, s:i, s:s, s:o}", "pass", ps->pass, "intervals", ps->intervals,
+                      "points", ps->points, "max_error", num(ps->max_error), "worst_interval", ps->worst, "iterations",
                       ps->iterations, "status", status_token(ps->status), "time_s", num(ps->time_s));
         json_array_append_new(a, e ? e : json_null());
     }
@@ -314,6 +330,7 @@ static json_t *summary_json(const char *path, const hgv_problem *p, const hgv_en
                         json_pack("{s:i, s:i}", "variables", s->r.nvars, "constraints", s->r.ncons));
     json_object_set_new(o, "mesh_tolerance", s->mesh.tolerance > 0.0 ? num(s->mesh.tolerance) : json_null());
     json_object_set_new(o, "mesh", mesh_json(&s->mesh));
+    if (ran && !uniform_degree(&s->r)) json_object_set_new(o, "interval_degrees", degrees_json(&s->r));
     json_object_set_new(o, "coarse_start", coarse_json(s));
     json_object_set_new(o, "recovery", s->recovery[0] ? json_string(s->recovery) : json_null());
     json_object_set_new(o, "iterations_total", json_integer(s->mesh.iterations_total));

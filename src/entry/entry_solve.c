@@ -24,6 +24,7 @@ void hgv_entry_options_default(const hgv_problem *p, hgv_entry_options *o)
     o->mesh_tolerance = p->mesh_tolerance;
     o->mesh_max_passes = p->mesh_max_passes;
     o->mesh_max_intervals = p->mesh_max_intervals;
+    o->mesh_max_degree = p->mesh_max_degree;
     o->coarse_intervals = p->coarse_intervals;
 }
 
@@ -42,10 +43,10 @@ void hgv_entry_solution_free(hgv_entry_solution *s)
 static double integrate(const hgv_colloc_result *r, const double *v, int stride)
 {
     double sum = 0.0, w[HGV_RADAU_MAX_DEGREE + 1];
-    int np = hgv_method_points(r->method);
     for (int k = 0; k < r->intervals; k++) {
+        int pa = hgv_colloc_result_point(r, k), np = hgv_colloc_result_point(r, k + 1) - pa;
         hgv_colloc_interval_weights(r, k, w);
-        for (int q = 0; q <= np; q++) sum += w[q] * v[(size_t)(k * np + q) * stride];
+        for (int q = 0; q <= np; q++) sum += w[q] * v[(size_t)(pa + q) * stride];
     }
     return sum;
 }
@@ -296,7 +297,7 @@ static hgv_status solve_nlp(const hgv_problem *p, const hgv_entry_options *o, co
                            o->mesh_max_intervals > sz.intervals ? o->mesh_max_intervals : sz.intervals,
                            /* a warm start or an earlier result needs no coarse start (mesh.h) */
                            o->warm || from_file || o->coarse_intervals < 0 ? 0 : o->coarse_intervals,
-                           from_file};
+                           from_file, o->mesh_max_degree};
     hgv_status st = hgv_mesh_solve(c, &mo, p->solver_options, p->nsolver_options, &s->r, &s->mesh, err);
     const hgv_mesh_pass *last = s->mesh.npasses > 0 ? &s->mesh.pass[s->mesh.npasses - 1] : NULL;
     s->solve_status = last ? last->status : st;

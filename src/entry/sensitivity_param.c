@@ -173,13 +173,14 @@ static void copy_scales(hgv_ocp *dst, const hgv_ocp *src)
     dst->obj_scale = src->obj_scale;
 }
 
-/* The mesh breakpoints of a solution: its nodes (every point, or every
- * other one for Hermite-Simpson). mesh[r->intervals + 1]. */
-static void mesh_of(const hgv_colloc_result *r, double *mesh)
+/* The mesh breakpoints of a solution, its nodes, into mesh[r->intervals
+ * + 1], and its intervals' Radau degrees into deg[r->intervals]. */
+static void mesh_of(const hgv_colloc_result *r, double *mesh, int *deg)
 {
-    int step = hgv_method_points(r->method);
     for (int k = 0; k <= r->intervals; k++)
-        mesh[k] = r->tau[step * k];
+        mesh[k] = r->tau[hgv_colloc_result_point(r, k)];
+    for (int k = 0; k < r->intervals; k++)
+        deg[k] = hgv_colloc_result_degree(r, k);
 }
 
 hgv_status hgv_sens_build_create(const hgv_problem *p, hgv_entry_scaling scaling, const hgv_ocp *scales,
@@ -188,11 +189,12 @@ hgv_status hgv_sens_build_create(const hgv_problem *p, hgv_entry_scaling scaling
     *out = NULL;
     hgv_sens_build *b = hgv_calloc(1, sizeof *b);
     double *mesh = hgv_malloc(sizeof(double) * (size_t)(like->intervals + 1));
-    if (!b || !mesh) {
-        hgv_free(b), hgv_free(mesh);
+    int *deg = hgv_malloc(sizeof(int) * (size_t)like->intervals);
+    if (!b || !mesh || !deg) {
+        hgv_free(b), hgv_free(mesh), hgv_free(deg);
         return hgv_error_set(err, HGV_ERR_NOMEM, "hgv_entry_sensitivity", "no memory");
     }
-    mesh_of(like, mesh);
+    mesh_of(like, mesh, deg);
     hgv_status st = hgv_entry_setup(p, scaling, &b->e, &b->ocp, err);
     if (!st && scales) {
         if (scales->npath != b->ocp.npath || scales->nend != b->ocp.nend)
@@ -201,8 +203,11 @@ hgv_status hgv_sens_build_create(const hgv_problem *p, hgv_entry_scaling scaling
         else
             copy_scales(&b->ocp, scales);
     }
-    if (!st) st = hgv_colloc_create(&b->ocp, like->method, like->intervals, mesh, &b->c, err);
+    const double *meshes[1] = {mesh};
+    const int *degrees[1] = {deg};
+    if (!st) st = hgv_colloc_create_degrees(1, &b->ocp, like->method, &like->intervals, meshes, degrees, &b->c, err);
     hgv_free(mesh);
+    hgv_free(deg);
     if (st) hgv_sens_build_free(&b);
     *out = b;
     return st;

@@ -161,6 +161,7 @@ const key_def hgv_problem_keys[] = {
     NUM(SEC_SOLVE, "mesh_tolerance", HGV_DIM_NONE, C_NONNEG, mesh_tolerance, 0.0),
     {SEC_SOLVE, "mesh_max_passes", K_INT, HGV_DIM_NONE, C_PASSES, P(mesh_max_passes), 0, 0, 8, NULL, NULL},
     {SEC_SOLVE, "mesh_max_intervals", K_INT, HGV_DIM_NONE, C_INTERVALS, P(mesh_max_intervals), 0, 0, 2000, NULL, NULL},
+    {SEC_SOLVE, "mesh_max_degree", K_INT, HGV_DIM_NONE, C_DEGREE, P(mesh_max_degree), 0, 0, 0, NULL, NULL},
     {SEC_SOLVE, "coarse_intervals", K_INT, HGV_DIM_NONE, C_COARSE, P(coarse_intervals), 0, 0, 25, NULL, NULL},
     NUM(SEC_SOLVE, "control_rate_weight", HGV_DIM_NONE, C_NONNEG, control_rate_weight, 0.0),
 };
@@ -260,6 +261,8 @@ const char *hgv_problem_value_check(key_check c, double v)
         return v >= 1 && v <= 100 ? NULL : "must be an integer from 1 to 100";
     case C_COARSE:
         return v == 0 || (v >= 2 && v <= MAX_INTERVALS) ? NULL : "must be 0 (no coarse start) or an integer from 2 to 100000";
+    case C_DEGREE:
+        return v >= 0 && v <= HGV_RADAU_MAX_DEGREE ? NULL : "must be 0 (intervals only split) or an integer from 1 to 12";
     }
     return NULL;
 }

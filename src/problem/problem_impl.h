@@ -61,7 +61,8 @@ typedef enum {
     C_LATITUDE, /* |v| <= 90 deg */
     C_INTERVALS, /* 2 .. 100000 */
     C_PASSES,    /* 1 .. 100 (HGV_MESH_MAX_PASSES) */
-    C_COARSE     /* 0, or 2 .. 100000 */
+    C_COARSE,    /* 0, or 2 .. 100000 */
+    C_DEGREE     /* 0, or 1 .. HGV_RADAU_MAX_DEGREE */
 } key_check;
 
 #define DIM_LIFT HGV_DIM_COUNT /* C_L (no unit), or an angle of attack for aero = shuttle */

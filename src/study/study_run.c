@@ -112,6 +112,9 @@ static hgv_status warm_write(const char *path, const hgv_colloc_result *r, hgv_e
         fwrite(r->g_scale, sizeof(double), (size_t)r->ncons, t.f);
         fwrite(&r->obj_scale, sizeof r->obj_scale, 1, t.f);
     }
+    int npt = r->interval_point ? r->intervals + 1 : 0; /* each interval's first point (hp meshes) */
+    fwrite(&npt, sizeof npt, 1, t.f);
+    if (npt) fwrite(r->interval_point, sizeof(int), (size_t)npt, t.f);
     return hgv_study_text_commit(&t, path, err);
 }
 
@@ -147,6 +150,12 @@ static hgv_status warm_read(const char *path, hgv_colloc_result *r, hgv_error *e
         if (ok && scaled)
             ok = read_doubles(f, &r->z_scale, (size_t)r->nvars) && read_doubles(f, &r->g_scale, (size_t)r->ncons) &&
                  fread(&r->obj_scale, sizeof r->obj_scale, 1, f) == 1;
+        int npt = 0; /* absent in older files: uniform intervals */
+        if (ok && fread(&npt, sizeof npt, 1, f) == 1 && npt) {
+            r->interval_point = npt == r->intervals + 1 ? hgv_malloc(sizeof(int) * (size_t)npt) : NULL;
+            ok = r->interval_point && fread(r->interval_point, sizeof(int), (size_t)npt, f) == (size_t)npt &&
+                 r->interval_point[0] == 0 && r->interval_point[r->intervals] == r->npoints - 1;
+        }
     }
     if (f) fclose(f);
     if (ok) return HGV_OK;
