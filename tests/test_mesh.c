@@ -234,7 +234,8 @@ static void test_refine_kappa(void **state)
  * max_degree 12; with 8 it is split as an h refinement would, into
  * min(ceil((1e-3 / 2.5e-7)^(1/4)), 5) = 5 pieces of degree 3. Error 2e-6
  * asks for 3 + ceil(log 2 / log 3) = 4. The intervals within tol keep
- * their degree; a degree-1 interval (log 1 = 0) can only be split. */
+ * their degree. A degree-1 interval is raised by log base 2: 1 + ceil(log2
+ * 1e3) = 11; with max_degree 8 its 5 pieces keep degree 1. */
 static void test_refine_hp(void **state)
 {
     (void)state;
@@ -274,8 +275,10 @@ static void test_refine_hp(void **state)
     double tau1[11] = {0.0, 0.25, 0, 0, 0.5, 0, 0, 0.75, 0, 0, 1.0};
     r.tau = tau1;
     assert_int_equal(hgv_mesh_refine_hp(&r, e, 1e-6, 2000, 3, 12, &m, &deg, &n, &err), HGV_OK);
-    assert_int_equal(n, 8);
-    assert_int_equal(deg[0], 3); /* its pieces get the method's degree */
+    assert_true(n == 4 && deg[0] == 11);
+    hgv_free(m), hgv_free(deg);
+    assert_int_equal(hgv_mesh_refine_hp(&r, e, 1e-6, 2000, 3, 8, &m, &deg, &n, &err), HGV_OK);
+    assert_true(n == 8 && deg[0] == 1 && deg[4] == 1 && deg[5] == 3);
     hgv_free(m), hgv_free(deg);
 }
 

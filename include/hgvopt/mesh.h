@@ -34,15 +34,19 @@
  * pieces keep its degree), kappa = 1/4 (aim below the tolerance).
  * When the splits would exceed max_intervals the worst intervals go first.
  *
- * hp refinement (Radau, max_degree above the method's degree d0; after
+ * hp refinement (Radau, max_degree above the method's degree; after
  * Patterson, Hager and Rao, "A ph mesh refinement method for optimal
  * control", Optim. Control Appl. Meth. 36, 2015, as in GPOPS-II). An
  * interval of degree d with eta_k > tol is raised to degree
- *   d + ceil(log(eta_k / tol) / log d)
- * when that is at most max_degree (no new interval); otherwise it is split
- * as above into pieces of degree d0. Smooth arcs so gain degree, corners
- * (where a path constraint becomes active) get short low-degree intervals.
- * The budget max_intervals limits the splits only.
+ *   d + ceil(log(eta_k / tol) / log max(d, 2))
+ * when that is at most max_degree (no new interval). Otherwise, and when the
+ * last pass raised it and it is still above tol (a corner, where a path
+ * constraint becomes active: the error does not follow the degree), it is
+ * split as above, the pieces keeping its degree (pieces of the method's
+ * degree instead undo the raise: on HGV-A1 with a 1.8 MW/m2 heat limit the
+ * error then swung about the tolerance for 8 passes). Smooth arcs so gain
+ * degree, corners get short intervals. The budget max_intervals limits the
+ * splits only.
  *
  * Warm start. Each refined pass starts from the previous solution's
  * interpolant with hgv_nlp_settings.start_push = 1e-8 (the caller's
@@ -150,7 +154,7 @@ hgv_status hgv_mesh_refine(const hgv_colloc_result *r, const double *error, doub
                            double **mesh, int *intervals, hgv_error *err);
 
 /* The same for an hp mesh (above): intervals of error above tol raised in
- * degree up to max_degree or split into pieces of min_degree (the
+ * degree up to max_degree, or split, when max_degree > min_degree (the
  * method's); *degree (hgv_free; NULL when not Radau, or when *mesh is
  * NULL) gets the degree of each of the *intervals intervals. *mesh NULL:
  * nothing split or raised. degree NULL: intervals only split. */

@@ -216,11 +216,10 @@ static int order_of(hgv_method m, int d)
 }
 
 /* The degree an interval of degree d and error e > tol is raised to (mesh.h,
- * hp): d + ceil(log(e / tol) / log d); INT_MAX when that is not finite. */
+ * hp): d + ceil(log(e / tol) / log max(d, 2)); INT_MAX when not finite. */
 static int raised_degree(int d, double e, double tol)
 {
-    if (d < 2) return INT_MAX;
-    double p = ceil(log(e / tol) / log((double)d));
+    double p = ceil(log(e / tol) / log(d > 2 ? (double)d : 2.0));
     if (!(p <= HGV_RADAU_MAX_DEGREE)) return INT_MAX;
     return d + (p < 1.0 ? 1 : (int)p);
 }
@@ -229,9 +228,8 @@ static int raised_degree(int d, double e, double tol)
  * first: a degree raised up to dmax (hp, dmax > dmin) unless the interval
  * was raised by the last refinement (raised[k], may be NULL: the error did
  * not follow the degree, a corner), else a split within the budget of
- * max_intervals (pieces of degree dmin under hp, else the interval's own).
- * Returns the new interval count; *changed 1 when any interval is split or
- * raised. */
+ * max_intervals into pieces of the interval's degree. Returns the new
+ * interval count; *changed 1 when any interval is split or raised. */
 static int plan(const hgv_colloc_result *r, const double *error, double tol, int max_intervals, int dmin, int dmax,
                 const unsigned char *raised, ranked *rk, int *n, int *deg, int *changed)
 {
@@ -257,7 +255,6 @@ static int plan(const hgv_colloc_result *r, const double *error, double tol, int
             if (hp) continue; /* others may still be raised */
             break;
         }
-        if (hp) deg[k] = dmin;
         int want = pieces(rk[j].e, tol, order_of(r->method, deg[k])), room = max_intervals - total + 1;
         n[k] = want < room ? want : room;
         total += n[k] - 1;
