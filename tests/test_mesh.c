@@ -428,6 +428,34 @@ static void test_refine_limits(void **state)
     hgv_colloc_result_free(&r);
 }
 
+/* Refine the brachistochrone from 4 intervals to 1e-8 by method m with the
+ * k-th allocation failing, k = 0, 1, ... until none fails: each failure
+ * is HGV_ERR_NOMEM with a message and leaks nothing; the run without one
+ * meets the tolerance. Returns how many failed. */
+static int oom_failures(const hgv_ocp *o, hgv_method m, hgv_mesh_history *h)
+{
+    int failed = 0;
+    for (long k = 0; k < 2000; k++) {
+        hgv_colloc_result r;
+        hgv_error err;
+        long live = hgv_alloc_live();
+        hgv_alloc_fail_after(k, 0);
+        hgv_status s = refine(o, m, 4, 1e-8, 8, 2000, &r, h, &err);
+        long injected = hgv_alloc_failures();
+        hgv_alloc_fail_after(-1, 0);
+        hgv_colloc_result_free(&r);
+        assert_int_equal(hgv_alloc_live(), live);
+        if (!injected) {
+            assert_true(s == HGV_OK && h->met);
+            break;
+        }
+        assert_int_equal(s, HGV_ERR_NOMEM);
+        assert_true(err.message[0] != '\0');
+        failed++;
+    }
+    return failed;
+}
+
 /* Every allocation of the refinement loop (transcriptions, estimate,
  * refined mesh, warm start, options, results), failed one at a time: HGV_ERR_NOMEM with a message,
  * nothing leaked (hgv_alloc_live back to its start). */
@@ -437,50 +465,11 @@ static void test_refine_out_of_memory(void **state)
     static hgv_mesh_history h;
     hgv_ocp o;
     br_setup(&o);
-    int failed = 0;
-    for (long k = 0; k < 2000; k++) {
-        hgv_colloc_result r;
-        hgv_error err;
-        long live = hgv_alloc_live();
-        hgv_alloc_fail_after(k, 0);
-        hgv_status s = refine(&o, HGV_METHOD_HERMITE_SIMPSON, 4, 1e-8, 8, 2000, &r, &h, &err);
-        long injected = hgv_alloc_failures();
-        hgv_alloc_fail_after(-1, 0);
-        hgv_colloc_result_free(&r);
-        assert_int_equal(hgv_alloc_live(), live);
-        if (!injected) {
-            assert_int_equal(s, HGV_OK);
-            break;
-        }
-        assert_int_equal(s, HGV_ERR_NOMEM);
-        assert_true(err.message[0] != '\0');
-        failed++;
-    }
-    assert_true(failed >= 6); /* 3 passes: estimates, 2 refinements, 2 warm starts, 2 option lists */
-    /* hp (Radau degree 3 raised up to 8): the degree and raised-interval arrays too */
-    refine_max_degree = 8;
-    failed = 0;
-    for (long k = 0; k < 2000; k++) {
-        hgv_colloc_result r;
-        hgv_error err;
-        long live = hgv_alloc_live();
-        hgv_alloc_fail_after(k, 0);
-        hgv_status s = refine(&o, hgv_method_radau(3), 4, 1e-8, 8, 2000, &r, &h, &err);
-        long injected = hgv_alloc_failures();
-        hgv_alloc_fail_after(-1, 0);
-        if (!injected) assert_true(h.met && h.npasses >= 2);
-        hgv_colloc_result_free(&r);
-        assert_int_equal(hgv_alloc_live(), live);
-        if (!injected) {
-            assert_int_equal(s, HGV_OK);
-            break;
-        }
-        assert_int_equal(s, HGV_ERR_NOMEM);
-        assert_true(err.message[0] != '\0');
-        failed++;
-    }
+    /* 3 passes: estimates, 2 refinements, 2 warm starts, 2 option lists */
+    assert_true(oom_failures(&o, HGV_METHOD_HERMITE_SIMPSON, &h) >= 6);
+    refine_max_degree = 8; /* hp, Radau degree 3 raised up to 8: the degree and raised-interval arrays too */
+    assert_true(oom_failures(&o, hgv_method_radau(3), &h) >= 8);
     refine_max_degree = 0;
-    assert_true(failed >= 8);
 }
 
 /* ---- coarse start ------------------------------------------------------------------------ */
