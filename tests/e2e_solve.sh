@@ -143,6 +143,29 @@ assert sum(1 for _ in open(sys.argv[2])) == 2 * doc["intervals"] + 2
 EOF
 expect_exit 2 "$BIN" solve "$SRC/problems/shuttle-max-crossrange.ini" --mesh-tolerance abc
 
+# hp (mesh.h): the file's Hermite-Simpson made radau-4 on the command line, degrees raised up to 10; the
+# JSON's interval degrees add up to its points, and the CSV has a row per point; with the file's own
+# method the degree is not used, and the terminal says so; a 13th degree is refused by its key
+expect_exit 0 "$BIN" solve "$SRC/problems/shuttle-max-crossrange.ini" --method radau-4 --intervals 25 \
+    --mesh-tolerance 1e-6 --mesh-max-degree 10 --json "$WORK/hp.json" --csv "$WORK/hp.csv"
+grep -q "  mesh       pass  intervals  points" "$WORK/out" || fail "no points column in the mesh table"
+python3 - "$WORK/hp.json" "$WORK/hp.csv" <<'EOF' || fail "hp-refined Shuttle JSON / CSV"
+import json, sys
+doc = json.load(open(sys.argv[1]))
+d, m = doc["interval_degrees"], doc["mesh"]
+assert doc["method"] == "radau-4" and len(d) == doc["intervals"] and max(d) > 4 and min(d) >= 4, d
+assert m[-1]["points"] == sum(d) + 1 and m[0]["points"] == 4 * m[0]["intervals"] + 1, m
+assert abs(doc["final"]["latitude_deg"] - 34.1412) < 1e-4
+assert sum(1 for _ in open(sys.argv[2])) == sum(d) + 2  # header and a row per point
+EOF
+expect_exit 0 "$BIN" solve "$SRC/problems/shuttle-max-crossrange.ini" --mesh-tolerance 1e-6 --mesh-max-degree 10 \
+    --json "$WORK/hs.json"
+grep -q "mesh_max_degree 10 not used: hp refinement is for Radau methods" "$WORK/out" ||
+    fail "--mesh-max-degree with Hermite-Simpson not reported"
+! grep -q interval_degrees "$WORK/hs.json" || fail "a Hermite-Simpson JSON lists interval degrees"
+expect_exit 2 "$BIN" solve "$SRC/problems/shuttle-max-crossrange.ini" --mesh-max-degree 13
+grep -q "solve.mesh_max_degree" "$WORK/err" || fail "--mesh-max-degree 13 not refused by its key"
+
 # ---- --quiet, another method -------------------------------------------------------
 expect_exit 0 "$BIN" solve "$SRC/problems/shuttle-max-crossrange-heat.ini" --quiet --method hermite-simpson-mean \
     --intervals 100 --json "$WORK/m.json"

@@ -422,6 +422,10 @@ static void test_refine_limits(void **state)
     hgv_colloc_result_free(&r);
     assert_int_equal(refine(&o, HGV_METHOD_HERMITE_SIMPSON, 4, 1e-6, 0, 2000, &r, &h, &err), HGV_ERR_INPUT);
     assert_int_equal(refine(&o, HGV_METHOD_HERMITE_SIMPSON, 4, 1e-6, 2, 3, &r, &h, &err), HGV_ERR_INPUT);
+    refine_max_degree = HGV_RADAU_MAX_DEGREE + 1; /* a degree no rule has */
+    assert_int_equal(refine(&o, hgv_method_radau(3), 4, 1e-6, 2, 2000, &r, &h, &err), HGV_ERR_INPUT);
+    assert_non_null(strstr(err.message, "max_degree"));
+    refine_max_degree = 0;
     /* tolerance 0: one solve, estimated, nothing refined */
     assert_int_equal(refine(&o, HGV_METHOD_HERMITE_SIMPSON, 4, 0.0, 8, 2000, &r, &h, &err), HGV_OK);
     assert_true(h.npasses == 1 && !h.met && h.pass[0].max_error > 0.0 && r.intervals == 4);

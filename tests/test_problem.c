@@ -305,7 +305,6 @@ static const bad_case bad_cases[] = {
     {NULL, "[solve]\nobjective = max-downrange\nintervals = 100001@", "solve.intervals", MARK},
     {NULL, "[solve]\nobjective = max-downrange\nintervals = 1e2@", "solve.intervals", MARK},
     {NULL, "[solve]\nobjective = max-downrange\nmesh_max_degree = 13@", "solve.mesh_max_degree", MARK},
-    {NULL, "[solve]\nobjective = max-downrange\nmesh_max_degree = 8@", "solve.mesh_max_degree", MARK}, /* HS */
     {NULL, "[solve]\nobjective = max-downrange\nrecheck_tolerance = 0@", "solve.recheck_tolerance", MARK},
     {NULL, "[solve]\nobjective = max-downrange\nrecheck_path_tolerance = -1@", "solve.recheck_path_tolerance",
      MARK},
@@ -631,7 +630,6 @@ static double other_value(const char *key, double v)
     int angle = !strcmp(unit, "rad"), speed = !strcmp(unit, "m/s");
     if (isinf(v) && v < 0) return angle ? -1.5 : speed ? 1.0 : -1e6; /* a speed bound must be > 0 */
     if (isinf(v)) return angle ? 1.5 : 1e7;
-    if (!strcmp(key, "solve.mesh_max_degree")) return v; /* 0: another would need a Radau method */
     if (!strcmp(key, "solve.intervals") || !strncmp(key, "solve.mesh_max_", 15) ||
         !strcmp(key, "solve.coarse_intervals"))
         return v + 1.0;

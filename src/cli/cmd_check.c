@@ -173,10 +173,14 @@ static void describe_runs(para *b, const hgv_problem *p)
     if (p->has_solve) {
         add(b, " Solve: %s by %s on %d intervals, initial guess %s, ", hgv_objective_name(p->objective),
             hgv_method_name(p->method), p->intervals, p->guess);
-        if (p->mesh_tolerance > 0.0 && p->mesh_max_degree > hgv_method_degree(p->method))
+        if (p->mesh_tolerance > 0.0 && p->mesh_max_degree > hgv_method_degree(p->method) && hgv_method_degree(p->method))
             add(b, "mesh refined to %g (hp, degrees up to %d), ", p->mesh_tolerance, p->mesh_max_degree);
         else if (p->mesh_tolerance > 0.0)
             add(b, "mesh refined to %g, ", p->mesh_tolerance);
+        if (p->mesh_max_degree > 0 && !hgv_method_degree(p->method))
+            add(b, "mesh_max_degree %d for a Radau method only (--method radau-D), ", p->mesh_max_degree);
+        else if (p->mesh_max_degree > 0 && !(p->mesh_tolerance > 0.0))
+            add(b, "mesh_max_degree %d unused without mesh_tolerance, ", p->mesh_max_degree);
         if (p->nsolver_options)
             add(b, "%d Ipopt option%s.", p->nsolver_options, p->nsolver_options == 1 ? "" : "s");
         else

@@ -72,8 +72,9 @@ static void usage(FILE *out)
                  "                   one, on any mesh or method (then no coarse start)\n"
                  "  --mesh-tolerance TOL  refine the mesh until every interval's relative local error\n"
                  "                   is at most TOL (overrides solve.mesh_tolerance; 0: no refinement)\n"
-                 "  --mesh-max-degree D  Radau: hp refinement, an interval's degree raised up to D before\n"
-                 "                   it is split (overrides solve.mesh_max_degree; 0: only split)\n"
+                 "  --mesh-max-degree D  with --mesh-tolerance and a Radau method: hp refinement, an\n"
+                 "                   interval's degree raised up to D before it is split (overrides\n"
+                 "                   solve.mesh_max_degree; 0: only split)\n"
                  "  --coarse N       coarse start: solve on N, 4N, ... intervals first, each started from\n"
                  "                   the last (overrides solve.coarse_intervals, default 25; 0: none)\n"
                  "  --quiet          print nothing but errors (no progress line, no summary)\n"
@@ -370,6 +371,11 @@ static void print_summary(const hgv_problem *p, const hgv_entry_solution *s)
     if (s->has_recheck) printf(" (re-flown: %.6g MJ/m2)", s->recheck.heat_load / 1e6);
     printf("\n");
     print_mesh(s);
+    if (p->mesh_max_degree > 0 && !hgv_method_degree(r->method))
+        printf("             mesh_max_degree %d not used: hp refinement is for Radau methods (--method radau-D)\n",
+               p->mesh_max_degree);
+    else if (p->mesh_max_degree > 0 && !(s->mesh.tolerance > 0.0))
+        printf("             mesh_max_degree %d not used: no mesh_tolerance, no refinement\n", p->mesh_max_degree);
     print_recheck(p, s);
     print_zones(p, s);
     print_waypoints(p, s);

@@ -419,11 +419,12 @@ static hgv_status next_transcription(const hgv_colloc *c, hgv_method method, con
 static hgv_status check_options(const hgv_colloc *c, const hgv_mesh_options *o, hgv_error *err)
 {
     if (!o || o->max_passes < 1 || o->max_passes > HGV_MESH_MAX_PASSES || o->max_intervals < c->N ||
-        isnan(o->tolerance) || o->coarse_intervals < 0)
+        isnan(o->tolerance) || o->coarse_intervals < 0 || o->max_degree < 0 || o->max_degree > HGV_RADAU_MAX_DEGREE)
         return hgv_error_set(err, HGV_ERR_INPUT, "hgv_mesh_solve",
                              "mesh options: need 1 <= max_passes <= %d, max_intervals >= the first mesh's %d "
-                             "intervals, a tolerance that is a number and coarse_intervals >= 0",
-                             HGV_MESH_MAX_PASSES, c ? c->N : 0);
+                             "intervals, a tolerance that is a number, coarse_intervals >= 0 and 0 <= max_degree "
+                             "<= %d",
+                             HGV_MESH_MAX_PASSES, c ? c->N : 0, HGV_RADAU_MAX_DEGREE);
     return HGV_OK;
 }
 

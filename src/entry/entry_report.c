@@ -128,11 +128,11 @@ static json_t *timing_json(const hgv_entry_solution *s)
     return o;
 }
 
-/* 1 unless r is an hp mesh: Radau intervals of several degrees. */
+/* 1 unless r is an hp mesh: a Radau interval of another degree than the method's. */
 static int uniform_degree(const hgv_colloc_result *r)
 {
-    for (int k = 1; k < r->intervals; k++)
-        if (hgv_colloc_result_degree(r, k) != hgv_colloc_result_degree(r, 0)) return 0;
+    for (int k = 0; k < r->intervals; k++)
+        if (hgv_colloc_result_degree(r, k) != hgv_method_degree(r->method)) return 0;
     return 1;
 }
 

@@ -357,12 +357,14 @@ static hgv_status recover_steps(const hgv_problem *p, const hgv_entry_options *o
     int max_n = o->mesh_max_intervals > s->r.intervals ? o->mesh_max_intervals : s->r.intervals;
     for (int step = 0; (st == HGV_ERR_RECHECK || intervals > 0) && step <= HGV_ENTRY_RECOVER_DOUBLINGS; step++) {
         int chatter = first && step == 0 && chatters(p, s), restart = intervals > 0;
-        if (!chatter && !restart && (step == 0 || 2 * s->r.intervals > max_n)) {
+        /* twice the points at the method's degree (an hp mesh has more than intervals x degree) */
+        int doubled = 2 * ((s->r.npoints - 1) / hgv_method_points(s->r.method));
+        if (!chatter && !restart && (step == 0 || doubled > max_n)) {
             if (step == 0) continue; /* no chatter: go on to refine */
             break;
         }
         o2.method = chatter || restart ? HGV_METHOD_HERMITE_SIMPSON_MEAN : s->r.method;
-        o2.intervals = restart ? intervals : chatter ? s->r.intervals : 2 * s->r.intervals;
+        o2.intervals = restart ? intervals : chatter ? s->r.intervals : doubled;
         intervals = 0;
         hgv_entry_solution next;
         o2.warm = &s->r;

@@ -194,16 +194,6 @@ double hgv_zone_clearance(double radius, const hgv_zone *z, double theta, double
     return radius * acos(c > 1.0 ? 1.0 : c < -1.0 ? -1.0 : c) - z->radius;
 }
 
-/* hp refinement (mesh_max_degree) needs a Radau method. */
-static hgv_status check_degree(const hgv_problem *p, const int *lines, hgv_error *err)
-{
-    if (!p->has_solve || p->mesh_max_degree == 0 || hgv_method_degree(p->method)) return HGV_OK;
-    return hgv_problem_cross_at(p, err, lines, hgv_problem_key_find(SEC_SOLVE, "mesh_max_degree"),
-                                "mesh_max_degree = %d raises the degree of Radau intervals (hp refinement), but "
-                                "method = %s has none: set method = radau-D, or mesh_max_degree = 0",
-                                p->mesh_max_degree, hgv_method_name(p->method));
-}
-
 hgv_status hgv_problem_check_values(const hgv_problem *p, const int *lines, hgv_error *err)
 {
     hgv_status st = check_pairs(p, lines, err);
@@ -213,6 +203,5 @@ hgv_status hgv_problem_check_values(const hgv_problem *p, const int *lines, hgv_
     if (!st) st = check_steps(p, lines, err, SEC_SOLVE, "final_time_max", "recheck_step");
     if (!st) st = check_initial_model(p, err);
     if (!st) st = check_zones(p, err);
-    if (!st) st = check_degree(p, lines, err);
     return st;
 }
