@@ -155,6 +155,10 @@ static hgv_status warm_read(const char *path, hgv_colloc_result *r, hgv_error *e
             r->interval_point = npt == r->intervals + 1 ? hgv_malloc(sizeof(int) * (size_t)npt) : NULL;
             ok = r->interval_point && fread(r->interval_point, sizeof(int), (size_t)npt, f) == (size_t)npt &&
                  r->interval_point[0] == 0 && r->interval_point[r->intervals] == r->npoints - 1;
+            for (int k = 0; ok && k < r->intervals; k++) { /* each interval 1 .. 12 points (a Radau degree) */
+                int d = r->interval_point[k + 1] - r->interval_point[k];
+                ok = d >= 1 && d <= HGV_RADAU_MAX_DEGREE;
+            }
         }
     }
     if (f) fclose(f);
