@@ -226,7 +226,7 @@ static void test_shuttle_radau_refined(void **state)
 /* The same by hp refinement (mesh.h), degrees raised up to 10: the same
  * published digits, with fewer points than intervals only split (the
  * above: 313 and 285). Found: 25 intervals, 176 points, 34.1411844 deg;
- * 28 intervals, 185 points, 30.6254780 deg. */
+ * 31 intervals, 207 points, 30.6254792 deg. */
 static void test_shuttle_radau_hp(void **state)
 {
     (void)state;

@@ -43,10 +43,13 @@
  * last pass raised it and it is still above tol (a corner, where a path
  * constraint becomes active: the error does not follow the degree), it is
  * split as above, the pieces keeping its degree (pieces of the method's
- * degree instead undo the raise: on HGV-A1 with a 1.8 MW/m2 heat limit the
- * error then swung about the tolerance for 8 passes). Smooth arcs so gain
- * degree, corners get short intervals. The budget max_intervals limits the
- * splits only.
+ * degree undo the raise: on HGV-A1 with a 1.8 MW/m2 heat limit the error
+ * then swung about the tolerance for 8 passes). A corner's pieces are
+ * counted with p = 2, the order at which the error of a kink in the
+ * control falls with h, not d + 1: the heat-limited Shuttle by radau-4 to
+ * 1e-7 in 3 passes instead of 5, HGV-A1 max-range to 1e-7 in 7 where 8 did
+ * not suffice. Smooth arcs so gain degree, corners get short intervals.
+ * The budget max_intervals limits the splits only.
  *
  * Warm start. Each refined pass starts from the previous solution's
  * interpolant with hgv_nlp_settings.start_push = 1e-8 (the caller's

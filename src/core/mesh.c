@@ -15,6 +15,7 @@
 #include <time.h>
 
 #define KAPPA 0.25     /* aim at kappa tol when choosing how many pieces (mesh.h) */
+#define CORNER_ORDER 2 /* hp: the error order in h of a corner's pieces (mesh.h) */
 #define WARM_PUSH 1e-8 /* mu_init, bound_push, bound_frac of a refined pass (mesh.h) */
 
 #define POINT(r, k) hgv_colloc_result_point(r, k)
@@ -227,8 +228,9 @@ static int raised_degree(int d, double e, double tol)
 /* n[k] pieces of each interval and deg[k] their degree, the largest errors
  * first: a degree raised up to dmax (hp, dmax > dmin) unless the interval
  * was raised by the last refinement (raised[k], may be NULL: the error did
- * not follow the degree, a corner), else a split within the budget of
- * max_intervals into pieces of the interval's degree. Returns the new
+ * not follow the degree, a corner, split as of order CORNER_ORDER), else a
+ * split within the budget of max_intervals into pieces of the interval's
+ * degree. Returns the new
  * interval count; *changed 1 when any interval is split or raised. */
 static int plan(const hgv_colloc_result *r, const double *error, double tol, int max_intervals, int dmin, int dmax,
                 const unsigned char *raised, ranked *rk, int *n, int *deg, int *changed)
@@ -255,7 +257,10 @@ static int plan(const hgv_colloc_result *r, const double *error, double tol, int
             if (hp) continue; /* others may still be raised */
             break;
         }
-        int want = pieces(rk[j].e, tol, order_of(r->method, deg[k])), room = max_intervals - total + 1;
+        /* a corner (raised, still above tol): the error falls as h^2 there, not h^(d+1) */
+        int corner = hp && raised && raised[k];
+        int want = pieces(rk[j].e, tol, corner ? CORNER_ORDER : order_of(r->method, deg[k]));
+        int room = max_intervals - total + 1;
         n[k] = want < room ? want : room;
         total += n[k] - 1;
         *changed = 1;
