@@ -156,6 +156,11 @@ int hgv_mesh_interpolate(const hgv_ocp *ocp, const hgv_colloc_result *r, double 
 hgv_status hgv_mesh_refine(const hgv_colloc_result *r, const double *error, double tol, int max_intervals,
                            double **mesh, int *intervals, hgv_error *err);
 
+/* 1 when refining a `method` mesh to `tolerance` with max_degree is hp
+ * refinement (above): a Radau method, tolerance > 0 and max_degree above
+ * the method's degree; else 0 (intervals only split, or no refinement). */
+int hgv_mesh_hp(hgv_method method, double tolerance, int max_degree);
+
 /* The same for an hp mesh (above): intervals of error above tol raised in
  * degree up to max_degree, or split, when max_degree > min_degree (the
  * method's); *degree (hgv_free; NULL when not Radau, or when *mesh is

@@ -2,6 +2,7 @@
  * (args.h). */
 #include "args.h"
 #include "problem/units.h"
+#include "hgvopt/mesh.h"
 #include "hgvopt/plot.h"
 
 #include <math.h>
@@ -294,6 +295,14 @@ int hgv_cli_check_plot(const char *cmd)
 }
 
 /* ---- errors ------------------------------------------------------------------ */
+
+const char *hgv_cli_hp_unused(const hgv_problem *p, hgv_method method, double tolerance)
+{
+    if (p->mesh_max_degree <= 0 || hgv_mesh_hp(method, tolerance, p->mesh_max_degree)) return NULL;
+    if (!hgv_method_degree(method)) return "hp refinement is for Radau methods (--method radau-D)";
+    if (!(tolerance > 0.0)) return "no mesh_tolerance, no refinement";
+    return NULL; /* at most the method's degree: intervals only split, as asked */
+}
 
 int hgv_cli_fail(const char *cmd, const hgv_error *err)
 {

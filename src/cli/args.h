@@ -140,6 +140,10 @@ int hgv_cli_check_outputs(const char *cmd, const hgv_cli_output *outs, int n);
  * prints "hgvopt CMD: cannot draw figures: why" and returns 3. */
 int hgv_cli_check_plot(const char *cmd);
 
+/* Why p's mesh_max_degree is not used with `method` and `tolerance` (the
+ * solve's), or NULL when it is used or unset (hgv_mesh_hp). */
+const char *hgv_cli_hp_unused(const hgv_problem *p, hgv_method method, double tolerance);
+
 /* ---- errors ----------------------------------------------------------------- */
 
 /* Print "hgvopt CMD: " and the formatted error record; its exit code. */

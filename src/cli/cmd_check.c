@@ -1,8 +1,10 @@
 /* hgvopt check PROBLEM...: validate problem files and describe each in one
  * paragraph. Exit 0 when all are valid, else the exit code of the first
  * failure (2 bad input, 3 unreadable file). */
+#include "args.h"
 #include "commands.h"
 #include "hgvopt/entry.h"
+#include "hgvopt/mesh.h"
 #include "hgvopt/problem.h"
 #include "hgvopt/sim.h"
 
@@ -173,14 +175,12 @@ static void describe_runs(para *b, const hgv_problem *p)
     if (p->has_solve) {
         add(b, " Solve: %s by %s on %d intervals, initial guess %s, ", hgv_objective_name(p->objective),
             hgv_method_name(p->method), p->intervals, p->guess);
-        if (p->mesh_tolerance > 0.0 && p->mesh_max_degree > hgv_method_degree(p->method) && hgv_method_degree(p->method))
+        const char *unused = hgv_cli_hp_unused(p, p->method, p->mesh_tolerance);
+        if (hgv_mesh_hp(p->method, p->mesh_tolerance, p->mesh_max_degree))
             add(b, "mesh refined to %g (hp, degrees up to %d), ", p->mesh_tolerance, p->mesh_max_degree);
         else if (p->mesh_tolerance > 0.0)
             add(b, "mesh refined to %g, ", p->mesh_tolerance);
-        if (p->mesh_max_degree > 0 && !hgv_method_degree(p->method))
-            add(b, "mesh_max_degree %d for a Radau method only (--method radau-D), ", p->mesh_max_degree);
-        else if (p->mesh_max_degree > 0 && !(p->mesh_tolerance > 0.0))
-            add(b, "mesh_max_degree %d unused without mesh_tolerance, ", p->mesh_max_degree);
+        if (unused) add(b, "mesh_max_degree %d not used: %s, ", p->mesh_max_degree, unused);
         if (p->nsolver_options)
             add(b, "%d Ipopt option%s.", p->nsolver_options, p->nsolver_options == 1 ? "" : "s");
         else

@@ -371,11 +371,8 @@ static void print_summary(const hgv_problem *p, const hgv_entry_solution *s)
     if (s->has_recheck) printf(" (re-flown: %.6g MJ/m2)", s->recheck.heat_load / 1e6);
     printf("\n");
     print_mesh(s);
-    if (p->mesh_max_degree > 0 && !hgv_method_degree(r->method))
-        printf("             mesh_max_degree %d not used: hp refinement is for Radau methods (--method radau-D)\n",
-               p->mesh_max_degree);
-    else if (p->mesh_max_degree > 0 && !(s->mesh.tolerance > 0.0))
-        printf("             mesh_max_degree %d not used: no mesh_tolerance, no refinement\n", p->mesh_max_degree);
+    const char *unused = hgv_cli_hp_unused(p, r->method, s->mesh.tolerance);
+    if (unused) printf("             mesh_max_degree %d not used: %s\n", p->mesh_max_degree, unused);
     print_recheck(p, s);
     print_zones(p, s);
     print_waypoints(p, s);

@@ -65,7 +65,7 @@ static void set_layout(hgv_colloc *c)
             int p = ph->p0 + i;
             if (j + 1 < ph->N && p == c->kp[ph->k0 + j + 1]) j++;
             int r = p - c->kp[ph->k0 + j];
-            if (j == ph->N - 1 && i == ph->P - 1) r = 0; /* the phase's end node */
+            if (i == ph->P - 1) r = 0; /* the phase's end node (the last interval's end) */
             c->owner[p] = k;
             c->is_node[p] = r == 0;
             c->interval[p] = ph->k0 + j;

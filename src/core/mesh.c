@@ -245,8 +245,8 @@ static int plan(const hgv_colloc_result *r, const double *error, double tol, int
     }
     qsort(rk, (size_t)N, sizeof *rk, by_error_desc);
     for (int j = 0; j < N && rk[j].e > tol; j++) {
-        int k = rk[j].k, d = deg[k];
-        if (hp && !(raised && raised[k])) {
+        int k = rk[j].k, d = deg[k], corner = hp && raised && raised[k];
+        if (hp && !corner) {
             int up = raised_degree(d, rk[j].e, tol);
             if (up <= dmax) {
                 deg[k] = up, *changed = 1;
@@ -258,7 +258,6 @@ static int plan(const hgv_colloc_result *r, const double *error, double tol, int
             break;
         }
         /* a corner (raised, still above tol): the error falls as h^2 there, not h^(d+1) */
-        int corner = hp && raised && raised[k];
         int want = pieces(rk[j].e, tol, corner ? CORNER_ORDER : order_of(r->method, deg[k]));
         int room = max_intervals - total + 1;
         n[k] = want < room ? want : room;
@@ -266,6 +265,12 @@ static int plan(const hgv_colloc_result *r, const double *error, double tol, int
         *changed = 1;
     }
     return total;
+}
+
+int hgv_mesh_hp(hgv_method method, double tolerance, int max_degree)
+{
+    int d = hgv_method_degree(method);
+    return d > 0 && tolerance > 0.0 && max_degree > d;
 }
 
 /* hgv_mesh_refine_hp with the last refinement's raised intervals (may be
@@ -279,7 +284,7 @@ static hgv_status refine_hp(const hgv_colloc_result *r, const double *error, dou
     *mesh = NULL;
     if (degree) *degree = NULL;
     *intervals = N;
-    if (!radau || !degree) max_degree = 0; /* intervals only split */
+    if (!degree || !hgv_mesh_hp(r->method, tol, max_degree)) max_degree = 0; /* intervals only split */
     ranked *rk = hgv_malloc(sizeof *rk * (size_t)N);
     int *n = hgv_malloc(sizeof *n * (size_t)N), *dk = hgv_malloc(sizeof *dk * (size_t)N);
     int ok = rk && n && dk;
