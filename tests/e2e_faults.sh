@@ -213,12 +213,13 @@ fi
 
 # ---- item 8: two runs of the same points in one directory: the second refuses --------
 if want 8; then
-    V8="limits.heat_flux=2:6:8 MW/m2" # every point solved: a run long enough to meet it
-    "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --solve-every-point --out "$WORK/lk" 2>"$WORK/lk1.err" >/dev/null &
+    V8="limits.heat_flux=2:6:8 MW/m2" # every point solved
+    VL="limits.heat_flux=2:6:12 MW/m2" # a run long enough for the second to meet it
+    "$BIN" sweep "$P" --vary "$VL" --intervals 60 --no-recheck --no-plots --solve-every-point --out "$WORK/lk" 2>"$WORK/lk1.err" >/dev/null &
     pid=$!
-    for _ in $(seq 600); do grep -q "\[1/8\]" "$WORK/lk1.err" && break; sleep 0.1; done
+    for _ in $(seq 600); do grep -q "\[1/12\]" "$WORK/lk1.err" && break; sleep 0.1; done
     kill -0 $pid 2>/dev/null || fail "the first run ended before the second started (make it longer)"
-    run 2 "$BIN" sweep "$P" --vary "$V8" --intervals 60 --no-recheck --no-plots --solve-every-point --out "$WORK/lk" --quiet
+    run 2 "$BIN" sweep "$P" --vary "$VL" --intervals 60 --no-recheck --no-plots --solve-every-point --out "$WORK/lk" --quiet
     said "$WORK/lk is in use: another hgvopt run (pid $pid) is working on these points"
     code=0
     wait $pid || code=$?

@@ -21,6 +21,7 @@
 #include "hgvopt/hgvopt.h"
 #include "ocp_examples.h"
 #include "entry/entry_phases.h"
+#include "model/jet_arena.h"
 #include "model/ussa76.h"
 
 #define FD_STEP 1e-4
@@ -790,6 +791,44 @@ static void test_pattern_branches(void **state)
     free(e), free(p);
 }
 
+/* The model equations' arena (src/model/jet_arena.h). The heaviest model,
+ * CAV-H's (US76 with its rounded speed of sound, tabulated aerodynamics),
+ * on a rotating planet, in all ten jet variables, at altitudes where the
+ * rounding bands overlap and in every layer, uses at most half the slots;
+ * and an arena run out of slots gives NaN outputs (which the transcription
+ * refuses as a failed evaluation), never a write past its slots. */
+static void test_arena(void **state)
+{
+    (void)state;
+    hgv_problem *p = malloc(sizeof *p);
+    hgv_entry *e = malloc(sizeof *e);
+    hgv_ocp o;
+    read_setup("cavh-max-range.ini", NULL, p, e, &o);
+    hgv_model m = e->model;
+    m.planet.rotation_rate = 7.292115e-5;
+    assert_int_equal(m.vehicle.aero.kind, HGV_AERO_TABLE);
+    const double hs[] = {2e3, 11e3, 20e3, 32e3, 47e3, 51e3, 71e3, 84e3, 85e3, 86e3, 87e3, 90e3, 110e3, 150e3};
+    for (size_t k = 0; k < sizeof hs / sizeof hs[0]; k++) {
+        double xv[HGV_NX] = {hs[k], 0.1, 0.2, 3000.0, -0.02, 0.7}, uv[HGV_NU] = {0.2, 0.4};
+        J x[HGV_NX], u[HGV_NU], f[HGV_NX], q[HGV_NP];
+        for (int i = 0; i < HGV_NX; i++) x[i] = hgv_jet_var(xv[i], i, HGV_JET_MAX);
+        for (int i = 0; i < HGV_NU; i++) u[i] = hgv_jet_var(uv[i], HGV_NX + i, HGV_JET_MAX);
+        hgv_dynamics_eval(&m, x, u, f, q);
+        for (int i = 0; i < HGV_NX; i++) assert_true(isfinite(f[i].v));
+        for (int i = 0; i < HGV_NP; i++) assert_true(isfinite(q[i].v));
+    }
+    int used = hgv_arena_high_water();
+    print_message("arena: %d of %d slots\n", used, HGV_ARENA_SLOTS);
+    assert_true(used > 0 && 2 * used <= HGV_ARENA_SLOTS);
+    HGV_ARENA_OPEN(ar);
+    hgv_jref r = NULL;
+    for (int i = 0; i <= HGV_ARENA_SLOTS; i++) r = hgv_jr_const(1.0);
+    assert_true(ar.overflow && ar.used == HGV_ARENA_SLOTS);
+    assert_true(isnan(hgv_arena_out(&ar, r).v));
+    HGV_ARENA_CLOSE(ar);
+    free(e), free(p);
+}
+
 /* The waypoint legs (entry_phases.c) of problems/cavh-waypoints.ini as the
  * solver sees them: three phases of 4 intervals (the split of 9 by leg
  * length, at least 4 each), the waypoints' chord^2 end-point constraints
@@ -958,6 +997,7 @@ int main(void)
         cmocka_unit_test(test_transcription_entry),
         cmocka_unit_test(test_transcription_waypoints),
         cmocka_unit_test(test_pattern_branches),
+        cmocka_unit_test(test_arena),
         cmocka_unit_test(test_ipopt_derivative_checker),
         cmocka_unit_test(test_ipopt_checker_catches_error),
     };

@@ -143,13 +143,14 @@ struct hgv_colloc {
 
     double *zcache;    /* z of the cached jets */
     int cache_level;   /* 0 none, 1 values, 2 values + derivatives */
+    int same_z;        /* the next evaluation's z is the last one's (Ipopt's new_x false) */
 
     hgv_colloc_progress_fn progress;
     void *progress_ctx;
 };
 
 /* Evaluate all groups at z to `level` (1 values, 2 + derivatives), reusing
- * the cache when z is unchanged. HGV_ERR_EVAL when a callback fails or
+ * the cache when z is unchanged (compared, unless same_z says so). HGV_ERR_EVAL when a callback fails or
  * returns a non-finite value. */
 hgv_status hgv_colloc_eval_jets(hgv_colloc *c, const double *z, int level);
 

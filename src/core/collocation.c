@@ -975,8 +975,8 @@ int hgv_colloc_eval_group(hgv_colloc *c, const hgv_cgroup *g, const double *z, i
         const hgv_cvar *v = &c->cvar[g->var0 + i];
         double zv = v->w[0] * z[v->col[0]] + (v->nterm > 1 ? v->w[1] * z[v->col[1]] : 0.0);
         for (int t = 2; t < v->nterm; t++) zv += v->w[t] * z[v->col[t]];
-        in[i] = level > 1 ? hgv_jet_var_scaled(zv, v->scale, i, g->nvar)
-                          : hgv_jet_const(v->scale * zv);
+        if (level > 1) hgv_jet_var_scaled_to(&in[i], zv, v->scale, i, g->nvar);
+        else hgv_jet_const_to(&in[i], v->scale * zv);
     }
     hgv_jet *out = c->jet + g->jet0;
     int rc = 0;
@@ -997,7 +997,9 @@ int hgv_colloc_eval_group(hgv_colloc *c, const hgv_cgroup *g, const double *z, i
 hgv_status hgv_colloc_eval_jets(hgv_colloc *c, const double *z, int level)
 {
     size_t bytes = sizeof(double) * (size_t)c->n;
-    if (c->cache_level >= level && memcmp(z, c->zcache, bytes) == 0) return HGV_OK;
+    int same = c->same_z;
+    c->same_z = 0;
+    if (c->cache_level >= level && (same || memcmp(z, c->zcache, bytes) == 0)) return HGV_OK;
     c->cache_level = 0;
     for (int g = 0; g < c->ngroup; g++)
         if (hgv_colloc_eval_group(c, &c->group[g], z, level)) return HGV_ERR_EVAL;

@@ -92,7 +92,8 @@ static Bool cb_f(Index n, Number *x, Bool new_x, Number *f, UserDataPtr ud)
 {
     solve_ctx *s = ud;
     double t0 = hgv_clock_s();
-    (void)n, (void)new_x; /* the jet cache compares x itself */
+    (void)n;
+    s->c->same_z = !new_x; /* Ipopt's word that x is the last call's: the cache need not compare */
     hgv_status st = hgv_colloc_eval_objective(s->c, x, f);
     s->nf++;
     s->eval_time += hgv_clock_s() - t0;
@@ -103,7 +104,8 @@ static Bool cb_grad(Index n, Number *x, Bool new_x, Number *grad, UserDataPtr ud
 {
     solve_ctx *s = ud;
     double t0 = hgv_clock_s();
-    (void)n, (void)new_x;
+    (void)n;
+    s->c->same_z = !new_x;
     hgv_status st = hgv_colloc_eval_gradient(s->c, x, grad);
     double dt = hgv_clock_s() - t0;
     s->eval_time += dt;
@@ -115,7 +117,8 @@ static Bool cb_g(Index n, Number *x, Bool new_x, Index m, Number *g, UserDataPtr
 {
     solve_ctx *s = ud;
     double t0 = hgv_clock_s();
-    (void)n, (void)new_x, (void)m;
+    (void)n, (void)m;
+    s->c->same_z = !new_x;
     hgv_status st = hgv_colloc_eval_constraints(s->c, x, g);
     s->ng++;
     s->eval_time += hgv_clock_s() - t0;
@@ -126,12 +129,13 @@ static Bool cb_jac(Index n, Number *x, Bool new_x, Index m, Index nele, Index *r
                    Number *values, UserDataPtr ud)
 {
     solve_ctx *s = ud;
-    (void)n, (void)new_x, (void)m, (void)nele;
+    (void)n, (void)m, (void)nele;
     if (!values) {
         hgv_colloc_jacobian_structure(s->c, rows, cols);
         return TRUE;
     }
     double t0 = hgv_clock_s();
+    s->c->same_z = !new_x;
     hgv_status st = hgv_colloc_eval_jacobian(s->c, x, values);
     s->njac++;
     double dt = hgv_clock_s() - t0;
@@ -145,12 +149,13 @@ static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Num
                  UserDataPtr ud)
 {
     solve_ctx *s = ud;
-    (void)n, (void)new_x, (void)m, (void)new_lambda, (void)nele;
+    (void)n, (void)m, (void)new_lambda, (void)nele;
     if (!values) {
         hgv_colloc_hessian_structure(s->c, rows, cols);
         return TRUE;
     }
     double t0 = hgv_clock_s();
+    s->c->same_z = !new_x;
     hgv_status st = hgv_colloc_eval_hessian(s->c, x, obj_factor, lambda, values);
     s->nhess++;
     double dt = hgv_clock_s() - t0;

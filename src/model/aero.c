@@ -14,7 +14,12 @@ void hgv_aero_coefficients(const hgv_aero *a, hgv_jet u, hgv_jet mach, hgv_jet *
         *cd = hgv_jet_const(d);
         return;
     }
-    aero_coefficients_j(a, u, mach, cl, cd);
+    HGV_ARENA_OPEN(ar);
+    hgv_jref l = NULL, d = NULL;
+    aero_coefficients_j(a, &u, &mach, &l, &d);
+    hgv_arena_out_to(cl, &ar, l);
+    hgv_arena_out_to(cd, &ar, d);
+    HGV_ARENA_CLOSE(ar);
 }
 
 int hgv_aero_control_is_alpha(const hgv_aero *a) { return a->kind == HGV_AERO_SHUTTLE || a->kind == HGV_AERO_TABLE; }

@@ -15,13 +15,19 @@
 hgv_jet hgv_atmosphere_density(const hgv_atmosphere *a, hgv_jet h)
 {
     if (h.n == 0) return hgv_jet_const(atmosphere_density_v(a, h.v));
-    return atmosphere_density_j(a, h);
+    HGV_ARENA_OPEN(ar);
+    hgv_jet rho = hgv_arena_out(&ar, atmosphere_density_j(a, &h));
+    HGV_ARENA_CLOSE(ar);
+    return rho;
 }
 
 hgv_jet hgv_atmosphere_sound_speed(const hgv_atmosphere *a, hgv_jet h)
 {
     if (h.n == 0) return hgv_jet_const(sound_speed_v(a, h.v));
-    return sound_speed_j(a, h);
+    HGV_ARENA_OPEN(ar);
+    hgv_jet s = hgv_arena_out(&ar, sound_speed_j(a, &h));
+    HGV_ARENA_CLOSE(ar);
+    return s;
 }
 
 void hgv_atmosphere_state(const hgv_atmosphere *a, double h, double *temperature,

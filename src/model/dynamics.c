@@ -29,7 +29,14 @@ void hgv_dynamics_eval(const hgv_model *m, const J x[HGV_NX], const J u[HGV_NU],
                        J path[HGV_NP])
 {
     if (!all_constant(x, u)) {
-        dynamics_eval_j(m, x, u, xdot, path);
+        HGV_ARENA_OPEN(ar);
+        hgv_jref xr[HGV_NX], ur[HGV_NU], fr[HGV_NX], pr[HGV_NP];
+        for (int i = 0; i < HGV_NX; i++) xr[i] = &x[i];
+        for (int i = 0; i < HGV_NU; i++) ur[i] = &u[i];
+        dynamics_eval_j(m, xr, ur, fr, path ? pr : NULL);
+        for (int i = 0; i < HGV_NX; i++) hgv_arena_out_to(&xdot[i], &ar, fr[i]);
+        for (int i = 0; path && i < HGV_NP; i++) hgv_arena_out_to(&path[i], &ar, pr[i]);
+        HGV_ARENA_CLOSE(ar);
         return;
     }
     double xd[HGV_NX], ud[HGV_NU], fd[HGV_NX], pd[HGV_NP];

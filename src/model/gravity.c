@@ -8,5 +8,8 @@
 hgv_jet hgv_gravity_accel(const hgv_planet *p, hgv_jet r)
 {
     if (r.n == 0) return hgv_jet_const(gravity_accel_v(p, r.v));
-    return gravity_accel_j(p, r);
+    HGV_ARENA_OPEN(ar);
+    hgv_jet g = hgv_arena_out(&ar, gravity_accel_j(p, &r));
+    HGV_ARENA_CLOSE(ar);
+    return g;
 }

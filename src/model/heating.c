@@ -9,5 +9,8 @@ hgv_jet hgv_heating_flux(const hgv_heating *h, hgv_jet rho, hgv_jet v, hgv_jet a
 {
     if (rho.n == 0 && v.n == 0 && alpha.n == 0)
         return hgv_jet_const(heating_flux_v(h, rho.v, v.v, alpha.v));
-    return heating_flux_j(h, rho, v, alpha);
+    HGV_ARENA_OPEN(ar);
+    hgv_jet q = hgv_arena_out(&ar, heating_flux_j(h, &rho, &v, &alpha));
+    HGV_ARENA_CLOSE(ar);
+    return q;
 }

@@ -1,6 +1,7 @@
 /* Second-order forward-mode jets: the out-of-line operations (the hot
  * arithmetic is inline in include/hgvopt/jet_ops.h). */
 #include "hgvopt/jet.h"
+#include "model/jet_arena.h"
 
 #include <math.h>
 
@@ -55,4 +56,15 @@ hgv_jet hgv_jet_atan2(hgv_jet y, hgv_jet x)
 hgv_jet hgv_jet_max(hgv_jet a, hgv_jet b)
 {
     return a.v >= b.v ? hgv_jet_widen(a, b) : hgv_jet_widen(b, a);
+}
+
+/* The arenas of the model equations (src/model/jet_arena.h): the most
+ * slots one evaluation of this thread has used. */
+static _Thread_local int arena_high_water;
+
+int hgv_arena_high_water(void) { return arena_high_water; }
+
+void hgv_arena_note_use(int used)
+{
+    if (used > arena_high_water) arena_high_water = used;
 }

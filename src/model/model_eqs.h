@@ -13,16 +13,19 @@
  *   FN(name)     the name of the instantiated function
  * A translation unit includes this header (it has no include guard) once
  * per instantiation:
- *   HGV_EQS_VALUE undefined or 0: J = hgv_jet, the jet operations of
- *       jet_ops.h, FN(x) = x##_j — exact gradients and Hessians;
+ *   HGV_EQS_VALUE undefined or 0: J = hgv_jref, a jet by reference, the
+ *       jet operations of jet_ops.h writing into the open arena
+ *       (jet_arena.h), FN(x) = x##_j — exact gradients and Hessians;
  *   HGV_EQS_VALUE 1: J = double, the value parts of the very same
  *       operations (jet_value.h), FN(x) = x##_v — the value-only fast path of
  *       the simulator, bit-identical to the jet path at n = 0.
  * The public functions (hgv_gravity_accel, hgv_atmosphere_density,
  * hgv_aero_coefficients, hgv_heating_flux, hgv_ussa76_eval,
- * hgv_dynamics_eval) are thin wrappers over the _j instantiation;
+ * hgv_dynamics_eval) are thin wrappers over the _j instantiation, each
+ * in an arena of its own (jet_arena.h);
  * hgv_dynamics_eval_d calls the _v one. */
 #include "hgvopt/dynamics.h"
+#include "model/jet_arena.h"
 #include "model/jet_value.h"
 #include "model/ussa76.h"
 
@@ -52,27 +55,27 @@
 #define VAL(a) (a)
 #define WIDEN(a, b) (a)
 #else
-#define J hgv_jet
+#define J hgv_jref
 #define FN(x) x##_j
-#define ADD hgv_jet_add
-#define SUB hgv_jet_sub
-#define MUL hgv_jet_mul
-#define DIV hgv_jet_div
-#define ADDC hgv_jet_addc
-#define SCALE hgv_jet_scale
-#define NEG hgv_jet_neg
-#define RDIV hgv_jet_rdiv
-#define SQ hgv_jet_sq
-#define POWC hgv_jet_powc
-#define SQRT hgv_jet_sqrt
-#define EXP hgv_jet_exp
-#define SIN hgv_jet_sin
-#define COS hgv_jet_cos
-#define TAN hgv_jet_tan
-#define POLY hgv_jet_poly
-#define CONST hgv_jet_const
-#define VAL(a) ((a).v)
-#define WIDEN hgv_jet_widen
+#define ADD hgv_jr_add
+#define SUB hgv_jr_sub
+#define MUL hgv_jr_mul
+#define DIV hgv_jr_div
+#define ADDC hgv_jr_addc
+#define SCALE hgv_jr_scale
+#define NEG hgv_jr_neg
+#define RDIV hgv_jr_rdiv
+#define SQ hgv_jr_sq
+#define POWC hgv_jr_powc
+#define SQRT hgv_jr_sqrt
+#define EXP hgv_jr_exp
+#define SIN hgv_jr_sin
+#define COS hgv_jr_cos
+#define TAN hgv_jr_tan
+#define POLY hgv_jr_poly
+#define CONST hgv_jr_const
+#define VAL(a) ((a)->v)
+#define WIDEN hgv_jr_widen
 #endif
 
 #ifndef HGV_EQS_CONSTANTS
@@ -359,7 +362,7 @@ static inline void FN(dynamics_eval)(const hgv_model *m, const J x[HGV_NX], cons
     J g = FN(gravity_accel)(&m->planet, r);
     J rho = FN(atmosphere_density)(&m->atmosphere, x[HGV_X_H]);
     J qbar = FN(dynamic_pressure)(rho, v);
-    J cl, cd, mach = CONST(0.0);
+    J cl = CONST(0.0), cd = CONST(0.0), mach = CONST(0.0);
     if (veh->aero.kind == HGV_AERO_TABLE) mach = DIV(v, FN(sound_speed)(&m->atmosphere, x[HGV_X_H]));
     FN(aero_coefficients)(&veh->aero, u[HGV_U_LIFT], mach, &cl, &cd);
     J lm = SCALE(MUL(qbar, cl), veh->area / veh->mass); /* L/m = q S C_L / m */

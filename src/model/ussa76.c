@@ -50,4 +50,13 @@ const double *hgv_ussa76_upper_rows(int *n)
     return upper[0];
 }
 
-void hgv_ussa76_eval(hgv_jet h, hgv_jet *t, hgv_jet *p, hgv_jet *rho) { ussa76_eval_j(h, t, p, rho); }
+void hgv_ussa76_eval(hgv_jet h, hgv_jet *t, hgv_jet *p, hgv_jet *rho)
+{
+    HGV_ARENA_OPEN(ar);
+    hgv_jref tr, pr, rr;
+    ussa76_eval_j(&h, &tr, &pr, &rr);
+    hgv_arena_out_to(t, &ar, tr);
+    hgv_arena_out_to(p, &ar, pr);
+    hgv_arena_out_to(rho, &ar, rr);
+    HGV_ARENA_CLOSE(ar);
+}
