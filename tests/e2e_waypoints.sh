@@ -24,6 +24,9 @@
 #    draws the four figures naming both waypoints, the corridor and the
 #    time axes with a "phase boundary" legend entry, the ground track with
 #    a "waypoint" one;
+#  - with every leg's limits ([phase]) below [limits]'s and a recheck held to
+#    1e-9 of them (exit 1), the diagnosis names the leg's limit, and its value
+#    over that limit is the recheck's violation (1e-9);
 #  - hgvopt sensitivity refuses the multi-leg problem (exit 2) before solving.
 set -u
 bin=${1:?usage: e2e_waypoints.sh HGVOPT_BIN SOURCE_DIR}
@@ -118,6 +121,26 @@ PY
 "$bin" solve "$HGV_TMP/phases.ini" --quiet --json "$HGV_TMP/p.json" --csv "$HGV_TMP/p.csv" ||
     fail "hgvopt solve with [phase]s exited $?"
 check "$HGV_TMP/p.json" "$HGV_TMP/p.csv" 7e6 0
+
+# a recheck that fails on a path limit names the leg's limit ([phase]), not [limits]'s
+legs='heat_flux = 7.9 MW/m2\ndynamic_pressure = 99 kPa\nload_factor = 2.45 g\n'
+{ sed '/^\[zone delta\]/,$d' "$p"; printf "\n[phase first]\n$legs[phase second]\n$legs[phase third]\n$legs"; } |
+    sed 's|\.\./data/|'"$src"'/data/|; s|^recheck_path_tolerance = .*|recheck_path_tolerance = 1e-9|' >"$HGV_TMP/legs.ini"
+"$bin" solve "$HGV_TMP/legs.ini" --intervals 200 --quiet --json "$HGV_TMP/l.json" 2>"$HGV_TMP/l.err"
+rc=$?
+[ $rc -eq 1 ] || fail "a recheck held to 1e-9 of the path limits exited $rc, want 1"
+python3 - "$HGV_TMP/l.json" <<'PY' || fail "the failed recheck's diagnosis does not name the leg's limit"
+import json, sys
+j = json.load(open(sys.argv[1]))
+d, rc = j["diagnosis"], j["recheck"]
+leg = {"heat flux": (7.9e6, "heat_flux_relative"), "dynamic pressure": (99e3, "dynamic_pressure_relative"),
+       "load factor": (2.45, "load_factor_relative")}
+limit, key = leg[d["constraint"]]
+assert d["stage"] == "recheck" and d["limit"] == limit, d
+# the value and the excess are those of the step judged against it: value / limit - 1 is the violation
+assert abs(d["value"] / d["limit"] - 1 - rc["path_violation"][key]) <= 1e-9, (d, rc["path_violation"])
+assert d["excess"] > 0 and abs(d["value"] - d["limit"] - d["excess"]) <= 1e-9 * d["limit"], d
+PY
 
 "$bin" sensitivity "$p" --quiet >/dev/null 2>"$HGV_TMP/err"
 rc=$?

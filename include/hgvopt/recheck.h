@@ -63,6 +63,11 @@ typedef struct {
     double peak_time[HGV_NP];                        /* when each peak happens [s]: found (by a second
                                                         flight that records every step) only when the
                                                         recheck fails on a path limit; NAN otherwise */
+    double path_limit[HGV_NP];                       /* the limit each path_violation is measured
+                                                        against: [limits], or with [phase] limits the
+                                                        one of the leg where the excess is largest */
+    double path_worst[HGV_NP], path_worst_time[HGV_NP]; /* the re-flown value there and when [s] (with
+                                                        one leg the peak and peak_time) */
     double peak_rate[HGV_NU];                        /* largest |du_i/dt| between re-flown steps */
     double rate_violation;                           /* largest relative excess of a rate over its
                                                         limit ([vehicle] *_rate_max), 0 if none */

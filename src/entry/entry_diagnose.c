@@ -577,9 +577,9 @@ void hgv_entry_diagnose_recheck(const hgv_problem *p, const hgv_recheck *rc, hgv
         int q = 0;
         for (int j = 1; j < HGV_NP; j++)
             if (rc->path_violation[j] > rc->path_violation[q]) q = j;
-        double lim = p->limit[q];
-        f = fields(HGV_DIAG_RECHECK, path_name[q], rc->peak_time[q], rc->peak[q], lim, rc->peak[q] - lim,
-                   path_kind[q]);
+        double lim = rc->path_limit[q];
+        f = fields(HGV_DIAG_RECHECK, path_name[q], rc->path_worst_time[q], rc->path_worst[q], lim,
+                   rc->path_worst[q] - lim, path_kind[q]);
     }
     report(d, err, HGV_ERR_RECHECK, &f, "%s", msg);
 }

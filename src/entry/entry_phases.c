@@ -224,24 +224,27 @@ hgv_status hgv_entry_guess_legs(const hgv_problem *p, const hgv_entry *e, hgv_co
 
 /* The recheck's path limits per leg ([phase] overrides): each re-flown
  * step against the limit of the leg it lies in (by the optimiser's leg
- * times). Replaces the recheck's peaks' violations and its verdict. */
+ * times). Replaces the recheck's violations, where each is largest (its
+ * value, time and limit) and its verdict. */
 static void legs_path_check(const hgv_problem *p, hgv_entry_solution *s, const hgv_trajectory *tr)
 {
     hgv_recheck *rc = &s->recheck;
     int K = s->r.nphases > 0 ? s->r.nphases : 1;
-    double v[HGV_NP] = {0.0, 0.0, 0.0};
+    double v[HGV_NP] = {-INFINITY, -INFINITY, -INFINITY};
     for (int i = 0, k = 0; i < tr->n; i++) {
         while (k + 1 < K && tr->s[i].t > s->r.phase_t[k + 1])
             k++;
         for (int q = 0; q < HGV_NP; q++) {
-            double l = hgv_problem_leg_limit(p, k, q);
-            if (isfinite(l) && l > 0.0) v[q] = fmax(v[q], tr->s[i].path[q] / l - 1.0);
+            double l = hgv_problem_leg_limit(p, k, q), e = tr->s[i].path[q] / l - 1.0;
+            if (!(isfinite(l) && l > 0.0) || !(e > v[q])) continue;
+            v[q] = e;
+            rc->path_limit[q] = l, rc->path_worst[q] = tr->s[i].path[q], rc->path_worst_time[q] = tr->s[i].t;
         }
     }
     rc->max_path_violation = 0.0;
     for (int q = 0; q < HGV_NP; q++) {
-        rc->path_violation[q] = v[q];
-        rc->max_path_violation = fmax(rc->max_path_violation, v[q]);
+        rc->path_violation[q] = fmax(v[q], 0.0);
+        rc->max_path_violation = fmax(rc->max_path_violation, rc->path_violation[q]);
     }
     rc->passed = rc->relative_error <= p->recheck_tolerance && rc->max_path_violation <= p->recheck_path_tolerance &&
                  rc->rate_violation <= p->recheck_path_tolerance;

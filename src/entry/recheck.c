@@ -61,7 +61,8 @@ static void compare_path(const hgv_problem *p, const hgv_sim_result *res, hgv_re
     rc->heat_load = res->heat_load;
     for (int q = 0; q < HGV_NP; q++) {
         double lim = p->limit[q];
-        rc->peak[q] = res->peak[q];
+        rc->peak[q] = rc->path_worst[q] = res->peak[q];
+        rc->path_limit[q] = lim;
         rc->path_violation[q] = isfinite(lim) && lim > 0.0 ? fmax(res->peak[q] / lim - 1.0, 0.0) : 0.0;
         rc->max_path_violation = fmax(rc->max_path_violation, rc->path_violation[q]);
     }
@@ -144,9 +145,12 @@ hgv_status hgv_recheck_run(const hgv_problem *p, const hgv_colloc_result *r, hgv
                   out->rate_violation <= p->recheck_path_tolerance &&
                   out->zone_violation <= p->recheck_path_tolerance;
     for (int q = 0; q < HGV_NP; q++)
-        out->peak_time[q] = NAN;
-    if (out->max_path_violation > p->recheck_path_tolerance) return locate_peaks(p, &fl, &o, out, err);
-    return HGV_OK;
+        out->peak_time[q] = out->path_worst_time[q] = NAN;
+    if (out->max_path_violation <= p->recheck_path_tolerance) return HGV_OK;
+    st = locate_peaks(p, &fl, &o, out, err);
+    for (int q = 0; q < HGV_NP; q++)
+        out->path_worst_time[q] = out->peak_time[q];
+    return st;
 }
 
 /* The final-state component with the largest relative error. */
@@ -206,6 +210,6 @@ void hgv_recheck_explain(const hgv_problem *p, const hgv_recheck *rc, char *buf,
     snprintf(
         buf, size,
         "the re-flown %s reaches %.4g %s at t = %.3f s, above its limit %.4g %s by %.3g%% (tolerance %.3g%%)",
-        names[q], rc->peak[q] / div[q], units[q], rc->peak_time[q], p->limit[q] / div[q], units[q],
+        names[q], rc->path_worst[q] / div[q], units[q], rc->path_worst_time[q], rc->path_limit[q] / div[q], units[q],
         100.0 * rc->path_violation[q], 100.0 * p->recheck_path_tolerance);
 }
