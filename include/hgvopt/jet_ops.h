@@ -310,89 +310,38 @@ HGV_JET_INLINE hgv_jet hgv_jet_lift(double c, int n)
     return r;
 }
 
-HGV_JET_INLINE hgv_jet hgv_jet_const(double c)
-{
-    hgv_jet r;
-    hgv_jet_const_to(&r, c);
-    return r;
-}
-
-HGV_JET_INLINE hgv_jet hgv_jet_var_scaled(double z, double s, int i, int n)
-{
-    hgv_jet r;
-    hgv_jet_var_scaled_to(&r, z, s, i, n);
-    return r;
-}
+/* hgv_jet_OP(params) by value: hgv_jet_OP_to(&r, args). */
+#define HGV_JET_BYVAL(op, params, args)                \
+    HGV_JET_INLINE hgv_jet hgv_jet_##op params          \
+    {                                                  \
+        hgv_jet r;                                     \
+        hgv_jet_##op##_to args;                        \
+        return r;                                      \
+    }
+HGV_JET_BYVAL(neg, (hgv_jet a), (&r, &a))
+HGV_JET_BYVAL(sq, (hgv_jet a), (&r, &a))
+HGV_JET_BYVAL(sqrt, (hgv_jet a), (&r, &a))
+HGV_JET_BYVAL(exp, (hgv_jet a), (&r, &a))
+HGV_JET_BYVAL(log, (hgv_jet a), (&r, &a))
+HGV_JET_BYVAL(sin, (hgv_jet a), (&r, &a))
+HGV_JET_BYVAL(cos, (hgv_jet a), (&r, &a))
+HGV_JET_BYVAL(tan, (hgv_jet a), (&r, &a))
+HGV_JET_BYVAL(add, (hgv_jet a, hgv_jet b), (&r, &a, &b))
+HGV_JET_BYVAL(sub, (hgv_jet a, hgv_jet b), (&r, &a, &b))
+HGV_JET_BYVAL(mul, (hgv_jet a, hgv_jet b), (&r, &a, &b))
+HGV_JET_BYVAL(div, (hgv_jet a, hgv_jet b), (&r, &a, &b))
+HGV_JET_BYVAL(widen, (hgv_jet a, hgv_jet b), (&r, &a, &b))
+HGV_JET_BYVAL(addc, (hgv_jet a, double c), (&r, &a, c))
+HGV_JET_BYVAL(scale, (hgv_jet a, double c), (&r, &a, c))
+HGV_JET_BYVAL(powc, (hgv_jet a, double p), (&r, &a, p))
+HGV_JET_BYVAL(const, (double c), (&r, c))
+HGV_JET_BYVAL(var_scaled, (double z, double s, int i, int n), (&r, z, s, i, n))
+HGV_JET_BYVAL(chain, (hgv_jet a, double f, double d1, double d2), (&r, &a, f, d1, d2))
+HGV_JET_BYVAL(axpy, (hgv_jet a, double s, hgv_jet b), (&r, &a, s, &b))
+HGV_JET_BYVAL(rdiv, (double c, hgv_jet a), (&r, c, &a))
+HGV_JET_BYVAL(poly, (hgv_jet a, const double *c, int deg), (&r, &a, c, deg))
+#undef HGV_JET_BYVAL
 
 HGV_JET_INLINE hgv_jet hgv_jet_var(double x, int i, int n) { return hgv_jet_var_scaled(x, 1.0, i, n); }
-
-#define HGV_JET_BYVAL1(op)                                                  \
-    HGV_JET_INLINE hgv_jet hgv_jet_##op(hgv_jet a)                          \
-    {                                                                       \
-        hgv_jet r;                                                          \
-        hgv_jet_##op##_to(&r, &a);                                          \
-        return r;                                                           \
-    }
-#define HGV_JET_BYVAL2(op)                                                  \
-    HGV_JET_INLINE hgv_jet hgv_jet_##op(hgv_jet a, hgv_jet b)               \
-    {                                                                       \
-        hgv_jet r;                                                          \
-        hgv_jet_##op##_to(&r, &a, &b);                                      \
-        return r;                                                           \
-    }
-#define HGV_JET_BYVALC(op)                                                  \
-    HGV_JET_INLINE hgv_jet hgv_jet_##op(hgv_jet a, double c)                \
-    {                                                                       \
-        hgv_jet r;                                                          \
-        hgv_jet_##op##_to(&r, &a, c);                                       \
-        return r;                                                           \
-    }
-HGV_JET_BYVAL1(neg)
-HGV_JET_BYVAL1(sq)
-HGV_JET_BYVAL1(sqrt)
-HGV_JET_BYVAL1(exp)
-HGV_JET_BYVAL1(log)
-HGV_JET_BYVAL1(sin)
-HGV_JET_BYVAL1(cos)
-HGV_JET_BYVAL1(tan)
-HGV_JET_BYVAL2(add)
-HGV_JET_BYVAL2(sub)
-HGV_JET_BYVAL2(mul)
-HGV_JET_BYVAL2(div)
-HGV_JET_BYVAL2(widen)
-HGV_JET_BYVALC(addc)
-HGV_JET_BYVALC(scale)
-HGV_JET_BYVALC(powc)
-#undef HGV_JET_BYVAL1
-#undef HGV_JET_BYVAL2
-#undef HGV_JET_BYVALC
-
-HGV_JET_INLINE hgv_jet hgv_jet_chain(hgv_jet a, double f, double d1, double d2)
-{
-    hgv_jet r;
-    hgv_jet_chain_to(&r, &a, f, d1, d2);
-    return r;
-}
-
-HGV_JET_INLINE hgv_jet hgv_jet_axpy(hgv_jet a, double s, hgv_jet b)
-{
-    hgv_jet r;
-    hgv_jet_axpy_to(&r, &a, s, &b);
-    return r;
-}
-
-HGV_JET_INLINE hgv_jet hgv_jet_rdiv(double c, hgv_jet a)
-{
-    hgv_jet r;
-    hgv_jet_rdiv_to(&r, c, &a);
-    return r;
-}
-
-HGV_JET_INLINE hgv_jet hgv_jet_poly(hgv_jet a, const double *c, int deg)
-{
-    hgv_jet r;
-    hgv_jet_poly_to(&r, &a, c, deg);
-    return r;
-}
 
 #endif

@@ -82,65 +82,32 @@ static inline hgv_jet hgv_arena_out(const hgv_jet_arena *a, hgv_jref r)
 /* A jet seen by reference (the arguments of a public model function). */
 static inline hgv_jref hgv_ref(const hgv_jet *a) { return a; }
 
-#define HGV_JREF1(op)                                \
-    HGV_JET_INLINE hgv_jref hgv_jr_##op(hgv_jref a)   \
-    {                                                \
-        hgv_jet *r = hgv_arena_next();               \
-        hgv_jet_##op##_to(r, a);                     \
-        return r;                                    \
+/* hgv_jr_OP(params): the result of hgv_jet_OP_to(slot, args) in a new slot. */
+#define HGV_JREF(op, params, args)                    \
+    static inline hgv_jref hgv_jr_##op params         \
+    {                                                 \
+        hgv_jet *r = hgv_arena_next();                \
+        hgv_jet_##op##_to args;                       \
+        return r;                                     \
     }
-#define HGV_JREF2(op)                                         \
-    HGV_JET_INLINE hgv_jref hgv_jr_##op(hgv_jref a, hgv_jref b) \
-    {                                                         \
-        hgv_jet *r = hgv_arena_next();                        \
-        hgv_jet_##op##_to(r, a, b);                           \
-        return r;                                             \
-    }
-#define HGV_JREFC(op)                                       \
-    HGV_JET_INLINE hgv_jref hgv_jr_##op(hgv_jref a, double c) \
-    {                                                       \
-        hgv_jet *r = hgv_arena_next();                      \
-        hgv_jet_##op##_to(r, a, c);                         \
-        return r;                                           \
-    }
-HGV_JREF1(neg)
-HGV_JREF1(sq)
-HGV_JREF1(sqrt)
-HGV_JREF1(exp)
-HGV_JREF1(sin)
-HGV_JREF1(cos)
-HGV_JREF1(tan)
-HGV_JREF2(add)
-HGV_JREF2(sub)
-HGV_JREF2(mul)
-HGV_JREF2(div)
-HGV_JREF2(widen)
-HGV_JREFC(addc)
-HGV_JREFC(scale)
-HGV_JREFC(powc)
-#undef HGV_JREF1
-#undef HGV_JREF2
-#undef HGV_JREFC
-
-static inline hgv_jref hgv_jr_const(double c)
-{
-    hgv_jet *r = hgv_arena_next();
-    hgv_jet_const_to(r, c);
-    return r;
-}
-
-static inline hgv_jref hgv_jr_rdiv(double c, hgv_jref a)
-{
-    hgv_jet *r = hgv_arena_next();
-    hgv_jet_rdiv_to(r, c, a);
-    return r;
-}
-
-static inline hgv_jref hgv_jr_poly(hgv_jref a, const double *c, int deg)
-{
-    hgv_jet *r = hgv_arena_next();
-    hgv_jet_poly_to(r, a, c, deg);
-    return r;
-}
+HGV_JREF(neg, (hgv_jref a), (r, a))
+HGV_JREF(sq, (hgv_jref a), (r, a))
+HGV_JREF(sqrt, (hgv_jref a), (r, a))
+HGV_JREF(exp, (hgv_jref a), (r, a))
+HGV_JREF(sin, (hgv_jref a), (r, a))
+HGV_JREF(cos, (hgv_jref a), (r, a))
+HGV_JREF(tan, (hgv_jref a), (r, a))
+HGV_JREF(add, (hgv_jref a, hgv_jref b), (r, a, b))
+HGV_JREF(sub, (hgv_jref a, hgv_jref b), (r, a, b))
+HGV_JREF(mul, (hgv_jref a, hgv_jref b), (r, a, b))
+HGV_JREF(div, (hgv_jref a, hgv_jref b), (r, a, b))
+HGV_JREF(widen, (hgv_jref a, hgv_jref b), (r, a, b))
+HGV_JREF(addc, (hgv_jref a, double c), (r, a, c))
+HGV_JREF(scale, (hgv_jref a, double c), (r, a, c))
+HGV_JREF(powc, (hgv_jref a, double p), (r, a, p))
+HGV_JREF(const, (double c), (r, c))
+HGV_JREF(rdiv, (double c, hgv_jref a), (r, c, a))
+HGV_JREF(poly, (hgv_jref a, const double *c, int deg), (r, a, c, deg))
+#undef HGV_JREF
 
 #endif
