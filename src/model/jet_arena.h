@@ -79,9 +79,6 @@ static inline hgv_jet hgv_arena_out(const hgv_jet_arena *a, hgv_jref r)
     return o;
 }
 
-/* A jet seen by reference (the arguments of a public model function). */
-static inline hgv_jref hgv_ref(const hgv_jet *a) { return a; }
-
 /* hgv_jr_OP(params): the result of hgv_jet_OP_to(slot, args) in a new slot. */
 #define HGV_JREF(op, params, args)                    \
     static inline hgv_jref hgv_jr_##op params         \
